@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.22)
+project(scara_fadsc VERSION 0.1.0 LANGUAGES C CXX)
+
+# Distributed SCARA trajectory tracking: pure Eigen cores per component, thin DDS nodes around
+# them, and the in-process loop that joins the cores without DDS. See README.md and docs/.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SCARA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SCARA_BUILD_DDS "Build the Fast DDS nodes and executables" ON)
+
+include(cmake/warnings.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+
+# Pure cores: Eigen only (the scenario loader adds yaml-cpp, the report writer nlohmann_json).
+add_subdirectory(components/common)
+add_subdirectory(components/model)
+add_subdirectory(components/trajgen)
+add_subdirectory(components/plant)
+add_subdirectory(components/controller)
+add_subdirectory(components/monitor)
+add_subdirectory(components/scenario)
+add_subdirectory(components/inproc)
+
+if(SCARA_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/components/dds/CMakeLists.txt)
+  add_subdirectory(idl)
+  add_subdirectory(components/dds)
+endif()
+
+if(SCARA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

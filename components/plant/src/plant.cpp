@@ -1,0 +1,257 @@
+#include "scara/plant/plant.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+namespace scara {
+namespace {
+
+constexpr int kMaxActiveSetRounds = 16;
+constexpr int kMaxNewtonIterations = 40;
+constexpr int kMaxGaussSeidelSweeps = 2000;
+constexpr double kVelocityTolerance = 1e-13;  // [rad/s, m/s]
+
+double sign(double value) { return value > 0.0 ? 1.0 : (value < 0.0 ? -1.0 : 0.0); }
+
+// Magnitude g(w) = f_c + (f_s − f_c) e^{−w²/s²} of the sliding friction and its slope g'(w).
+struct Stribeck {
+  double coulomb, static_force, inv_s2;
+  double magnitude(double w) const { return coulomb + (static_force - coulomb) * std::exp(-w * w * inv_s2); }
+  double slope(double w) const {
+    return -2.0 * (static_force - coulomb) * w * inv_s2 * std::exp(-w * w * inv_s2);
+  }
+};
+
+// Solves a w + F(w) ∋ r for one joint, F the Stribeck law (set-valued at 0), a > 0.
+// `guess` is the previous iterate, used to start Newton on the same branch.
+double solve_joint_velocity(double a, double r, const Stribeck& law, double guess) {
+  const double magnitude = std::abs(r);
+  if (magnitude <= law.static_force) return 0.0;  // sticks: the friction can hold the joint
+  const double sigma = sign(r);
+  // residual(w) = a w + g(w) − |r| for w ≥ 0; residual(0) < 0 and residual(|r|/a) ≥ 0, so
+  // [0, |r|/a] brackets a root. Newton, kept inside the bracket.
+  double low = 0.0;
+  double high = magnitude / a;
+  double w = std::clamp(sigma * guess, low, high);
+  if (w <= 0.0) w = std::max(0.0, (magnitude - law.coulomb) / a);
+  for (int iteration = 0; iteration < 60; ++iteration) {
+    const double residual = a * w + law.magnitude(w) - magnitude;
+    if (residual > 0.0) {
+      high = w;
+    } else {
+      low = w;
+    }
+    const double slope = a + law.slope(w);
+    double next = slope > 0.0 ? w - residual / slope : 0.5 * (low + high);
+    if (!(next > low && next < high)) next = 0.5 * (low + high);
+    if (std::abs(next - w) <= 1e-15 * (1.0 + w)) {
+      w = next;
+      break;
+    }
+    w = next;
+  }
+  return sigma * w;
+}
+
+// Slow but always convergent for monotone laws: projected Gauss–Seidel over the joints.
+JointVector solve_gauss_seidel(const JointMatrix& a, const JointVector& b, const std::array<Stribeck, kJointCount>& law,
+                               JointVector v) {
+  for (int sweep = 0; sweep < kMaxGaussSeidelSweeps; ++sweep) {
+    double largest_change = 0.0;
+    for (int j = 0; j < kJointCount; ++j) {
+      const double r = b(j) - a.row(j).dot(v) + a(j, j) * v(j);
+      const double updated = solve_joint_velocity(a(j, j), r, law[j], v(j));
+      largest_change = std::max(largest_change, std::abs(updated - v(j)));
+      v(j) = updated;
+    }
+    if (largest_change <= kVelocityTolerance) break;
+  }
+  return v;
+}
+
+// Active-set Newton for A v + F(v) ∋ b: guess which joints stick (v_j = 0) and which slide
+// with which sign, solve the smooth equations of the sliding ones by Newton, then check that
+// each sticking joint's friction lies within ±f_s and each sliding joint kept its sign; move
+// the joints that violate this and repeat. Warm-started from the previous step's velocity,
+// it usually settles in one round. Returns false if it did not settle.
+bool solve_active_set(const JointMatrix& a, const JointVector& b, const std::array<Stribeck, kJointCount>& law,
+                      JointVector& v) {
+  std::array<double, kJointCount> direction{};  // 0: sticks, ±1: slides that way
+  for (int j = 0; j < kJointCount; ++j) direction[j] = sign(v(j));
+  for (int round = 0; round < kMaxActiveSetRounds; ++round) {
+    for (int j = 0; j < kJointCount; ++j) {
+      if (direction[j] == 0.0) {
+        v(j) = 0.0;
+      } else if (direction[j] * v(j) <= 0.0) {
+        v(j) = direction[j] * 1e-6;
+      }
+    }
+    bool converged = false;
+    for (int iteration = 0; iteration < kMaxNewtonIterations; ++iteration) {
+      JointVector residual = a * v - b;
+      JointMatrix jacobian = a;
+      for (int j = 0; j < kJointCount; ++j) {
+        if (direction[j] == 0.0) {
+          // Sticking joint: v_j = 0 is its equation.
+          jacobian.row(j).setZero();
+          jacobian(j, j) = 1.0;
+          residual(j) = v(j);
+        } else {
+          const double w = std::abs(v(j));
+          residual(j) += direction[j] * law[j].magnitude(w);
+          jacobian(j, j) += law[j].slope(w);
+        }
+      }
+      const JointVector delta = jacobian.partialPivLu().solve(residual);
+      if (!delta.allFinite()) return false;
+      v -= delta;
+      if (delta.cwiseAbs().maxCoeff() <= kVelocityTolerance) {
+        converged = true;
+        break;
+      }
+    }
+    if (!converged) return false;
+    bool consistent = true;
+    const JointVector friction = b - a * v;  // the friction each joint must supply
+    for (int j = 0; j < kJointCount; ++j) {
+      if (direction[j] == 0.0) {
+        if (std::abs(friction(j)) > law[j].static_force) {
+          direction[j] = sign(friction(j));
+          consistent = false;
+        }
+      } else if (direction[j] * v(j) <= 0.0) {
+        direction[j] = 0.0;
+        consistent = false;
+      }
+    }
+    if (consistent) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::optional<std::string> validate(const PlantParameters& p) {
+  if (auto error = validate(p.model)) return "model: " + *error;
+  const FrictionParameters& f = p.friction;
+  for (int j = 0; j < kJointCount; ++j) {
+    if (!std::isfinite(f.coulomb(j)) || f.coulomb(j) < 0.0) return "friction coulomb must be >= 0";
+    if (!std::isfinite(f.static_(j)) || f.static_(j) < 0.0) return "friction static must be >= 0";
+    if (!std::isfinite(f.viscous(j)) || f.viscous(j) < 0.0) return "friction viscous must be >= 0";
+    if (!std::isfinite(f.stribeck_velocity(j)) || f.stribeck_velocity(j) <= 0.0) {
+      return "friction stribeck velocity must be > 0";
+    }
+    if (std::isnan(p.torque_limit(j)) || p.torque_limit(j) <= 0.0) {
+      return "torque limit must be > 0 (infinity for none)";
+    }
+  }
+  const UncertaintyParameters& u = p.uncertainty;
+  if (!std::isfinite(u.inertia_fraction) || std::abs(u.inertia_fraction) >= 1.0) {
+    return "uncertainty inertia fraction must satisfy |fraction| < 1 so that M stays positive definite";
+  }
+  if (!std::isfinite(u.coriolis_fraction) || !std::isfinite(u.gravity_fraction) ||
+      !std::isfinite(u.angular_frequency)) {
+    return "uncertainty fractions and frequency must be finite";
+  }
+  if (std::isnan(p.stroke_min) || std::isnan(p.stroke_max) || p.stroke_min >= p.stroke_max) {
+    return "stroke limits must satisfy stroke_min < stroke_max";
+  }
+  if (p.substeps < 1) return "substeps must be >= 1";
+  if (!(p.divergence_velocity > 0.0)) return "divergence velocity must be > 0";
+  return std::nullopt;
+}
+
+JointVector stribeck_friction(const FrictionParameters& f, const JointVector& v) {
+  JointVector d;
+  for (int j = 0; j < kJointCount; ++j) {
+    const double e = std::exp(-v(j) * v(j) / (f.stribeck_velocity(j) * f.stribeck_velocity(j)));
+    d(j) = sign(v(j)) * (f.coulomb(j) * (1.0 - e) + f.static_(j) * e) + f.viscous(j) * v(j);
+  }
+  return d;
+}
+
+ScaraPlant::ScaraPlant(PlantParameters parameters) : parameters_(std::move(parameters)) {
+  if (auto error = validate(parameters_)) throw std::invalid_argument("plant: " + *error);
+}
+
+void ScaraPlant::reset(const JointState& initial) {
+  state_ = initial;
+  applied_torque_.setZero();
+  diverged_ = false;
+}
+
+void ScaraPlant::step(const JointVector& torque, double period_s) noexcept {
+  for (int j = 0; j < kJointCount; ++j) {
+    const double limit = parameters_.torque_limit(j);
+    // A non-finite command never reaches the arm (the nodes reject it before; this is the floor).
+    applied_torque_(j) = std::isfinite(torque(j)) ? std::clamp(torque(j), -limit, limit) : 0.0;
+  }
+  if (diverged_) return;  // a diverged state is held, not integrated further
+  const int substeps = parameters_.substeps;
+  const double h = period_s / substeps;
+  const double start = state_.time_s;
+  for (int i = 0; i < substeps; ++i) {
+    inner_step(h);
+    state_.time_s = start + (i + 1) * h;
+    if (!state_.position.allFinite() || !state_.velocity.allFinite() ||
+        state_.velocity.cwiseAbs().maxCoeff() > parameters_.divergence_velocity) {
+      diverged_ = true;
+      return;
+    }
+  }
+  state_.time_s = start + period_s;  // exact period boundary, free of accumulated rounding
+}
+
+void ScaraPlant::inner_step(double h) noexcept {
+  const PlantParameters& p = parameters_;
+  const JointVector& q = state_.position;
+  const JointVector& v = state_.velocity;
+  double inertia_scale = 1.0;
+  double coriolis_scale = 1.0;
+  double gravity_scale = 1.0;
+  if (p.uncertainty.enabled) {
+    const double wave = std::sin(p.uncertainty.angular_frequency * state_.time_s);
+    inertia_scale += p.uncertainty.inertia_fraction * wave;
+    coriolis_scale += p.uncertainty.coriolis_fraction * wave;
+    gravity_scale += p.uncertainty.gravity_fraction * wave;
+  }
+  // The drive inertia is a property of the motor, not of the uncertain link model.
+  JointMatrix inertia = mass_matrix(p.model, q);
+  inertia.diagonal() -= p.model.drive_inertia;
+  inertia *= inertia_scale;
+  inertia.diagonal() += p.model.drive_inertia;
+  const JointVector bias = coriolis_scale * (coriolis_matrix(p.model, q, v) * v) +
+                           gravity_scale * gravity_vector(p.model);
+
+  JointMatrix a = inertia / h;
+  JointVector b = a * v + applied_torque_ - bias;
+  JointVector next = v;
+  if (!p.friction.enabled) {
+    next = a.llt().solve(b);
+  } else {
+    a.diagonal() += p.friction.viscous;
+    std::array<Stribeck, kJointCount> law;
+    for (int j = 0; j < kJointCount; ++j) {
+      const double s = p.friction.stribeck_velocity(j);
+      law[j] = Stribeck{p.friction.coulomb(j), p.friction.static_(j), 1.0 / (s * s)};
+    }
+    if (!solve_active_set(a, b, law, next)) next = solve_gauss_seidel(a, b, law, v);
+  }
+  state_.velocity = next;
+  state_.position += h * next;
+  // d3 end stops: the shaft stops dead at the limit.
+  if (state_.position(2) < p.stroke_min) {
+    state_.position(2) = p.stroke_min;
+    state_.velocity(2) = std::max(0.0, state_.velocity(2));
+  } else if (state_.position(2) > p.stroke_max) {
+    state_.position(2) = p.stroke_max;
+    state_.velocity(2) = std::min(0.0, state_.velocity(2));
+  }
+}
+
+}  // namespace scara

@@ -1,0 +1,21 @@
+#pragma once
+// Builds the cores a scenario describes. One place, used by the in-process loop and every node.
+
+#include <memory>
+#include <string>
+
+#include "scara/controller/tracking_controller.hpp"
+#include "scara/plant/plant.hpp"
+#include "scara/scenario/scenario.hpp"
+#include "scara/trajgen/trajectory.hpp"
+
+namespace scara {
+
+// kind: "dsc" or "fadsc". Throws std::invalid_argument naming the kind otherwise. The returned
+// controller is configured for the scenario's control period.
+std::unique_ptr<TrackingController> make_controller(const std::string& kind, const Scenario& scenario);
+
+// trajectory: 1 (mixed sine) or 2 (triangle). Throws std::invalid_argument otherwise.
+TrajectoryGenerator make_trajectory(int trajectory, const Scenario& scenario);
+
+}  // namespace scara

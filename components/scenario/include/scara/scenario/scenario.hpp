@@ -1,0 +1,44 @@
+#pragma once
+// A scenario: every number of a run, read from a YAML file under deploy/scenarios/.
+// The file format is documented in docs/scenarios.md; every key is required to be known, typed
+// and in range, and a violation stops the run with ScenarioError naming file, key and rule.
+
+#include <stdexcept>
+#include <string>
+
+#include "scara/common/types.hpp"
+#include "scara/controller/dsc_controller.hpp"
+#include "scara/controller/fadsc_controller.hpp"
+#include "scara/model/scara_model.hpp"
+#include "scara/plant/plant.hpp"
+#include "scara/trajgen/trajectory.hpp"
+
+namespace scara {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Scenario {
+  std::string name;
+  std::string source_path;
+  std::string description;
+  double control_period_s = 0.001;
+  double duration_s = 10.0;
+  JointState initial_state;
+  PlantParameters plant;       // plant.model is also DSC's nominal model
+  DscParameters dsc;
+  FadscParameters fadsc;
+  TrajectoryParameters trajectories;
+};
+
+// Reads and validates a scenario file. Throws ScenarioError.
+Scenario load_scenario_file(const std::string& path);
+// NAME → DIR/NAME.yaml; a value containing '/' or ending in .yaml is taken as a path.
+std::string resolve_scenario_path(const std::string& name_or_path, const std::string& scenario_directory);
+
+// Turns the friction and the model uncertainty off (the paper's "without disturbance").
+void disable_disturbance(Scenario& scenario);
+
+}  // namespace scara

@@ -1,0 +1,31 @@
+#include "scara/scenario/factory.hpp"
+
+#include <stdexcept>
+
+#include "scara/controller/dsc_controller.hpp"
+#include "scara/controller/fadsc_controller.hpp"
+
+namespace scara {
+
+std::unique_ptr<TrackingController> make_controller(const std::string& kind, const Scenario& scenario) {
+  std::unique_ptr<TrackingController> controller;
+  if (kind == "dsc") {
+    controller = std::make_unique<DscController>(scenario.dsc);
+  } else if (kind == "fadsc") {
+    controller = std::make_unique<FadscController>(scenario.fadsc);
+  } else {
+    throw std::invalid_argument("controller kind '" + kind + "' is unknown (known: dsc, fadsc)");
+  }
+  controller->configure(scenario.control_period_s);
+  return controller;
+}
+
+TrajectoryGenerator make_trajectory(int trajectory, const Scenario& scenario) {
+  if (trajectory != 1 && trajectory != 2) {
+    throw std::invalid_argument("trajectory " + std::to_string(trajectory) +
+                                " is unknown (known: 1 = mixed sine, 2 = triangle)");
+  }
+  return TrajectoryGenerator(static_cast<TrajectoryKind>(trajectory), scenario.trajectories);
+}
+
+}  // namespace scara

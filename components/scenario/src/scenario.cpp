@@ -1,0 +1,298 @@
+#include "scara/scenario/scenario.hpp"
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+namespace scara {
+namespace {
+
+// Walks a YAML tree, remembering the file and the dotted key path for error messages.
+class Reader {
+ public:
+  Reader(std::string file, YAML::Node node, std::string path = "")
+      : file_(std::move(file)), node_(std::move(node)), path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& rule) const {
+    std::ostringstream message;
+    message << file_ << ": key '" << join(key) << "': " << rule;
+    throw ScenarioError(message.str());
+  }
+
+  // Requires a mapping whose keys are all in `allowed`.
+  void expect_keys(std::initializer_list<const char*> allowed) const {
+    if (!node_.IsMap()) fail("", "must be a mapping");
+    std::set<std::string> names(allowed.begin(), allowed.end());
+    for (const auto& entry : node_) {
+      const std::string key = entry.first.as<std::string>();
+      if (names.count(key) == 0) {
+        std::string list;
+        for (const auto& name : names) list += (list.empty() ? "" : ", ") + name;
+        fail(key, "unknown key (known here: " + list + ")");
+      }
+    }
+  }
+
+  bool has(const std::string& key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
+
+  Reader child(const std::string& key) const {
+    if (!has(key)) fail(key, "is required");
+    return Reader(file_, node_[key], join(key));
+  }
+
+  double number(const std::string& key, const std::function<bool(double)>& rule,
+                const std::string& rule_text) const {
+    if (!has(key)) fail(key, "is required (" + rule_text + ")");
+    const double value = as_number(node_[key], key);
+    if (!rule(value)) fail(key, rule_text + ", got " + text(node_[key]));
+    return value;
+  }
+
+  double number_or(const std::string& key, double fallback, const std::function<bool(double)>& rule,
+                   const std::string& rule_text) const {
+    return has(key) ? number(key, rule, rule_text) : fallback;
+  }
+
+  bool boolean(const std::string& key) const {
+    if (!has(key)) fail(key, "is required (true or false)");
+    try {
+      return node_[key].as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(key, "must be true or false, got '" + text(node_[key]) + "'");
+    }
+  }
+
+  int integer(const std::string& key, int low, int high) const {
+    if (!has(key)) fail(key, "is required");
+    const double value = as_number(node_[key], key);
+    if (value != std::floor(value) || value < low || value > high) {
+      fail(key, "must be an integer in [" + std::to_string(low) + ", " + std::to_string(high) +
+                    "], got " + text(node_[key]));
+    }
+    return static_cast<int>(value);
+  }
+
+  std::string string(const std::string& key) const {
+    if (!has(key)) fail(key, "is required");
+    if (!node_[key].IsScalar()) fail(key, "must be a string");
+    return node_[key].as<std::string>();
+  }
+
+  std::vector<double> numbers(const std::string& key, std::size_t min_count, std::size_t max_count,
+                              const std::function<bool(double)>& rule, const std::string& rule_text) const {
+    if (!has(key)) fail(key, "is required (a list of numbers)");
+    const YAML::Node list = node_[key];
+    if (!list.IsSequence() || list.size() < min_count || list.size() > max_count) {
+      fail(key, min_count == max_count ? "must be a list of " + std::to_string(min_count) + " numbers"
+                                       : "must be a list of " + std::to_string(min_count) + " to " +
+                                             std::to_string(max_count) + " numbers");
+    }
+    std::vector<double> values;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string item = key + "[" + std::to_string(i) + "]";
+      const double value = as_number(list[i], item);
+      if (!rule(value)) fail(item, rule_text + ", got " + text(list[i]));
+      values.push_back(value);
+    }
+    return values;
+  }
+
+  JointVector joints(const std::string& key, const std::function<bool(double)>& rule,
+                     const std::string& rule_text) const {
+    const std::vector<double> values = numbers(key, kJointCount, kJointCount, rule, rule_text);
+    return Eigen::Map<const JointVector>(values.data());
+  }
+
+  std::vector<std::string> strings(const std::string& key) const {
+    if (!has(key) || !node_[key].IsSequence()) fail(key, "must be a list of names");
+    std::vector<std::string> values;
+    for (const auto& item : node_[key]) values.push_back(item.as<std::string>());
+    return values;
+  }
+
+ private:
+  std::string join(const std::string& key) const {
+    if (key.empty()) return path_;
+    return path_.empty() ? key : path_ + "." + key;
+  }
+  static std::string text(const YAML::Node& node) {
+    if (node.IsScalar()) return node.Scalar();
+    std::ostringstream out;
+    out << node;
+    return out.str();
+  }
+  double as_number(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(key, "must be a number");
+    try {
+      const double value = node.as<double>();
+      if (std::isnan(value)) fail(key, "must be a number, got NaN");
+      return value;
+    } catch (const YAML::Exception&) {
+      fail(key, "must be a number, got '" + node.Scalar() + "'");
+    }
+  }
+
+  std::string file_;
+  YAML::Node node_;
+  std::string path_;
+};
+
+const auto kPositive = [](double v) { return std::isfinite(v) && v > 0.0; };
+const auto kNonNegative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+const auto kFinite = [](double v) { return std::isfinite(v); };
+
+void read_model(const Reader& r, ScaraParameters& m) {
+  r.expect_keys({"link_mass", "link1_length", "link2_length", "tool_radius", "base_height", "gravity",
+                 "drive_inertia"});
+  const JointVector mass = r.joints("link_mass", kPositive, "every link mass must be finite and > 0 [kg]");
+  m.link1_mass = mass(0);
+  m.link2_mass = mass(1);
+  m.link3_mass = mass(2);
+  m.link4_mass = mass(3);
+  m.link1_length = r.number("link1_length", kPositive, "must be finite and > 0 [m]");
+  m.link2_length = r.number("link2_length", kPositive, "must be finite and > 0 [m]");
+  m.tool_radius = r.number("tool_radius", kNonNegative, "must be finite and >= 0 [m]");
+  m.base_height = r.number_or("base_height", 0.0, kFinite, "must be finite [m]");
+  m.gravity = r.number("gravity", kNonNegative, "must be finite and >= 0 [m/s^2]");
+  m.drive_inertia = r.joints("drive_inertia", kNonNegative, "must be finite and >= 0 [kg m^2]");
+}
+
+void read_plant(const Reader& r, PlantParameters& p) {
+  r.expect_keys({"substeps", "torque_limit", "stroke_limits", "divergence_velocity", "friction", "uncertainty"});
+  p.substeps = r.integer("substeps", 1, 100000);
+  p.torque_limit = r.joints("torque_limit", [](double v) { return v > 0.0; },
+                            "every torque limit must be > 0 (.inf for none)");
+  const std::vector<double> stroke = r.numbers("stroke_limits", 2, 2, [](double v) { return !std::isnan(v); },
+                                               "must be numbers (-.inf/.inf for none)");
+  if (!(stroke[0] < stroke[1])) r.fail("stroke_limits", "must satisfy min < max");
+  p.stroke_min = stroke[0];
+  p.stroke_max = stroke[1];
+  p.divergence_velocity = r.number("divergence_velocity", kPositive, "must be finite and > 0");
+
+  const Reader f = r.child("friction");
+  f.expect_keys({"enabled", "coulomb", "static", "viscous", "stribeck_velocity"});
+  p.friction.enabled = f.boolean("enabled");
+  p.friction.coulomb = f.joints("coulomb", kNonNegative, "must be finite and >= 0");
+  p.friction.static_ = f.joints("static", kNonNegative, "must be finite and >= 0");
+  p.friction.viscous = f.joints("viscous", kNonNegative, "must be finite and >= 0");
+  p.friction.stribeck_velocity = f.joints("stribeck_velocity", kPositive, "must be finite and > 0");
+
+  const Reader u = r.child("uncertainty");
+  u.expect_keys({"enabled", "inertia_fraction", "coriolis_fraction", "gravity_fraction", "angular_frequency"});
+  p.uncertainty.enabled = u.boolean("enabled");
+  p.uncertainty.inertia_fraction = u.number("inertia_fraction", [](double v) { return std::abs(v) < 1.0; },
+                                            "must satisfy |value| < 1 so that the plant's M stays positive definite");
+  p.uncertainty.coriolis_fraction = u.number("coriolis_fraction", kFinite, "must be finite");
+  p.uncertainty.gravity_fraction = u.number("gravity_fraction", kFinite, "must be finite");
+  p.uncertainty.angular_frequency = u.number("angular_frequency", kFinite, "must be finite [rad/s]");
+}
+
+const auto kFilterRule = [](double v) { return std::isfinite(v) && v > 0.0 && v < 2.0 / 3.0; };
+const char* const kFilterText = "must satisfy 0 < u < 2/3 (the paper's stability condition after eq. 28)";
+
+void read_controllers(const Reader& r, Scenario& s) {
+  r.expect_keys({"dsc", "fadsc"});
+  const Reader d = r.child("dsc");
+  d.expect_keys({"c1", "c2", "u"});
+  s.dsc.first_surface_gain = d.number("c1", kPositive, "must be finite and > 0");
+  s.dsc.second_surface_gain = d.number("c2", kPositive, "must be finite and > 0");
+  s.dsc.filter_time_constant = d.number("u", kFilterRule, kFilterText);
+
+  const Reader f = r.child("fadsc");
+  f.expect_keys({"c1", "c2", "u", "m", "k", "inputs", "sets"});
+  s.fadsc.first_surface_gain = f.number("c1", kPositive, "must be finite and > 0");
+  s.fadsc.second_surface_gain = f.number("c2", kPositive, "must be finite and > 0");
+  s.fadsc.filter_time_constant = f.number("u", kFilterRule, kFilterText);
+  s.fadsc.adaptation_gain = f.number("m", kPositive, "the adaptation gain must be finite and > 0");
+  s.fadsc.leakage = f.number("k", kNonNegative, "the leakage of eq. 36 must be finite and >= 0");
+  if (2.0 * s.fadsc.leakage * s.control_period_s >= 2.0) {
+    f.fail("k", "must satisfy 2 k T < 2 with T = control_period_s, or the discretised eq. 36 diverges");
+  }
+  s.fadsc.inputs.clear();
+  const std::vector<std::string> inputs = f.strings("inputs");
+  if (inputs.empty() || inputs.size() > 12) f.fail("inputs", "must list 1 to 12 signals");
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const auto parsed = parse_fuzzy_input(inputs[i]);
+    if (!parsed) {
+      f.fail("inputs[" + std::to_string(i) + "]",
+             "unknown signal '" + inputs[i] + "' (known: q1..q4, dq1..dq4, qd1..qd4, dqd1..dqd4, e1..e4)");
+    }
+    s.fadsc.inputs.push_back(*parsed);
+  }
+  const Reader sets = f.child("sets");
+  sets.expect_keys({"centres", "width"});
+  s.fadsc.sets.centres = sets.numbers("centres", 1, 9, kFinite, "must be finite");
+  s.fadsc.sets.width = sets.number("width", kPositive, "must be finite and > 0");
+}
+
+void read_trajectories(const Reader& r, TrajectoryParameters& t) {
+  r.expect_keys({"mixed_sine", "triangle"});
+  const Reader sine = r.child("mixed_sine");
+  sine.expect_keys({"amplitudes", "angular_frequencies"});
+  const auto amplitudes = sine.numbers("amplitudes", 1, 16, kFinite, "must be finite");
+  const auto frequencies = sine.numbers("angular_frequencies", 1, 16, kFinite, "must be finite [rad/s]");
+  if (amplitudes.size() != frequencies.size()) {
+    sine.fail("angular_frequencies", "must have as many entries as amplitudes");
+  }
+  t.mixed_sine.components.clear();
+  for (std::size_t i = 0; i < amplitudes.size(); ++i) t.mixed_sine.components.push_back({amplitudes[i], frequencies[i]});
+  const Reader triangle = r.child("triangle");
+  triangle.expect_keys({"slopes", "period_s"});
+  t.triangle.slope = triangle.joints("slopes", kFinite, "must be finite");
+  t.triangle.period_s = triangle.number("period_s", kPositive, "must be finite and > 0 [s]");
+}
+
+}  // namespace
+
+Scenario load_scenario_file(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ScenarioError(path + ": cannot open the scenario file");
+  } catch (const YAML::Exception& error) {
+    throw ScenarioError(path + ": not valid YAML: " + error.what());
+  }
+  const Reader r(path, root);
+  r.expect_keys({"name", "description", "control_period_s", "duration_s", "initial_state", "model", "plant",
+                 "controllers", "trajectories"});
+  Scenario s;
+  s.source_path = path;
+  s.name = r.string("name");
+  s.description = r.has("description") ? r.string("description") : "";
+  s.control_period_s = r.number("control_period_s", kPositive, "the control period must be finite and > 0 [s]");
+  s.duration_s = r.number("duration_s", kPositive, "must be finite and > 0 [s]");
+  const Reader initial = r.child("initial_state");
+  initial.expect_keys({"position", "velocity"});
+  s.initial_state.position = initial.joints("position", kFinite, "must be finite");
+  s.initial_state.velocity = initial.joints("velocity", kFinite, "must be finite");
+  read_model(r.child("model"), s.plant.model);
+  read_plant(r.child("plant"), s.plant);
+  read_controllers(r.child("controllers"), s);
+  s.dsc.nominal_model = s.plant.model;
+  read_trajectories(r.child("trajectories"), s.trajectories);
+  // Backstop: the cores' own validators (they cover cross-field rules too).
+  if (auto error = validate(s.plant)) r.fail("plant", *error);
+  if (auto error = validate(s.dsc)) r.fail("controllers.dsc", *error);
+  if (auto error = validate(s.fadsc)) r.fail("controllers.fadsc", *error);
+  if (auto error = validate(s.trajectories)) r.fail("trajectories", *error);
+  return s;
+}
+
+std::string resolve_scenario_path(const std::string& name_or_path, const std::string& directory) {
+  const bool is_path = name_or_path.find('/') != std::string::npos ||
+                       (name_or_path.size() > 5 && name_or_path.substr(name_or_path.size() - 5) == ".yaml");
+  return is_path ? name_or_path : directory + "/" + name_or_path + ".yaml";
+}
+
+void disable_disturbance(Scenario& scenario) {
+  scenario.plant.friction.enabled = false;
+  scenario.plant.uncertainty.enabled = false;
+}
+
+}  // namespace scara
