@@ -1,1 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# scara_add_test(NAME SOURCES src... LIBS lib... [LABELS l...] [TIMEOUT s])
+# One GoogleTest executable per test file, registered with ctest test by test.
+function(scara_add_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SCARA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             SCARA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  scara_set_warnings(${name})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 30)
+endfunction()
+
+# Test folders, one per area; each is optional so that a checkout without the DDS layer builds.
+foreach(area core model dds interop)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
