@@ -33,9 +33,13 @@ add_subdirectory(components/monitor)
 add_subdirectory(components/scenario)
 add_subdirectory(components/inproc)
 
-if(SCARA_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/components/dds/CMakeLists.txt)
+if(SCARA_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
+  # Wire types, shared DDS plumbing, then one thin node per component (docs/dds.md).
   add_subdirectory(idl)
-  add_subdirectory(components/dds)
+  add_subdirectory(components/dds_common)
+  foreach(node plant controller trajgen monitor)
+    add_subdirectory(components/${node}/node)
+  endforeach()
 endif()
 
 if(SCARA_BUILD_TESTS)

@@ -1,0 +1,148 @@
+#include "controller_node.hpp"
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "conversions.hpp"
+#include "scara/dds/clock.hpp"
+#include "scara/scenario/factory.hpp"
+#include "scara_msgsPubSubTypes.h"
+
+namespace scara::controller_node {
+
+using namespace eprosima::fastdds::dds;
+
+class ControllerNode::StateListener : public DataReaderListener {
+ public:
+  explicit StateListener(ControllerNode& node) : node_(node) {}
+  void on_data_available(DataReader* reader) override {
+    SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) node_.on_state(sample_);
+    }
+  }
+
+ private:
+  ControllerNode& node_;
+  msg::JointState sample_;
+};
+
+class ControllerNode::ReferenceListener : public DataReaderListener {
+ public:
+  explicit ReferenceListener(ControllerNode& node) : node_(node) {}
+  void on_data_available(DataReader* reader) override {
+    SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) node_.on_reference(sample_);
+    }
+  }
+
+ private:
+  ControllerNode& node_;
+  msg::JointReference sample_;
+};
+
+ControllerNode::ControllerNode(const Scenario& scenario, const dds::DdsConfig& config, Options options)
+    : scenario_(scenario),
+      config_(config),
+      options_(std::move(options)),
+      controller_(make_controller(options_.kind, scenario_)),
+      period_s_(scenario_.control_period_s) {
+  controller_->reset();
+  state_listener_ = std::make_unique<StateListener>(*this);
+  reference_listener_ = std::make_unique<ReferenceListener>(*this);
+  participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_controller");
+  state_topic_ = participant_->topic(config_.state, TypeSupport(new msg::JointStatePubSubType()));
+  Topic* reference = participant_->topic(config_.reference, TypeSupport(new msg::JointReferencePubSubType()));
+  Topic* command = participant_->topic(config_.command, TypeSupport(new msg::TorqueCommandPubSubType()));
+  Topic* status = participant_->topic(config_.controller_status, TypeSupport(new msg::ControllerStatusPubSubType()));
+  reference_reader_ = participant_->reader(reference, config_.reference.reader_profile, reference_listener_.get());
+  command_writer_ = participant_->writer(command, config_.command.writer_profile);
+  status_writer_ = participant_->writer(status, config_.controller_status.writer_profile);
+}
+
+ControllerNode::~ControllerNode() {
+  publish_status();
+  participant_.reset();  // no listener runs after this
+}
+
+bool ControllerNode::start() {
+  const bool matched = dds::wait_until(
+      [&] { return dds::matched_readers(command_writer_) >= options_.expect_command_readers; },
+      options_.discovery_timeout_s);
+  if (!matched) return false;
+  state_reader_ = participant_->reader(state_topic_, config_.state.reader_profile, state_listener_.get());
+  return true;
+}
+
+std::uint64_t ControllerNode::commands_sent() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return commands_sent_;
+}
+
+void ControllerNode::publish_status() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  status_msg_.seq(status_seq_++);
+  status_msg_.sim_time_s(last_answered_ < 0 ? 0.0 : static_cast<double>(last_answered_) * period_s_);
+  status_msg_.send_time_ns(dds::monotonic_ns());
+  status_msg_.controller_id(options_.controller_id);
+  status_msg_.kind(options_.kind == "dsc" ? 1 : 2);
+  status_msg_.states_received(states_received_);
+  status_msg_.commands_sent(commands_sent_);
+  status_msg_.reference_waits(reference_waits_);
+  status_msg_.adaptive_weight_norm(controller_->adaptive_weight_norm());
+  status_writer_->write(&status_msg_);
+}
+
+void ControllerNode::on_state(const msg::JointState& state) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++states_received_;
+  const auto k = static_cast<std::int64_t>(state.seq());
+  if (k <= last_answered_) return;  // old or duplicate
+  const RefSlot& slot = ring_[static_cast<std::size_t>(k) % kRing];
+  if (slot.seq == k) {
+    answer_locked(state, slot.reference);
+    return;
+  }
+  // Reference k not here yet: park the state (a newer state replaces an older parked one).
+  parked_ = true;
+  parked_state_ = state;
+  ++reference_waits_;
+}
+
+void ControllerNode::on_reference(const msg::JointReference& reference) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto k = static_cast<std::int64_t>(reference.seq());
+  RefSlot& slot = ring_[static_cast<std::size_t>(k) % kRing];
+  slot.seq = k;
+  slot.reference = from_msg(reference);
+  if (parked_ && static_cast<std::int64_t>(parked_state_.seq()) == k) {
+    parked_ = false;
+    answer_locked(parked_state_, slot.reference);
+  }
+}
+
+void ControllerNode::answer_locked(const msg::JointState& state, const JointReference& reference) {
+  const auto k = static_cast<std::int64_t>(state.seq());
+  const double t = static_cast<double>(k) * period_s_;  // t_k = k T, as in the in-process loop
+  const JointVector torque = controller_->update(t, from_msg(state), reference);
+  to_msg(torque, state, commands_sent_, options_.controller_id, controller_->adaptive_weight_norm(),
+         dds::monotonic_ns(), command_msg_);
+  command_writer_->write(&command_msg_);
+  last_answered_ = k;
+  ++commands_sent_;
+  if (parked_ && static_cast<std::int64_t>(parked_state_.seq()) <= k) parked_ = false;
+  if (options_.status_every > 0 && commands_sent_ % static_cast<std::uint64_t>(options_.status_every) == 0) {
+    status_msg_.seq(status_seq_++);
+    status_msg_.sim_time_s(t);
+    status_msg_.send_time_ns(dds::monotonic_ns());
+    status_msg_.controller_id(options_.controller_id);
+    status_msg_.kind(options_.kind == "dsc" ? 1 : 2);
+    status_msg_.states_received(states_received_);
+    status_msg_.commands_sent(commands_sent_);
+    status_msg_.reference_waits(reference_waits_);
+    status_msg_.adaptive_weight_norm(controller_->adaptive_weight_norm());
+    status_writer_->write(&status_msg_);
+  }
+}
+
+}  // namespace scara::controller_node

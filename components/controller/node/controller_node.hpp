@@ -1,0 +1,86 @@
+#pragma once
+// scara_controller's node: answers every JointState k with a TorqueCommand computed by the
+// TrackingController core from state k and JointReference k (the same pairing as the in-process
+// loop: τ_k = update(t_k = k T, state_k, ref_k)).
+//
+// The command is computed and written inside the state reader's listener (no hand-off to another
+// thread: measured cheaper). References arrive ahead (trajgen keeps a lookahead) into a ring
+// indexed by k; if state k arrives before reference k, the state is parked and answered from the
+// reference listener when reference k lands. The two listeners can run on different transport
+// threads, so the pairing is guarded by one mutex that is uncontended in practice.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "scara/controller/tracking_controller.hpp"
+#include "scara/dds/config.hpp"
+#include "scara/dds/participant.hpp"
+#include "scara/scenario/scenario.hpp"
+#include "scara_msgs.h"
+
+namespace scara::controller_node {
+
+struct Options {
+  std::string kind = "fadsc";
+  std::int32_t controller_id = 1;
+  int domain = 0;
+  int expect_command_readers = 2;  // plant, monitor
+  double discovery_timeout_s = 20.0;
+  int status_every = 500;          // periods between ControllerStatus samples
+};
+
+class ControllerNode {
+ public:
+  ControllerNode(const Scenario& scenario, const dds::DdsConfig& config, Options options);  // throws
+  ~ControllerNode();
+  ControllerNode(const ControllerNode&) = delete;
+  ControllerNode& operator=(const ControllerNode&) = delete;
+
+  // Waits until the plant and the monitor read our commands, then subscribes to the state (so
+  // the plant, which waits for its state readers, starts only once we are ready).
+  bool start();
+  void publish_status();
+  std::uint64_t commands_sent() const;
+
+ private:
+  class StateListener;
+  class ReferenceListener;
+  static constexpr std::size_t kRing = 256;
+
+  void on_state(const msg::JointState& state);          // state listener thread
+  void on_reference(const msg::JointReference& reference);  // reference listener thread
+  void answer_locked(const msg::JointState& state, const JointReference& reference);
+
+  Scenario scenario_;
+  dds::DdsConfig config_;
+  Options options_;
+  std::unique_ptr<TrackingController> controller_;
+  double period_s_;
+
+  mutable std::mutex mutex_;  // guards everything below
+  struct RefSlot {
+    std::int64_t seq = -1;
+    JointReference reference;
+  };
+  std::array<RefSlot, kRing> ring_{};
+  bool parked_ = false;
+  msg::JointState parked_state_;
+  std::int64_t last_answered_ = -1;
+  std::uint64_t states_received_ = 0, commands_sent_ = 0, reference_waits_ = 0, status_seq_ = 0;
+  msg::TorqueCommand command_msg_;
+  msg::ControllerStatus status_msg_;
+
+  std::unique_ptr<StateListener> state_listener_;
+  std::unique_ptr<ReferenceListener> reference_listener_;
+  std::unique_ptr<dds::Participant> participant_;
+  eprosima::fastdds::dds::Topic* state_topic_ = nullptr;
+  eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* reference_reader_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* command_writer_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
+};
+
+}  // namespace scara::controller_node

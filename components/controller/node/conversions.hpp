@@ -1,0 +1,16 @@
+#pragma once
+// The controller node's one place for IDL <-> core conversions.
+
+#include <cstdint>
+
+#include "scara/common/types.hpp"
+#include "scara_msgs.h"
+
+namespace scara::controller_node {
+
+JointState from_msg(const msg::JointState& in) noexcept;
+JointReference from_msg(const msg::JointReference& in) noexcept;
+void to_msg(const JointVector& torque, const msg::JointState& answered, std::uint64_t seq, std::int32_t controller_id,
+            double adaptive_weight_norm, std::int64_t send_time_ns, msg::TorqueCommand& out) noexcept;
+
+}  // namespace scara::controller_node

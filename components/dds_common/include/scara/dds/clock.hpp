@@ -1,0 +1,17 @@
+#pragma once
+// CLOCK_MONOTONIC in nanoseconds, absolute sleeps, and a futex wait with an absolute deadline:
+// the real-time path's only time and wake-up primitives (no allocation, no lock).
+
+#include <atomic>
+#include <cstdint>
+
+namespace scara::dds {
+
+std::int64_t monotonic_ns() noexcept;
+// clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME); returns early only on a signal.
+void sleep_until_ns(std::int64_t deadline_ns) noexcept;
+// Blocks while word == expected, until woken or CLOCK_MONOTONIC reaches deadline_ns.
+void futex_wait_until(std::atomic<std::uint32_t>& word, std::uint32_t expected, std::int64_t deadline_ns) noexcept;
+void futex_wake_all(std::atomic<std::uint32_t>& word) noexcept;
+
+}  // namespace scara::dds

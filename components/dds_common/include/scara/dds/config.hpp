@@ -1,0 +1,44 @@
+#pragma once
+// deploy/dds/topics.yaml: topic names, QoS profile per endpoint, default domain and loop settings.
+// Every node reads it; no component carries a topic name, a QoS or a domain id of its own.
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace scara::dds {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct TopicConfig {
+  std::string name;
+  std::string writer_profile;
+  std::string reader_profile;
+};
+
+struct DdsConfig {
+  std::string source_path;
+  int domain_id = 0;
+  std::string participant_profile;
+  TopicConfig reference;
+  TopicConfig state;
+  TopicConfig command;
+  TopicConfig controller_status;
+  TopicConfig metrics;
+  std::string monitor_reader_profile;
+  int reference_lookahead = 32;
+  std::vector<std::int32_t> accepted_controller_ids;
+};
+
+// Throws ConfigError naming the file, the key and the rule.
+DdsConfig load_dds_config(const std::string& path);
+
+// A domain id from --domain (negative: "use the config's default"); throws ConfigError if it is
+// outside 0..232 (the range RTPS port mapping allows).
+int resolve_domain(int cli_domain, const DdsConfig& config);
+
+}  // namespace scara::dds

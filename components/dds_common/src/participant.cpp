@@ -1,0 +1,109 @@
+#include "scara/dds/participant.hpp"
+
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <thread>
+
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include "scara/dds/clock.hpp"
+#include "scara/dds/signals.hpp"
+
+namespace scara::dds {
+
+using namespace eprosima::fastdds::dds;
+
+std::string require_profiles_file() {
+  const char* value = std::getenv(kProfilesEnvironment);
+  if (value == nullptr || *value == '\0') {
+    throw DdsError(std::string(kProfilesEnvironment) +
+                   " is not set: it must name the XML profiles file (deploy/dds/fastdds_profiles.xml); "
+                   "refusing to create a participant with Fast DDS's builtin (multicast) defaults");
+  }
+  struct stat info{};
+  if (::stat(value, &info) != 0 || !S_ISREG(info.st_mode)) {
+    throw DdsError(std::string(kProfilesEnvironment) + "='" + value + "': no such file");
+  }
+  return value;
+}
+
+Participant::Participant(const DdsConfig& config, int domain, std::string name)
+    : name_(std::move(name)), domain_(domain) {
+  const std::string profiles = require_profiles_file();
+  auto* factory = DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(profiles) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError(name_ + ": cannot load the DDS profiles file '" + profiles + "' (XML error, see log)");
+  }
+  participant_ = factory->create_participant_with_profile(static_cast<DomainId_t>(domain), config.participant_profile);
+  if (participant_ == nullptr) {
+    throw DdsError(name_ + ": cannot create a participant on domain " + std::to_string(domain) + " from profile '" +
+                   config.participant_profile + "' of '" + profiles + "'");
+  }
+  publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    factory->delete_participant(participant_);
+    throw DdsError(name_ + ": cannot create the publisher/subscriber");
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+Topic* Participant::topic(const TopicConfig& config, TypeSupport type) {
+  if (participant_->find_type(type.get_type_name()).empty() &&
+      type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError(name_ + ": cannot register type '" + type.get_type_name() + "'");
+  }
+  Topic* result = participant_->create_topic(config.name, type.get_type_name(), TOPIC_QOS_DEFAULT);
+  if (result == nullptr) throw DdsError(name_ + ": cannot create topic '" + config.name + "'");
+  return result;
+}
+
+DataWriter* Participant::writer(Topic* topic, const std::string& profile, DataWriterListener* listener) {
+  DataWriter* result = publisher_->create_datawriter_with_profile(topic, profile, listener);
+  if (result == nullptr) {
+    throw DdsError(name_ + ": cannot create a writer on '" + topic->get_name() + "' with profile '" + profile +
+                   "' (profile missing from the XML?)");
+  }
+  return result;
+}
+
+DataReader* Participant::reader(Topic* topic, const std::string& profile, DataReaderListener* listener) {
+  DataReader* result = subscriber_->create_datareader_with_profile(topic, profile, listener);
+  if (result == nullptr) {
+    throw DdsError(name_ + ": cannot create a reader on '" + topic->get_name() + "' with profile '" + profile +
+                   "' (profile missing from the XML?)");
+  }
+  return result;
+}
+
+bool wait_until(const std::function<bool()>& ready, double timeout_s) {
+  const std::int64_t deadline = monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+  while (!ready()) {
+    if (stop_requested() || monotonic_ns() > deadline) return ready();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+int matched_readers(DataWriter* writer) {
+  PublicationMatchedStatus status;
+  writer->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+int matched_writers(DataReader* reader) {
+  SubscriptionMatchedStatus status;
+  reader->get_subscription_matched_status(status);
+  return status.current_count;
+}
+
+}  // namespace scara::dds

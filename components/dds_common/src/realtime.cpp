@@ -1,0 +1,39 @@
+#include "scara/dds/realtime.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace scara::dds {
+
+std::vector<std::string> apply_realtime_hygiene(const RealtimeOptions& options) {
+  std::vector<std::string> outcome;
+  if (options.lock_memory) {
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+      outcome.emplace_back("mlockall: locked");
+    } else {
+      outcome.emplace_back(std::string("mlockall: not applied (") + std::strerror(errno) + ")");
+    }
+  }
+  if (options.fifo_priority > 0) {
+    sched_param parameter{};
+    parameter.sched_priority = options.fifo_priority;
+    const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameter);
+    outcome.emplace_back(error == 0 ? "SCHED_FIFO " + std::to_string(options.fifo_priority) + ": set"
+                                    : std::string("SCHED_FIFO: not applied (") + std::strerror(error) + ")");
+  }
+  if (options.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(options.cpu, &set);
+    const int error = pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+    outcome.emplace_back(error == 0 ? "affinity: CPU " + std::to_string(options.cpu)
+                                    : std::string("affinity: not applied (") + std::strerror(error) + ")");
+  }
+  return outcome;
+}
+
+}  // namespace scara::dds

@@ -1,0 +1,16 @@
+#pragma once
+// The monitor node's one place for IDL <-> core conversions.
+
+#include "scara/common/types.hpp"
+#include "scara_msgs.h"
+
+namespace scara::monitor_node {
+
+struct PlantFigures;  // monitor_node.hpp
+
+JointVector position_of(const msg::JointState& state) noexcept;
+JointVector position_of(const msg::JointReference& reference) noexcept;
+JointVector torque_of(const msg::TorqueCommand& command) noexcept;
+PlantFigures from_msg(const msg::Metrics& metrics) noexcept;
+
+}  // namespace scara::monitor_node

@@ -1,0 +1,54 @@
+// scara_monitor: records the distributed loop; writes report.json and trace.csv.
+#include <filesystem>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "monitor_node.hpp"
+#include "scara/dds/signals.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"SCARA monitor node: tracking metrics, trace and report of the distributed loop"};
+  std::string scenario_path;
+  std::string dds_config = "deploy/dds/topics.yaml";
+  int domain = -1;
+  std::string disturbance = "on";
+  scara::monitor_node::Options options;
+  options.run.controller = "fadsc";
+  options.run.clock = "lockstep";
+  options.out_dir = "runs/dds";
+  app.add_option("--scenario", scenario_path, "scenario file (.yaml)")->required()->check(CLI::ExistingFile);
+  app.add_option("--dds-config", dds_config, "topics/QoS/domain config")->check(CLI::ExistingFile);
+  app.add_option("--domain", domain, "DDS domain id (default: the config's)")->check(CLI::Range(0, 232));
+  app.add_option("--out", options.out_dir, "output folder for report.json and trace.csv");
+  app.add_option("--controller", options.run.controller, "controller kind (for the report)")
+      ->check(CLI::IsMember({"dsc", "fadsc"}));
+  app.add_option("--trajectory", options.run.trajectory, "trajectory (for the report)")->check(CLI::IsMember({1, 2}));
+  app.add_option("--clock", options.run.clock, "clock mode (for the report)")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--disturbance", disturbance, "on or off (for the report)")->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--final-timeout", options.final_timeout_s, "seconds to wait for stragglers after the plant ends")
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  scara::dds::install_stop_signals();
+  try {
+    const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
+    const scara::Scenario scenario = scara::load_scenario_file(scenario_path);
+    options.domain = scara::dds::resolve_domain(domain, config);
+    options.run.scenario = scenario.name;
+    options.run.disturbance = disturbance == "on";
+    std::filesystem::create_directories(options.out_dir);
+    scara::monitor_node::MonitorNode node(scenario, config, options);
+    spdlog::info("scara_monitor: domain {}, writing to {}", options.domain, options.out_dir);
+    const nlohmann::json report = node.run();
+    spdlog::info("scara_monitor: {} periods, {} lost samples, {} deadline misses, complete {}",
+                 report["periods"].get<long long>(), report["lost_samples"].get<long long>(),
+                 report["deadline_misses"].get<long long>(), report["complete"].get<bool>());
+    return report["complete"].get<bool>() ? 0 : 1;
+  } catch (const std::exception& error) {
+    spdlog::error("scara_monitor: {}", error.what());
+    return 2;
+  }
+}

@@ -1,0 +1,19 @@
+#pragma once
+// The plant node's one place for IDL <-> core conversions.
+
+#include <cstdint>
+
+#include "scara/common/types.hpp"
+#include "scara_msgs.h"
+
+namespace scara::plant_node {
+
+struct RunFigures;  // plant_node.hpp
+
+void to_msg(const JointState& state, std::uint64_t period, double sim_time_s, std::int64_t send_time_ns,
+            msg::JointState& out) noexcept;
+JointVector torque_of(const msg::TorqueCommand& command) noexcept;
+bool torque_is_finite(const msg::TorqueCommand& command) noexcept;
+void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& out) noexcept;
+
+}  // namespace scara::plant_node

@@ -1,0 +1,95 @@
+// scara_plant: the simulated SCARA arm on DDS; owns the clock of the distributed loop.
+#include <filesystem>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "plant_node.hpp"
+#include "scara/dds/realtime.hpp"
+#include "scara/dds/signals.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"SCARA plant node: publishes the joint state, applies torque commands"};
+  std::string scenario_path;
+  std::string dds_config = "deploy/dds/topics.yaml";
+  std::string clock = "lockstep";
+  std::string disturbance = "on";
+  double duration_s = 0.0;
+  int domain = -1;
+  int fifo_priority = 0;
+  int cpu = -1;
+  bool lock_memory = true;
+  scara::plant_node::Options options;
+  app.add_option("--scenario", scenario_path, "scenario file (.yaml)")->required()->check(CLI::ExistingFile);
+  app.add_option("--dds-config", dds_config, "topics/QoS/domain config (deploy/dds/topics.yaml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--domain", domain, "DDS domain id (default: the config's)")->check(CLI::Range(0, 232));
+  app.add_option("--clock", clock, "lockstep or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--duration", duration_s, "simulated seconds (default: the scenario's)")->check(CLI::PositiveNumber);
+  app.add_option("--disturbance", disturbance, "on or off")->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--deadline-fraction", options.deadline_fraction,
+                 "realtime: a command must arrive within this fraction of the period")
+      ->check(CLI::Range(0.05, 0.99));
+  app.add_option("--lockstep-timeout", options.lockstep_timeout_s, "lockstep: seconds to wait for one command")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--discovery-timeout", options.discovery_timeout_s, "seconds to wait for the other nodes")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--expect-state-readers", options.expect_state_readers, "state readers to wait for")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--expect-metrics-readers", options.expect_metrics_readers, "metrics readers to wait for")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--accept-controller", options.accepted_controller_ids,
+                 "controller ids whose commands are applied (default: the config's)");
+  app.add_option("--rt-priority", fifo_priority, "SCHED_FIFO priority of the loop (0: none)")->check(CLI::Range(0, 99));
+  app.add_option("--cpu", cpu, "pin the loop thread to this CPU (-1: none)");
+  app.add_flag("!--no-mlock", lock_memory, "do not mlockall");
+  CLI11_PARSE(app, argc, argv);
+
+  scara::dds::install_stop_signals();
+  try {
+    const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
+    scara::Scenario scenario = scara::load_scenario_file(scenario_path);
+    if (disturbance == "off") scara::disable_disturbance(scenario);
+    options.clock = clock == "realtime" ? scara::plant_node::ClockMode::kRealtime
+                                        : scara::plant_node::ClockMode::kLockstep;
+    options.duration_s = duration_s > 0.0 ? duration_s : scenario.duration_s;
+    options.domain = scara::dds::resolve_domain(domain, config);
+
+    scara::plant_node::PlantNode node(scenario, config, options);
+    spdlog::info("scara_plant: domain {}, clock {}, {} s, waiting for peers", options.domain, clock, options.duration_s);
+    if (!node.wait_for_peers()) {
+      if (scara::dds::stop_requested()) return 0;
+      spdlog::error("scara_plant: the controller, trajgen and monitor did not all appear within {} s (domain {})",
+                    options.discovery_timeout_s, options.domain);
+      return 4;
+    }
+    if (clock == "realtime") {
+      for (const auto& line : scara::dds::apply_realtime_hygiene({lock_memory, fifo_priority, cpu})) {
+        spdlog::info("scara_plant: {}", line);
+      }
+    }
+    spdlog::info("scara_plant: peers matched, starting the loop");
+    const scara::plant_node::RunFigures f = node.run();
+    spdlog::info("scara_plant: {} periods, {} deadline misses, rejected: {} non-finite, {} stale/duplicate, "
+                 "{} unknown controller, {} late; latency p50 {:.1f} us p99 {:.1f} us max {:.1f} us",
+                 f.periods, f.deadline_misses, f.rejected.non_finite, f.rejected.stale, f.rejected.unknown_controller,
+                 f.rejected.late, static_cast<double>(f.latency.p50_ns) / 1e3,
+                 static_cast<double>(f.latency.p99_ns) / 1e3, static_cast<double>(f.latency.max_ns) / 1e3);
+    if (f.diverged) {
+      spdlog::error("scara_plant: state diverged at t = {:.3f} s: stopped safely, no further torque applied",
+                    f.diverged_at_s);
+      return 3;
+    }
+    if (f.controller_silent) {
+      spdlog::error("scara_plant: no command answered state {} within {} s (lockstep watchdog)", f.periods,
+                    options.lockstep_timeout_s);
+      return 5;
+    }
+    if (f.interrupted) spdlog::warn("scara_plant: stopped by signal after {} periods", f.periods);
+    return 0;
+  } catch (const std::exception& error) {
+    spdlog::error("scara_plant: {}", error.what());
+    return 2;
+  }
+}

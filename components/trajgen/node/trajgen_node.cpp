@@ -1,0 +1,65 @@
+#include "trajgen_node.hpp"
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "conversions.hpp"
+#include "scara/dds/clock.hpp"
+#include "scara/scenario/factory.hpp"
+#include "scara_msgsPubSubTypes.h"
+
+namespace scara::trajgen_node {
+
+using namespace eprosima::fastdds::dds;
+
+class TrajgenNode::StateListener : public DataReaderListener {
+ public:
+  explicit StateListener(TrajgenNode& node) : node_(node) {}
+  void on_data_available(DataReader* reader) override {
+    SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) node_.on_state(sample_);
+    }
+  }
+
+ private:
+  TrajgenNode& node_;
+  msg::JointState sample_;
+};
+
+TrajgenNode::TrajgenNode(const Scenario& scenario, const dds::DdsConfig& config, Options options)
+    : scenario_(scenario),
+      config_(config),
+      options_(std::move(options)),
+      generator_(make_trajectory(options_.trajectory, scenario_)),
+      lookahead_(static_cast<std::uint64_t>(config_.reference_lookahead)) {
+  listener_ = std::make_unique<StateListener>(*this);
+  participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_trajgen");
+  state_topic_ = participant_->topic(config_.state, TypeSupport(new msg::JointStatePubSubType()));
+  Topic* reference = participant_->topic(config_.reference, TypeSupport(new msg::JointReferencePubSubType()));
+  reference_writer_ = participant_->writer(reference, config_.reference.writer_profile);
+}
+
+TrajgenNode::~TrajgenNode() { participant_.reset(); }
+
+bool TrajgenNode::start() {
+  const bool matched = dds::wait_until(
+      [&] { return dds::matched_readers(reference_writer_) >= options_.expect_reference_readers; },
+      options_.discovery_timeout_s);
+  if (!matched) return false;
+  publish_through(lookahead_ - 1);
+  state_reader_ = participant_->reader(state_topic_, config_.state.reader_profile, listener_.get());
+  return true;
+}
+
+void TrajgenNode::publish_through(std::uint64_t last) {
+  const double period_s = scenario_.control_period_s;
+  for (; next_ <= last; ++next_) {
+    const double t = static_cast<double>(next_) * period_s;  // t_k = k T, as in the in-process loop
+    to_msg(generator_.sample(t), next_, dds::monotonic_ns(), reference_msg_);
+    reference_writer_->write(&reference_msg_);
+  }
+}
+
+void TrajgenNode::on_state(const msg::JointState& state) { publish_through(state.seq() + lookahead_); }
+
+}  // namespace scara::trajgen_node

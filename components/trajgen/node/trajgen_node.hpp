@@ -1,0 +1,61 @@
+#pragma once
+// scara_trajgen's node: publishes JointReference k = x_1d(t_k), t_k = k T — exactly the sample
+// the in-process loop uses for period k.
+//
+// Clocking (docs/dds.md): trajgen has no clock of its own; it is driven by the plant's state
+// stream and keeps a lookahead of L periods (deploy/dds/topics.yaml loop.reference_lookahead).
+// Before the loop starts it publishes references 0 … L−1; whenever it receives state k it makes
+// sure every reference up to k + L has been published. So reference k is normally on the wire
+// L periods before state k, in lockstep and realtime alike, and the controller pairs them by k.
+
+#include <cstdint>
+#include <memory>
+
+#include "scara/dds/config.hpp"
+#include "scara/dds/participant.hpp"
+#include "scara/scenario/scenario.hpp"
+#include "scara/trajgen/trajectory.hpp"
+#include "scara_msgs.h"
+
+namespace scara::trajgen_node {
+
+struct Options {
+  int trajectory = 1;
+  int domain = 0;
+  int expect_reference_readers = 2;  // controller, monitor
+  double discovery_timeout_s = 20.0;
+};
+
+class TrajgenNode {
+ public:
+  TrajgenNode(const Scenario& scenario, const dds::DdsConfig& config, Options options);  // throws
+  ~TrajgenNode();
+  TrajgenNode(const TrajgenNode&) = delete;
+  TrajgenNode& operator=(const TrajgenNode&) = delete;
+
+  // Waits for the controller and monitor, publishes the first L references, then subscribes to
+  // the state (the plant waits for that subscription before period 0).
+  bool start();
+  std::uint64_t published() const noexcept { return next_; }
+
+ private:
+  class StateListener;
+  void publish_through(std::uint64_t last);  // publishes next_ … last
+  void on_state(const msg::JointState& state);
+
+  Scenario scenario_;
+  dds::DdsConfig config_;
+  Options options_;
+  TrajectoryGenerator generator_;
+  std::uint64_t lookahead_;
+  std::uint64_t next_ = 0;  // only the state listener touches it once started
+  msg::JointReference reference_msg_;
+
+  std::unique_ptr<StateListener> listener_;
+  std::unique_ptr<dds::Participant> participant_;
+  eprosima::fastdds::dds::Topic* state_topic_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* reference_writer_ = nullptr;
+  eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;
+};
+
+}  // namespace scara::trajgen_node

@@ -1,0 +1,187 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  Fast DDS 2.9 profiles of the distributed SCARA loop, loaded through FASTRTPS_DEFAULT_PROFILES_FILE
+  (deploy/launch sets it; every node refuses to start without it). docs/dds.md explains each choice.
+  Which topic uses which profile is in deploy/dds/topics.yaml.
+
+  Loopback only: every packet stays on 127.0.0.1. The builtin transports (UDPv4 on every interface
+  with multicast discovery to 239.255.0.1) are switched off; the participant gets exactly one
+  shared-memory transport (data between local processes) and one UDPv4 transport whitelisted to
+  127.0.0.1 (discovery and fallback). Discovery is unicast to 127.0.0.1 (initial peers), with no
+  multicast locator at all. tests/dds/loopback_test.cpp proves it under strace.
+
+  No DEADLINE QoS anywhere: at 1-2 ms periods Fast DDS 2.9.1 reports spurious misses and it breaks
+  EXCLUSIVE ownership. Deadline misses are counted by the plant against its own clock instead.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <!-- Data between processes on this host: no syscall per sample, no socket. -->
+      <transport_descriptor>
+        <transport_id>scara_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <!-- Discovery (and data if SHM is unavailable): UDP on the loopback interface only. -->
+      <transport_descriptor>
+        <transport_id>scara_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <!-- The only participant profile; also the default so that nothing can fall back to the
+         builtin (multicast) QoS. -->
+    <participant profile_name="scara_participant" is_default_profile="true">
+      <rtps>
+        <name>scara</name>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>scara_shm</transport_id>
+          <transport_id>scara_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <!-- Discovery traffic is received on 127.0.0.1 only (no multicast locator). -->
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+          <!-- Unicast discovery: announce to the well-known ports of 127.0.0.1. -->
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!--
+      Loop topics (state, command, reference): RELIABLE so a lost packet is repaired instead of
+      silently costing a period (on SHM/loopback repairs are rare and cheap); KEEP_LAST with a small
+      depth so a slow reader can never make the writer block or grow memory: only the newest
+      samples matter to a 1 kHz loop. TRANSIENT_LOCAL so a reader that matches a few microseconds
+      after the first write (discovery is asymmetric) still gets sample 0 instead of stalling the
+      lockstep loop. SYNCHRONOUS publish mode: write() hands the sample to the transport in the
+      caller's thread, no hand-off to an asynchronous sender thread (lower latency).
+    -->
+    <data_writer profile_name="state_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+    </data_writer>
+    <!-- The controller only ever answers the newest state. -->
+    <data_reader profile_name="state_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!--
+      Commands. SHARED ownership today: the plant itself filters by controller id and sequence.
+      Hot swap / failover later: switch both ends to <ownership><kind>EXCLUSIVE</kind></ownership>
+      and give each controller writer an <ownershipStrength>; the strongest live writer wins and
+      set_qos(ownership_strength) moves ownership at the next sample (measured on 2.9.1, provided
+      DEADLINE stays off). Depth 8 on the reader: a rogue or a second controller may add a few
+      samples per period and none must push the valid answer out before the listener takes it.
+    -->
+    <data_writer profile_name="command_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>SHARED</kind></ownership>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="command_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>SHARED</kind></ownership>
+      </qos>
+    </data_reader>
+
+    <!--
+      References are published ahead of the loop (trajgen keeps a lookahead of L periods), so the
+      depth must cover the lookahead for late joiners: 64 > L = 32.
+    -->
+    <data_writer profile_name="reference_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="reference_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!--
+      Status and metrics: low rate, RELIABLE + TRANSIENT_LOCAL so the monitor gets the plant's
+      final report even if it matched late; depth 4 (only the latest matters).
+    -->
+    <data_writer profile_name="status_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="status_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!--
+      The monitor must see every sample of the loop topics (its trace has one row per period and
+      it counts sequence gaps): a deep reader history so that a burst never overwrites a sample
+      before its listener takes it. Losses beyond that are counted as lost_samples, not hidden.
+    -->
+    <data_reader profile_name="monitor_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

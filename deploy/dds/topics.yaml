@@ -1,0 +1,30 @@
+# Topic names, the QoS profile of each endpoint (deploy/dds/fastdds_profiles.xml) and the default
+# DDS domain of the distributed loop. Read by every node (scara::dds::load_dds_config); no node
+# has a topic name, a QoS or a domain id of its own. docs/dds.md.
+domain_id: 42                      # default; --domain N overrides (each test uses its own)
+participant_profile: scara_participant
+topics:
+  reference:                       # scara_trajgen -> controller, monitor
+    name: scara/joint_reference
+    writer_profile: reference_writer
+    reader_profile: reference_reader
+  state:                           # scara_plant -> controller, trajgen, monitor
+    name: scara/joint_state
+    writer_profile: state_writer
+    reader_profile: state_reader
+  command:                         # controller -> scara_plant, monitor
+    name: scara/torque_command
+    writer_profile: command_writer
+    reader_profile: command_reader
+  controller_status:               # controller -> monitor
+    name: scara/controller_status
+    writer_profile: status_writer
+    reader_profile: status_reader
+  metrics:                         # scara_plant -> monitor (final_report carries the run figures)
+    name: scara/metrics
+    writer_profile: status_writer
+    reader_profile: status_reader
+monitor_reader_profile: monitor_reader   # the monitor's readers of the loop topics
+loop:
+  reference_lookahead: 32          # trajgen keeps references k .. k+L-1 published ahead of state k
+  accepted_controller_ids: [1]     # the plant applies commands from these ids only
