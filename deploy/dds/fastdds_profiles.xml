@@ -64,22 +64,30 @@
 
     <!--
       Loop topics (state, command, reference): RELIABLE so a lost packet is repaired instead of
-      silently costing a period (on SHM/loopback repairs are rare and cheap); KEEP_LAST with a small
-      depth so a slow reader can never make the writer block or grow memory: only the newest
-      samples matter to a 1 kHz loop. TRANSIENT_LOCAL so a reader that matches a few microseconds
+      silently costing a period (on SHM/loopback repairs are rare and cheap); KEEP_LAST so a slow
+      reader can never make the writer block or grow memory. The writer depth (256) is what a
+      reader may fall behind before it loses samples: the controller only needs the newest, but
+      the monitor records every period, and a lockstep loop runs at ~5-10 periods per ms, so a
+      depth of 8 lost samples to the monitor on a busy 2-core machine (measured). 256 samples of
+      ~100 bytes are preallocated once; the cost is memory, not latency. TRANSIENT_LOCAL so a reader that matches a few microseconds
       after the first write (discovery is asymmetric) still gets sample 0 instead of stalling the
       lockstep loop. SYNCHRONOUS publish mode: write() hands the sample to the transport in the
       caller's thread, no hand-off to an asynchronous sender thread (lower latency).
     -->
     <data_writer profile_name="state_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
+      <!-- Heartbeat every 20 ms instead of 3 s: a sample dropped on the way (e.g. a full shared-
+           memory port queue) is repaired while it is still in the writer's history. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <!-- The controller only ever answers the newest state. -->
     <data_reader profile_name="state_reader">
@@ -102,7 +110,7 @@
     -->
     <data_writer profile_name="command_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -110,6 +118,11 @@
         <ownership><kind>SHARED</kind></ownership>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
+      <!-- Heartbeat every 20 ms instead of 3 s: a sample dropped on the way (e.g. a full shared-
+           memory port queue) is repaired while it is still in the writer's history. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="command_reader">
       <topic>
@@ -124,17 +137,22 @@
 
     <!--
       References are published ahead of the loop (trajgen keeps a lookahead of L periods), so the
-      depth must cover the lookahead for late joiners: 64 > L = 32.
+      depth must cover the lookahead for late joiners: 256 on the writer, 64 on the reader > L = 32.
     -->
     <data_writer profile_name="reference_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
+      <!-- Heartbeat every 20 ms instead of 3 s: a sample dropped on the way (e.g. a full shared-
+           memory port queue) is repaired while it is still in the writer's history. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="reference_reader">
       <topic>
@@ -176,7 +194,7 @@
     -->
     <data_reader profile_name="monitor_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

@@ -24,7 +24,12 @@ topics:
     name: scara/metrics
     writer_profile: status_writer
     reader_profile: status_reader
+  monitor_status:                  # scara_monitor -> scara_plant (lockstep flow control)
+    name: scara/monitor_status
+    writer_profile: status_writer
+    reader_profile: status_reader
 monitor_reader_profile: monitor_reader   # the monitor's readers of the loop topics
 loop:
   reference_lookahead: 32          # trajgen keeps references k .. k+L-1 published ahead of state k
+  lockstep_monitor_window: 128     # lockstep: the plant runs at most this many periods ahead of the monitor
   accepted_controller_ids: [1]     # the plant applies commands from these ids only

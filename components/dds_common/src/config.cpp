@@ -67,9 +67,12 @@ DdsConfig load_dds_config(const std::string& path) {
   config.command = topic(topics, "command", path);
   config.controller_status = topic(topics, "controller_status", path);
   config.metrics = topic(topics, "metrics", path);
+  config.monitor_status = topic(topics, "monitor_status", path);
   config.monitor_reader_profile = text(root, "monitor_reader_profile", path, "monitor_reader_profile");
   const YAML::Node loop = child(root, "loop", path, "loop");
   config.reference_lookahead = integer(loop, "reference_lookahead", path, "loop.reference_lookahead", 1, 60);
+  config.lockstep_monitor_window =
+      integer(loop, "lockstep_monitor_window", path, "loop.lockstep_monitor_window", 1, 100000);
   const YAML::Node ids = child(loop, "accepted_controller_ids", path, "loop.accepted_controller_ids");
   if (!ids.IsSequence() || ids.size() == 0) {
     fail(path, "loop.accepted_controller_ids", "must be a non-empty list of integers");

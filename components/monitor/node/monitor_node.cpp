@@ -50,6 +50,8 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
   p.reader(p.topic(config_.command, TypeSupport(new msg::TorqueCommandPubSubType())), deep, command_listener_.get());
   p.reader(p.topic(config_.controller_status, TypeSupport(new msg::ControllerStatusPubSubType())),
            config_.controller_status.reader_profile, status_listener_.get());
+  progress_writer_ = p.writer(p.topic(config_.monitor_status, TypeSupport(new msg::MonitorStatusPubSubType())),
+                              config_.monitor_status.writer_profile);
   p.reader(p.topic(config_.metrics, TypeSupport(new msg::MetricsPubSubType())), config_.metrics.reader_profile,
            metrics_listener_.get());
 }
@@ -117,7 +119,7 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
       held_torque_ = row.torque;  // else: the plant held the previous command (deadline miss)
       last_weight_norm_ = row.adaptive_weight_norm;
     }
-    if (!row.has_state) ++missing_state_;
+    if (!row.has_state && missing_state_++ == 0) first_missing_state_ = static_cast<std::int64_t>(next_row_);
     if (!row.has_reference) ++missing_reference_;
     if (row.has_state && row.has_reference) {
       const double t = static_cast<double>(next_row_) * period_s_;
@@ -128,10 +130,20 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
   }
   if (force) {
     for (; next_row_ < limit; ++next_row_) {
-      ++missing_state_;
+      if (missing_state_++ == 0) first_missing_state_ = static_cast<std::int64_t>(next_row_);
       ++missing_reference_;
     }
   }
+}
+
+void MonitorNode::publish_progress_locked(bool always) {
+  if (!always && next_row_ < progress_published_ + 32) return;
+  progress_published_ = next_row_;
+  progress_msg_.seq(progress_msg_.seq() + 1);
+  progress_msg_.sim_time_s(static_cast<double>(next_row_) * period_s_);
+  progress_msg_.send_time_ns(dds::monotonic_ns());
+  progress_msg_.rows_recorded(next_row_);
+  progress_writer_->write(&progress_msg_);
 }
 
 nlohmann::json MonitorNode::run() {
@@ -139,9 +151,10 @@ nlohmann::json MonitorNode::run() {
   std::uint64_t periods = 0;
   bool complete = false;
   for (;;) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
     std::lock_guard<std::mutex> lock(mutex_);
     drain_locked(false, final_ ? final_->periods : static_cast<std::uint64_t>(rows_.size()));
+    publish_progress_locked(false);
     if (final_) {
       periods = final_->periods;
       if (!final_seen_ns) final_seen_ns = dds::monotonic_ns();
@@ -172,7 +185,8 @@ nlohmann::json MonitorNode::run() {
   report["adaptive_weight_norm"] = last_weight_norm_;
   report["deadline_misses"] = f.deadline_misses;
   report["lost_samples"] = missing_state_ + missing_reference_;
-  report["lost_samples_detail"] = {{"state", missing_state_}, {"reference", missing_reference_}};
+  report["lost_samples_detail"] = {{"state", missing_state_}, {"reference", missing_reference_},
+                                   {"first_missing_state", first_missing_state_}};
   report["rejected_commands"] = {{"non_finite", f.rejected_non_finite},
                                  {"stale_or_duplicate", f.rejected_stale},
                                  {"unknown_controller", f.rejected_unknown_controller},

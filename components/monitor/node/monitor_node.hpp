@@ -75,6 +75,7 @@ class MonitorNode {
   Row& row_locked(std::uint64_t k);
   // Emits rows in order while they are complete (or `force`, up to `limit`).
   void drain_locked(bool force, std::uint64_t limit);
+  void publish_progress_locked(bool always);
 
   Scenario scenario_;
   dds::DdsConfig config_;
@@ -89,6 +90,7 @@ class MonitorNode {
   double last_weight_norm_ = 0.0;
   TrackingMetrics metrics_;
   std::uint64_t missing_state_ = 0, missing_reference_ = 0, commands_seen_ = 0, duplicates_ = 0;
+  std::int64_t first_missing_state_ = -1;
   std::optional<PlantFigures> final_;
   std::optional<msg::ControllerStatus> status_;
   std::unique_ptr<TraceWriter> trace_;
@@ -99,6 +101,9 @@ class MonitorNode {
   std::unique_ptr<Listener<msg::ControllerStatus>> status_listener_;
   std::unique_ptr<Listener<msg::Metrics>> metrics_listener_;
   std::unique_ptr<dds::Participant> participant_;
+  eprosima::fastdds::dds::DataWriter* progress_writer_ = nullptr;
+  msg::MonitorStatus progress_msg_;
+  std::uint64_t progress_published_ = 0;
 };
 
 }  // namespace scara::monitor_node

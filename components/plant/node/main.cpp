@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--expect-metrics-readers", options.expect_metrics_readers, "metrics readers to wait for")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--expect-command-writers", options.expect_command_writers, "command writers to wait for")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--accept-controller", options.accepted_controller_ids,
                  "controller ids whose commands are applied (default: the config's)");
   app.add_option("--rt-priority", fifo_priority, "SCHED_FIFO priority of the loop (0: none)")->check(CLI::Range(0, 99));

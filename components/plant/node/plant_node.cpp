@@ -30,6 +30,24 @@ class PlantNode::CommandListener : public DataReaderListener {
   msg::TorqueCommand command_;  // reused: taking a sample allocates nothing
 };
 
+class PlantNode::MonitorListener : public DataReaderListener {
+ public:
+  explicit MonitorListener(PlantNode& node) : node_(node) {}
+  void on_data_available(DataReader* reader) override {
+    SampleInfo info;
+    while (reader->take_next_sample(&status_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      node_.monitor_rows_.store(status_.rows_recorded(), std::memory_order_release);
+      node_.monitor_wake_.fetch_add(1, std::memory_order_release);
+      dds::futex_wake_all(node_.monitor_wake_);
+    }
+  }
+
+ private:
+  PlantNode& node_;
+  msg::MonitorStatus status_;
+};
+
 LatencySummary summarize_latency(std::vector<std::int64_t>& samples) {
   LatencySummary summary;
   if (samples.empty()) return summary;
@@ -61,11 +79,14 @@ PlantNode::PlantNode(const Scenario& scenario, const dds::DdsConfig& config, Opt
   latency_ns_.assign(static_cast<std::size_t>(periods_), -1);
 
   listener_ = std::make_unique<CommandListener>(*this);
+  monitor_listener_ = std::make_unique<MonitorListener>(*this);
   participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_plant");
   Topic* state = participant_->topic(config_.state, TypeSupport(new msg::JointStatePubSubType()));
   Topic* command = participant_->topic(config_.command, TypeSupport(new msg::TorqueCommandPubSubType()));
   Topic* metrics = participant_->topic(config_.metrics, TypeSupport(new msg::MetricsPubSubType()));
+  Topic* monitor = participant_->topic(config_.monitor_status, TypeSupport(new msg::MonitorStatusPubSubType()));
   command_reader_ = participant_->reader(command, config_.command.reader_profile, listener_.get());
+  monitor_reader_ = participant_->reader(monitor, config_.monitor_status.reader_profile, monitor_listener_.get());
   state_writer_ = participant_->writer(state, config_.state.writer_profile);
   metrics_writer_ = participant_->writer(metrics, config_.metrics.writer_profile);
 }
@@ -97,7 +118,12 @@ void PlantNode::on_command(const msg::TorqueCommand& command) noexcept {
   const std::uint64_t open_period = slot >> 2;
   const std::uint64_t status = slot & 3U;
   if (command.state_seq() != open_period || status == kAnswered) {
-    rejected_stale_.fetch_add(1, std::memory_order_relaxed);  // old, duplicate or not yet published
+    // latency_ns_ is written by this listener only: -1 marks a period that got no accepted answer.
+    if (command.state_seq() < open_period && latency_ns_[static_cast<std::size_t>(command.state_seq())] < 0) {
+      rejected_late_.fetch_add(1, std::memory_order_relaxed);  // the answer to a period that missed its deadline
+    } else {
+      rejected_stale_.fetch_add(1, std::memory_order_relaxed);  // old, duplicate or not yet published
+    }
     return;
   }
   if (status == kClosed) {
@@ -121,7 +147,8 @@ bool PlantNode::wait_for_peers() {
       [&] {
         return dds::matched_readers(state_writer_) >= options_.expect_state_readers &&
                dds::matched_readers(metrics_writer_) >= options_.expect_metrics_readers &&
-               dds::matched_writers(command_reader_) >= 1;
+               dds::matched_writers(command_reader_) >= options_.expect_command_writers &&
+               dds::matched_writers(monitor_reader_) >= (options_.expect_metrics_readers > 0 ? 1 : 0);
       },
       options_.discovery_timeout_s);
 }
@@ -139,6 +166,8 @@ RunFigures PlantNode::run() {
   JointVector held = JointVector::Zero();
   std::uint64_t misses = 0;
   const std::int64_t t0 = dds::monotonic_ns() + 2 * period_ns;
+  const bool gate_on_monitor = options_.expect_metrics_readers > 0;
+  const auto window = static_cast<std::uint64_t>(config_.lockstep_monitor_window);
 
   for (std::int64_t k = 0; k < periods_; ++k) {
     const std::int64_t release_ns = t0 + k * period_ns;
@@ -148,6 +177,17 @@ RunFigures PlantNode::run() {
       break;
     }
     const auto period = static_cast<std::uint64_t>(k);
+    if (!realtime && gate_on_monitor && period > window) {
+      // Lockstep flow control: stay within `window` periods of the monitor's recorded rows.
+      const std::int64_t give_up = dds::monotonic_ns() + watchdog_ns;
+      while (monitor_rows_.load(std::memory_order_acquire) + window < period && !dds::stop_requested()) {
+        const std::uint32_t seen = monitor_wake_.load(std::memory_order_acquire);
+        if (monitor_rows_.load(std::memory_order_acquire) + window >= period) break;
+        const std::int64_t now = dds::monotonic_ns();
+        if (now > give_up) break;  // a silent monitor does not stall the loop forever (it then loses rows)
+        dds::futex_wait_until(monitor_wake_, seen, std::min(give_up, now + 100'000'000));
+      }
+    }
     const double t = static_cast<double>(k) * period_s;
     const std::int64_t send_ns = dds::monotonic_ns();
     state_send_ns_[static_cast<std::size_t>(k)] = send_ns;

@@ -10,6 +10,9 @@
 // id, non-finite torque, a state_seq other than the open period (old or duplicate) and arrivals
 // after the deadline are rejected and counted. Accepted torques are saturated by the core. A
 // diverged state stops the loop safely (no further torque applied) and is reported.
+// Lockstep also waits for the monitor: the plant never runs more than loop.lockstep_monitor_window
+// periods ahead of the rows the monitor has recorded (MonitorStatus), so the monitor, which must
+// record every period, can never fall behind the writers' history and lose samples.
 // The loop allocates nothing, logs nothing and takes no lock: the listener hands the command
 // over through one atomic slot word and a futex.
 
@@ -38,6 +41,7 @@ struct Options {
   double discovery_timeout_s = 20.0;
   int expect_state_readers = 3;       // controller, trajgen, monitor
   int expect_metrics_readers = 1;     // monitor
+  int expect_command_writers = 1;     // controller (tests add a rogue)
   std::vector<std::int32_t> accepted_controller_ids;
 };
 
@@ -85,6 +89,7 @@ class PlantNode {
 
  private:
   class CommandListener;
+  class MonitorListener;
   static constexpr std::uint64_t kOpen = 0, kAnswered = 1, kClosed = 2;
   static std::uint64_t slot_word(std::uint64_t period, std::uint64_t status) noexcept { return (period << 2) | status; }
 
@@ -100,6 +105,8 @@ class PlantNode {
   // Listener → loop hand-off.
   std::atomic<std::uint64_t> slot_{slot_word(0, kClosed)};
   std::atomic<std::uint32_t> wake_{0};
+  std::atomic<std::uint64_t> monitor_rows_{0};  // lockstep flow control (MonitorStatus)
+  std::atomic<std::uint32_t> monitor_wake_{0};
   JointVector pending_torque_ = JointVector::Zero();
   std::vector<std::int64_t> state_send_ns_;   // per period, preallocated
   std::vector<std::int64_t> latency_ns_;      // per period, -1 = no accepted command
@@ -109,10 +116,12 @@ class PlantNode {
   msg::Metrics metrics_msg_;
 
   std::unique_ptr<CommandListener> listener_;   // outlives the participant's entities
+  std::unique_ptr<MonitorListener> monitor_listener_;
   std::unique_ptr<dds::Participant> participant_;
   eprosima::fastdds::dds::DataWriter* state_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* metrics_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* command_reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* monitor_reader_ = nullptr;
 };
 
 }  // namespace scara::plant_node

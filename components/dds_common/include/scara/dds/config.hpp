@@ -29,8 +29,10 @@ struct DdsConfig {
   TopicConfig command;
   TopicConfig controller_status;
   TopicConfig metrics;
+  TopicConfig monitor_status;
   std::string monitor_reader_profile;
   int reference_lookahead = 32;
+  int lockstep_monitor_window = 128;
   std::vector<std::int32_t> accepted_controller_ids;
 };
 
