@@ -27,6 +27,8 @@ PlantFigures from_msg(const msg::Metrics& m) noexcept {
   f.clock_mode = m.clock_mode();
   f.periods = m.periods();
   f.deadline_misses = m.deadline_misses();
+  f.max_consecutive_misses = m.max_consecutive_misses();
+  f.last_miss_period = m.last_miss_period();
   f.rejected_non_finite = m.rejected_non_finite();
   f.rejected_stale = m.rejected_stale();
   f.rejected_unknown_controller = m.rejected_unknown_controller();

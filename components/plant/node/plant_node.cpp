@@ -165,6 +165,7 @@ RunFigures PlantNode::run() {
   plant_.reset(scenario_.initial_state);
   JointVector held = JointVector::Zero();
   std::uint64_t misses = 0;
+  std::uint64_t consecutive = 0;
   const std::int64_t t0 = dds::monotonic_ns() + 2 * period_ns;
   const bool gate_on_monitor = options_.expect_metrics_readers > 0;
   const auto window = static_cast<std::uint64_t>(config_.lockstep_monitor_window);
@@ -215,8 +216,11 @@ RunFigures PlantNode::run() {
     }
     if (answered) {
       held = pending_torque_;
+      consecutive = 0;
     } else if (realtime) {
       ++misses;  // hold the last command
+      figures.last_miss_period = k;
+      figures.max_consecutive_misses = std::max(figures.max_consecutive_misses, ++consecutive);
     } else {
       figures.interrupted = dds::stop_requested();
       figures.controller_silent = !figures.interrupted;

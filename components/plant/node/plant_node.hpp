@@ -63,6 +63,8 @@ struct RunFigures {
   std::uint64_t periods = 0;
   double sim_time_s = 0.0;
   std::uint64_t deadline_misses = 0;
+  std::uint64_t max_consecutive_misses = 0;
+  std::int64_t last_miss_period = -1;
   RejectCounts rejected;
   bool diverged = false;
   double diverged_at_s = 0.0;
