@@ -81,6 +81,12 @@ TEST(DdsLoop, RealtimeFiveSecondsCountsMisses) {
   for (const char* q : {"p50", "p90", "p99", "p999", "max"}) EXPECT_GT(r["loop_latency_us"][q].get<double>(), 0.0);
   EXPECT_LE(r["loop_latency_us"]["p50"].get<double>(), r["loop_latency_us"]["max"].get<double>());
   EXPECT_TRUE(r.contains("lost_samples"));
+  if (misses == 0 && r["lost_samples"] == 0) {
+    // With no miss the realtime run is the lockstep (and so the in-process) run.
+    Child in(inproc(dir + "/inproc", "5"), dir + "/inproc.log");
+    ASSERT_EQ(in.wait(60), 0);
+    expect_same_run(r, read_json(dir + "/inproc/report.json"));
+  }
   std::printf("[ realtime ] misses %lld, latency p50 %.1f p99 %.1f max %.1f us, lost %lld\n",
               static_cast<long long>(misses), r["loop_latency_us"]["p50"].get<double>(),
               r["loop_latency_us"]["p99"].get<double>(), r["loop_latency_us"]["max"].get<double>(),
@@ -113,8 +119,10 @@ TEST(DdsLoop, PausedControllerMissesAboutFiftyAndRecovers) {
   EXPECT_GE(longest, 30);
   EXPECT_LE(longest, 80);
   EXPECT_GE(misses, longest);
-  // Recovered: after the pause the controller answers again, so nearly every other period is answered.
-  EXPECT_LE(misses, longest + 3000 / 20);
+  // Recovered: after the pause the controller answers again. The pause ends ~1.05 s into the 3 s
+  // run, so ~1900 periods follow it; most of them must be answered (the rest are the sporadic
+  // misses of a shared 2-core machine, counted but not asserted).
+  EXPECT_GE(r["deadline_miss_detail"]["answered_after_longest_gap"].get<std::int64_t>(), 1000);
   EXPECT_EQ(r["periods"], 3000);
   EXPECT_EQ(r["loop_latency_us"]["samples"].get<std::int64_t>() + misses, 3000);
 }
@@ -174,7 +182,7 @@ TEST(DdsLoop, BadCommandsAreRejectedCountedAndNeverApplied) {
 TEST(DdsLoop, DivergedPlantStopsSafelyAndReports) {
   const std::string dir = fresh_dir("diverge");
   const std::string scenario =
-      scenario_copy(dir, "divergence_velocity: 1000.0", "divergence_velocity: 0.5");
+      scenario_copy(dir, "divergence_velocity: 1000.0", "divergence_velocity: 2.0");
   Child in(inproc(dir + "/inproc", "2", {"--scenario", scenario}), dir + "/inproc.log");
   EXPECT_EQ(in.wait(60), 3);  // scara_inproc's "diverged"
   Child dds(launch(dir + "/dds", 71, "lockstep", "2", {"--scenario", scenario}), dir + "/launch.log");

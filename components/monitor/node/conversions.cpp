@@ -29,6 +29,7 @@ PlantFigures from_msg(const msg::Metrics& m) noexcept {
   f.deadline_misses = m.deadline_misses();
   f.max_consecutive_misses = m.max_consecutive_misses();
   f.last_miss_period = m.last_miss_period();
+  f.answered_after_longest_gap = m.answered_after_longest_gap();
   f.rejected_non_finite = m.rejected_non_finite();
   f.rejected_stale = m.rejected_stale();
   f.rejected_unknown_controller = m.rejected_unknown_controller();

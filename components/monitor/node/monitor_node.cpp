@@ -185,7 +185,8 @@ nlohmann::json MonitorNode::run() {
   report["adaptive_weight_norm"] = last_weight_norm_;
   report["deadline_misses"] = f.deadline_misses;
   report["deadline_miss_detail"] = {{"max_consecutive", f.max_consecutive_misses},
-                                    {"last_period", f.last_miss_period}};
+                                    {"last_period", f.last_miss_period},
+                                    {"answered_after_longest_gap", f.answered_after_longest_gap}};
   report["lost_samples"] = missing_state_ + missing_reference_;
   report["lost_samples_detail"] = {{"state", missing_state_}, {"reference", missing_reference_},
                                    {"first_missing_state", first_missing_state_}};

@@ -31,6 +31,7 @@ struct PlantFigures {
   std::uint64_t deadline_misses = 0;
   std::uint64_t max_consecutive_misses = 0;
   std::int64_t last_miss_period = -1;
+  std::uint64_t answered_after_longest_gap = 0;
   std::uint64_t rejected_non_finite = 0, rejected_stale = 0, rejected_unknown_controller = 0, rejected_late = 0;
   bool diverged = false;
   double diverged_at_s = 0.0;

@@ -40,6 +40,7 @@ void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& 
   out.deadline_misses(figures.deadline_misses);
   out.max_consecutive_misses(figures.max_consecutive_misses);
   out.last_miss_period(figures.last_miss_period);
+  out.answered_after_longest_gap(figures.answered_after_longest_gap);
   out.rejected_non_finite(figures.rejected.non_finite);
   out.rejected_stale(figures.rejected.stale);
   out.rejected_unknown_controller(figures.rejected.unknown_controller);

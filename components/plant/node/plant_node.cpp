@@ -220,7 +220,10 @@ RunFigures PlantNode::run() {
     } else if (realtime) {
       ++misses;  // hold the last command
       figures.last_miss_period = k;
-      figures.max_consecutive_misses = std::max(figures.max_consecutive_misses, ++consecutive);
+      if (++consecutive > figures.max_consecutive_misses) {
+        figures.max_consecutive_misses = consecutive;
+        figures.longest_gap_end = k;
+      }
     } else {
       figures.interrupted = dds::stop_requested();
       figures.controller_silent = !figures.interrupted;
@@ -250,6 +253,11 @@ RunFigures PlantNode::run() {
     if (latency_ns_[k] >= 0) latencies.push_back(latency_ns_[k]);
   }
   figures.latency = summarize_latency(latencies);
+  if (figures.longest_gap_end >= 0) {
+    for (auto k = static_cast<std::uint64_t>(figures.longest_gap_end) + 1; k < figures.periods; ++k) {
+      if (latency_ns_[k] >= 0) ++figures.answered_after_longest_gap;
+    }
+  }
 
   to_msg(figures, dds::monotonic_ns(), metrics_msg_);
   metrics_writer_->write(&metrics_msg_);

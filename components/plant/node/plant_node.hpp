@@ -65,6 +65,8 @@ struct RunFigures {
   std::uint64_t deadline_misses = 0;
   std::uint64_t max_consecutive_misses = 0;
   std::int64_t last_miss_period = -1;
+  std::int64_t longest_gap_end = -1;          // period of the last miss of the longest run
+  std::uint64_t answered_after_longest_gap = 0;
   RejectCounts rejected;
   bool diverged = false;
   double diverged_at_s = 0.0;
