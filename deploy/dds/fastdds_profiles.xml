@@ -10,6 +10,9 @@
   127.0.0.1 (discovery and fallback). Discovery is unicast to 127.0.0.1 (initial peers), with no
   multicast locator at all. tests/dds/loopback_test.cpp proves it under strace.
 
+  Loop endpoints use historyMemoryPolicy PREALLOCATED: every wire type is @final and fixed-size,
+  so the histories are allocated once at creation and write/take never allocate on the loop.
+
   No DEADLINE QoS anywhere: at 1-2 ms periods Fast DDS 2.9.1 reports spurious misses and it breaks
   EXCLUSIVE ownership. Deadline misses are counted by the plant against its own clock instead.
 -->
@@ -88,6 +91,7 @@
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_writer>
     <!-- The controller only ever answers the newest state. -->
     <data_reader profile_name="state_reader">
@@ -98,6 +102,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
     <!--
@@ -123,6 +128,7 @@
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="command_reader">
       <topic>
@@ -133,6 +139,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <ownership><kind>SHARED</kind></ownership>
       </qos>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
     <!--
@@ -153,6 +160,7 @@
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="reference_reader">
       <topic>
@@ -162,6 +170,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
     <!--
@@ -200,6 +209,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
   </profiles>
 </dds>

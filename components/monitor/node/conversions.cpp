@@ -1,5 +1,7 @@
 #include "conversions.hpp"
 
+#include <cmath>
+
 #include "monitor_node.hpp"
 
 namespace scara::monitor_node {
@@ -20,6 +22,13 @@ JointVector torque_of(const msg::TorqueCommand& command) noexcept {
   JointVector out;
   for (int j = 0; j < kJointCount; ++j) out(j) = command.torque()[j];
   return out;
+}
+
+bool torque_is_finite(const msg::TorqueCommand& command) noexcept {
+  for (int j = 0; j < kJointCount; ++j) {
+    if (!std::isfinite(command.torque()[j])) return false;
+  }
+  return true;
 }
 
 PlantFigures from_msg(const msg::Metrics& m) noexcept {

@@ -11,6 +11,7 @@ struct PlantFigures;  // monitor_node.hpp
 JointVector position_of(const msg::JointState& state) noexcept;
 JointVector position_of(const msg::JointReference& reference) noexcept;
 JointVector torque_of(const msg::TorqueCommand& command) noexcept;
+bool torque_is_finite(const msg::TorqueCommand& command) noexcept;
 PlantFigures from_msg(const msg::Metrics& metrics) noexcept;
 
 }  // namespace scara::monitor_node

@@ -85,9 +85,7 @@ void MonitorNode::on_sample(const msg::TorqueCommand& sample) {
   // with a non-finite torque never appears in the trace; the first valid answer per state wins.
   const auto& ids = config_.accepted_controller_ids;
   if (std::find(ids.begin(), ids.end(), sample.controller_id()) == ids.end()) return;
-  for (int j = 0; j < kJointCount; ++j) {
-    if (!std::isfinite(sample.torque()[j])) return;
-  }
+  if (!torque_is_finite(sample)) return;
   std::lock_guard<std::mutex> lock(mutex_);
   ++commands_seen_;
   if (sample.state_seq() < next_row_) return;
