@@ -9,3 +9,7 @@ add_executable(scara_inproc src/inproc_main.cpp)
 target_link_libraries(scara_inproc PRIVATE scara::inproc_loop scara::scenario scara::monitor_report
                                           CLI11::CLI11 spdlog::spdlog)
 scara_set_warnings(scara_inproc)
+
+add_executable(scara_paper_tables src/paper_tables_main.cpp)
+target_link_libraries(scara_paper_tables PRIVATE scara::inproc_loop scara::scenario CLI11::CLI11 spdlog::spdlog)
+scara_set_warnings(scara_paper_tables)

@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
     report["diverged"] = result.diverged;
     if (result.diverged) report["diverged_at_s"] = result.diverged_at_s;
     report["adaptive_weight_norm"] = controller->adaptive_weight_norm();
+    report["plant_solver_fallbacks"] = plant.fallback_steps();
     scara::write_report(out_dir + "/report.json", report);
     if (!quiet) print_summary(run, result, out_dir);
     return result.diverged ? 3 : 0;

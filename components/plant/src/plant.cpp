@@ -74,21 +74,41 @@ JointVector solve_gauss_seidel(const JointMatrix& a, const JointVector& b, const
   return v;
 }
 
-// Active-set Newton for A v + F(v) ∋ b: guess which joints stick (v_j = 0) and which slide
-// with which sign, solve the smooth equations of the sliding ones by Newton, then check that
-// each sticking joint's friction lies within ±f_s and each sliding joint kept its sign; move
-// the joints that violate this and repeat. Warm-started from the previous step's velocity,
-// it usually settles in one round. Returns false if it did not settle.
-bool solve_active_set(const JointMatrix& a, const JointVector& b, const std::array<Stribeck, kJointCount>& law,
-                      JointVector& v) {
+// One inner step's velocity problem. With A0 = M̃/h and b0 = M̃ v/h + τ − C̃ v − G̃ it reads
+//   A0 v⁺ + θ (f_v v⁺ + F(v⁺)) + (1 − θ)(f_v v + F(v)) ∋ b0,
+// per joint θ = ½ (trapezoidal, second order) while the joint slides the same way at both ends
+// of the step, θ = 1 (implicit Euler, which makes sticking exact) when it starts at rest, stops
+// or reverses within the step.
+struct VelocityProblem {
+  JointMatrix inertia_over_step;             // A0
+  JointVector rhs;                           // b0
+  JointVector viscous;                       // f_v
+  JointVector start;                         // v
+  std::array<Stribeck, kJointCount> law;
+};
+
+// Active-set Newton: guess which joints stick (v_j = 0) and which slide with which sign, solve
+// the smooth equations of the sliding ones by Newton, then check that each sticking joint's
+// friction lies within ±f_s and each sliding joint kept its sign; move the joints that violate
+// this and repeat. Warm-started from the step's initial velocity it usually settles in one
+// round. Returns false if it did not settle (the caller falls back to Gauss–Seidel).
+bool solve_active_set(const VelocityProblem& problem, JointVector& v) {
   std::array<double, kJointCount> direction{};  // 0: sticks, ±1: slides that way
-  for (int j = 0; j < kJointCount; ++j) direction[j] = sign(v(j));
+  for (int j = 0; j < kJointCount; ++j) direction[j] = sign(problem.start(j));
   for (int round = 0; round < kMaxActiveSetRounds; ++round) {
+    // Assemble A and b for this guess.
+    JointMatrix a = problem.inertia_over_step;
+    JointVector b = problem.rhs;
+    JointVector weight;
     for (int j = 0; j < kJointCount; ++j) {
+      const double start = problem.start(j);
+      weight(j) = (direction[j] != 0.0 && sign(start) == direction[j]) ? 0.5 : 1.0;
+      a(j, j) += weight(j) * problem.viscous(j);
+      b(j) -= (1.0 - weight(j)) * (problem.viscous(j) * start + sign(start) * problem.law[j].magnitude(std::abs(start)));
       if (direction[j] == 0.0) {
         v(j) = 0.0;
       } else if (direction[j] * v(j) <= 0.0) {
-        v(j) = direction[j] * 1e-6;
+        v(j) = direction[j] * 1e-9;
       }
     }
     bool converged = false;
@@ -103,8 +123,8 @@ bool solve_active_set(const JointMatrix& a, const JointVector& b, const std::arr
           residual(j) = v(j);
         } else {
           const double w = std::abs(v(j));
-          residual(j) += direction[j] * law[j].magnitude(w);
-          jacobian(j, j) += law[j].slope(w);
+          residual(j) += weight(j) * direction[j] * problem.law[j].magnitude(w);
+          jacobian(j, j) += weight(j) * problem.law[j].slope(w);
         }
       }
       const JointVector delta = jacobian.partialPivLu().solve(residual);
@@ -117,10 +137,10 @@ bool solve_active_set(const JointMatrix& a, const JointVector& b, const std::arr
     }
     if (!converged) return false;
     bool consistent = true;
-    const JointVector friction = b - a * v;  // the friction each joint must supply
+    const JointVector friction = b - a * v;  // the friction each sticking joint must supply
     for (int j = 0; j < kJointCount; ++j) {
       if (direction[j] == 0.0) {
-        if (std::abs(friction(j)) > law[j].static_force) {
+        if (std::abs(friction(j)) > problem.law[j].static_force) {
           direction[j] = sign(friction(j));
           consistent = false;
         }
@@ -209,41 +229,49 @@ void ScaraPlant::step(const JointVector& torque, double period_s) noexcept {
 
 void ScaraPlant::inner_step(double h) noexcept {
   const PlantParameters& p = parameters_;
-  const JointVector& q = state_.position;
-  const JointVector& v = state_.velocity;
+  const JointVector q = state_.position;
+  const JointVector v = state_.velocity;
+  // Configuration-dependent terms at the step's midpoint (second order in h).
+  const JointVector midpoint = q + 0.5 * h * v;
   double inertia_scale = 1.0;
   double coriolis_scale = 1.0;
   double gravity_scale = 1.0;
   if (p.uncertainty.enabled) {
-    const double wave = std::sin(p.uncertainty.angular_frequency * state_.time_s);
+    const double wave = std::sin(p.uncertainty.angular_frequency * (state_.time_s + 0.5 * h));
     inertia_scale += p.uncertainty.inertia_fraction * wave;
     coriolis_scale += p.uncertainty.coriolis_fraction * wave;
     gravity_scale += p.uncertainty.gravity_fraction * wave;
   }
   // The drive inertia is a property of the motor, not of the uncertain link model.
-  JointMatrix inertia = mass_matrix(p.model, q);
+  JointMatrix inertia = mass_matrix(p.model, midpoint);
   inertia.diagonal() -= p.model.drive_inertia;
   inertia *= inertia_scale;
   inertia.diagonal() += p.model.drive_inertia;
-  const JointVector bias = coriolis_scale * (coriolis_matrix(p.model, q, v) * v) +
+  const JointVector bias = coriolis_scale * (coriolis_matrix(p.model, midpoint, v) * v) +
                            gravity_scale * gravity_vector(p.model);
 
-  JointMatrix a = inertia / h;
-  JointVector b = a * v + applied_torque_ - bias;
+  VelocityProblem problem;
+  problem.inertia_over_step = inertia / h;
+  problem.rhs = problem.inertia_over_step * v + applied_torque_ - bias;
   JointVector next = v;
   if (!p.friction.enabled) {
-    next = a.llt().solve(b);
+    next = problem.inertia_over_step.llt().solve(problem.rhs);
   } else {
-    a.diagonal() += p.friction.viscous;
-    std::array<Stribeck, kJointCount> law;
+    problem.viscous = p.friction.viscous;
+    problem.start = v;
     for (int j = 0; j < kJointCount; ++j) {
       const double s = p.friction.stribeck_velocity(j);
-      law[j] = Stribeck{p.friction.coulomb(j), p.friction.static_(j), 1.0 / (s * s)};
+      problem.law[j] = Stribeck{p.friction.coulomb(j), p.friction.static_(j), 1.0 / (s * s)};
     }
-    if (!solve_active_set(a, b, law, next)) next = solve_gauss_seidel(a, b, law, v);
+    if (!solve_active_set(problem, next)) {
+      ++fallback_steps_;
+      JointMatrix a = problem.inertia_over_step;
+      a.diagonal() += problem.viscous;
+      next = solve_gauss_seidel(a, problem.rhs, problem.law, v);
+    }
   }
   state_.velocity = next;
-  state_.position += h * next;
+  state_.position = q + 0.5 * h * (v + next);
   // d3 end stops: the shaft stops dead at the limit.
   if (state_.position(2) < p.stroke_min) {
     state_.position(2) = p.stroke_min;

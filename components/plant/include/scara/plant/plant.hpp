@@ -71,6 +71,8 @@ class ScaraPlant {
   const JointState& state() const noexcept { return state_; }
   const JointVector& applied_torque() const noexcept { return applied_torque_; }
   bool diverged() const noexcept { return diverged_; }
+  // Inner steps where the active-set solver did not settle and Gauss–Seidel was used instead.
+  long fallback_steps() const noexcept { return fallback_steps_; }
   const PlantParameters& parameters() const noexcept { return parameters_; }
 
  private:
@@ -79,6 +81,7 @@ class ScaraPlant {
   JointState state_;
   JointVector applied_torque_ = JointVector::Zero();
   bool diverged_ = false;
+  long fallback_steps_ = 0;
 };
 
 }  // namespace scara
