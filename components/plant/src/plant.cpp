@@ -247,15 +247,21 @@ void ScaraPlant::inner_step(double h) noexcept {
   inertia.diagonal() -= p.model.drive_inertia;
   inertia *= inertia_scale;
   inertia.diagonal() += p.model.drive_inertia;
-  const JointVector bias = coriolis_scale * (coriolis_matrix(p.model, midpoint, v) * v) +
-                           gravity_scale * gravity_vector(p.model);
+  const JointVector gravity = gravity_scale * gravity_vector(p.model);
+  // The velocity-product term C(q, q̇) q̇ at a predicted midpoint velocity (friction left out of
+  // the predictor): keeps the smooth dynamics second order, and so energy drift small.
+  const Eigen::LLT<JointMatrix> inertia_factor(inertia);
+  const JointVector start_bias = coriolis_scale * (coriolis_matrix(p.model, midpoint, v) * v) + gravity;
+  const JointVector half_velocity = v + 0.5 * h * inertia_factor.solve(applied_torque_ - start_bias);
+  const JointVector bias =
+      coriolis_scale * (coriolis_matrix(p.model, midpoint, half_velocity) * half_velocity) + gravity;
 
   VelocityProblem problem;
   problem.inertia_over_step = inertia / h;
   problem.rhs = problem.inertia_over_step * v + applied_torque_ - bias;
   JointVector next = v;
   if (!p.friction.enabled) {
-    next = problem.inertia_over_step.llt().solve(problem.rhs);
+    next = v + h * inertia_factor.solve(applied_torque_ - bias);
   } else {
     problem.viscous = p.friction.viscous;
     problem.start = v;

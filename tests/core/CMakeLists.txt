@@ -1,0 +1,8 @@
+scara_add_test(trajectory_test SOURCES trajectory_test.cpp LIBS scara::trajgen_core)
+scara_add_test(metrics_test SOURCES metrics_test.cpp LIBS scara::monitor_core)
+scara_add_test(plant_test SOURCES plant_test.cpp LIBS scara::inproc_loop scara::scenario)
+scara_add_test(controller_test SOURCES controller_test.cpp allocation_counter.cpp LIBS scara::inproc_loop scara::scenario)
+scara_add_test(scenario_test SOURCES scenario_test.cpp LIBS scara::inproc_loop scara::scenario)
+scara_add_test(paper_findings_test SOURCES paper_findings_test.cpp LIBS scara::inproc_loop scara::scenario)
+scara_add_test(inproc_smoke_test SOURCES inproc_smoke_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(inproc_smoke_test scara_inproc)
