@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
   std::string out_dir = "runs/inproc";
   std::string disturbance = "on";
   bool quiet = false;
+  std::vector<std::string> overrides;
   app.add_option("--scenario", scenario_name, "scenario name (in --scenario-dir) or path to a .yaml");
   app.add_option("--scenario-dir", scenario_dir, "folder of scenario files");
   app.add_option("--controller", controller_kind, "dsc or fadsc")->check(CLI::IsMember({"dsc", "fadsc"}));
@@ -55,11 +57,14 @@ int main(int argc, char** argv) {
   app.add_option("--disturbance", disturbance, "on: friction and model uncertainty as in the scenario; off: none")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_flag("--quiet", quiet, "print nothing on success");
+  app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
   CLI11_PARSE(app, argc, argv);
 
   try {
+    std::vector<scara::ScenarioOverride> parsed;
+    for (const auto& text : overrides) parsed.push_back(scara::parse_override(text));
     scara::Scenario scenario =
-        scara::load_scenario_file(scara::resolve_scenario_path(scenario_name, scenario_dir));
+        scara::load_scenario_file(scara::resolve_scenario_path(scenario_name, scenario_dir), parsed);
     if (disturbance == "off") scara::disable_disturbance(scenario);
     if (duration_s <= 0.0) duration_s = scenario.duration_s;
 

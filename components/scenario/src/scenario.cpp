@@ -249,7 +249,43 @@ void read_trajectories(const Reader& r, TrajectoryParameters& t) {
 
 }  // namespace
 
-Scenario load_scenario_file(const std::string& path) {
+ScenarioOverride parse_override(const std::string& text) {
+  const auto equals = text.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw ScenarioError("override '" + text + "': must have the form dotted.key=value");
+  }
+  return {text.substr(0, equals), text.substr(equals + 1)};
+}
+
+namespace {
+
+void apply_override(const std::string& path, YAML::Node root, const ScenarioOverride& override_) {
+  std::vector<std::string> parts;
+  std::stringstream keys(override_.key);
+  for (std::string part; std::getline(keys, part, '.');) parts.push_back(part);
+  // Walk with copies of the handles: YAML::Node assignment would overwrite, not rebind.
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    const YAML::Node next = chain.back()[parts[i]];
+    if (!next.IsDefined() || !next.IsMap()) {
+      throw ScenarioError(path + ": override key '" + override_.key + "': '" + parts[i] + "' is not a section of the file");
+    }
+    chain.push_back(next);
+  }
+  if (!chain.back()[parts.back()].IsDefined()) {
+    throw ScenarioError(path + ": override key '" + override_.key + "': unknown key");
+  }
+  try {
+    chain.back()[parts.back()] = YAML::Load(override_.value);
+  } catch (const YAML::Exception& error) {
+    throw ScenarioError(path + ": override key '" + override_.key + "': value '" + override_.value +
+                        "' is not valid YAML: " + error.what());
+  }
+}
+
+}  // namespace
+
+Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -258,6 +294,7 @@ Scenario load_scenario_file(const std::string& path) {
   } catch (const YAML::Exception& error) {
     throw ScenarioError(path + ": not valid YAML: " + error.what());
   }
+  for (const auto& override_ : overrides) apply_override(path, root, override_);
   const Reader r(path, root);
   r.expect_keys({"name", "description", "control_period_s", "duration_s", "initial_state", "model", "plant",
                  "controllers", "trajectories"});

@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "scara/common/types.hpp"
 #include "scara/controller/dsc_controller.hpp"
@@ -33,8 +34,17 @@ struct Scenario {
   TrajectoryParameters trajectories;
 };
 
-// Reads and validates a scenario file. Throws ScenarioError.
-Scenario load_scenario_file(const std::string& path);
+// A command-line override "dotted.key=value", the value read as YAML (e.g. "controllers.fadsc.k=15",
+// "model.drive_inertia=[0, 0, 0, 0]"). The key must already exist in the file.
+struct ScenarioOverride {
+  std::string key;
+  std::string value;
+};
+// Parses "key=value"; throws ScenarioError naming the text if there is no '='.
+ScenarioOverride parse_override(const std::string& text);
+
+// Reads and validates a scenario file, after applying the overrides. Throws ScenarioError.
+Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioOverride>& overrides = {});
 // NAME → DIR/NAME.yaml; a value containing '/' or ending in .yaml is taken as a path.
 std::string resolve_scenario_path(const std::string& name_or_path, const std::string& scenario_directory);
 
