@@ -43,6 +43,9 @@ std::optional<std::string> validate(const ScaraParameters& p) {
     return "link lengths must be finite and > 0";
   }
   if (!std::isfinite(p.tool_radius) || p.tool_radius < 0.0) return "tool radius must be >= 0";
+  if (p.tool_radius == 0.0 && !(p.drive_inertia(3) > 0.0)) {
+    return "joint 4 needs inertia: a tool radius > 0 or a joint-4 drive inertia > 0 (else M is singular)";
+  }
   if (!std::isfinite(p.gravity) || p.gravity < 0.0) return "gravity must be finite and >= 0";
   if (!std::isfinite(p.base_height)) return "base height must be finite";
   for (int j = 0; j < kJointCount; ++j) {
