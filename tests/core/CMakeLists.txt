@@ -6,3 +6,5 @@ scara_add_test(scenario_test SOURCES scenario_test.cpp LIBS scara::inproc_loop s
 scara_add_test(paper_findings_test SOURCES paper_findings_test.cpp LIBS scara::inproc_loop scara::scenario)
 scara_add_test(inproc_smoke_test SOURCES inproc_smoke_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(inproc_smoke_test scara_inproc)
+scara_add_test(figures_test SOURCES figures_test.cpp LIBS "")
+add_dependencies(figures_test scara_inproc)
