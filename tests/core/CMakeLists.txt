@@ -8,3 +8,4 @@ scara_add_test(inproc_smoke_test SOURCES inproc_smoke_test.cpp LIBS nlohmann_jso
 add_dependencies(inproc_smoke_test scara_inproc)
 scara_add_test(figures_test SOURCES figures_test.cpp LIBS "")
 add_dependencies(figures_test scara_inproc)
+scara_add_test(latency_histogram_test SOURCES latency_histogram_test.cpp LIBS scara::monitor_core)
