@@ -53,11 +53,8 @@ std::string fuzzy_input_name(const FuzzyInput& input) {
 }
 
 std::optional<std::string> validate(const FadscParameters& p) {
-  if (!std::isfinite(p.first_surface_gain) || p.first_surface_gain <= 0.0) return "c1 must be > 0";
-  if (!std::isfinite(p.second_surface_gain) || p.second_surface_gain <= 0.0) return "c2 must be > 0";
-  if (!std::isfinite(p.filter_time_constant) || p.filter_time_constant <= 0.0 ||
-      p.filter_time_constant >= 2.0 / 3.0) {
-    return "u must satisfy 0 < u < 2/3 (the stability condition after eq. 28)";
+  if (auto error = validate_surface_gains(p.first_surface_gain, p.second_surface_gain, p.filter_time_constant)) {
+    return error;
   }
   if (!std::isfinite(p.adaptation_gain) || p.adaptation_gain <= 0.0) return "m must be > 0";
   if (!std::isfinite(p.leakage) || p.leakage < 0.0) return "the leakage k must be >= 0";

@@ -10,10 +10,23 @@
 // the exact update is α1 ← x̄2 + (α1 − x̄2) e^{−T/u}.
 
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include "scara/common/types.hpp"
 
 namespace scara {
+
+// The rules both controllers' surface gains obey: c1 > 0, c2 > 0 and 0 < u < 2/3, the paper's
+// condition after eq. 28. Returns the first rule broken.
+inline std::optional<std::string> validate_surface_gains(double c1, double c2, double u) {
+  if (!std::isfinite(c1) || c1 <= 0.0) return "c1 must be > 0";
+  if (!std::isfinite(c2) || c2 <= 0.0) return "c2 must be > 0";
+  if (!std::isfinite(u) || u <= 0.0 || u >= 2.0 / 3.0) {
+    return "u must satisfy 0 < u < 2/3 (the stability condition after eq. 28)";
+  }
+  return std::nullopt;
+}
 
 struct SurfaceSignals {
   JointVector first_surface;       // S1
