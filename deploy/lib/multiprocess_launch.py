@@ -107,6 +107,9 @@ def main(args, rest, repo):
         "plant": [binary(build_dir, "plant"), *common, *discovery, "--clock", options.clock,
                   "--disturbance", args.disturbance],
     }
+    for node in NODES:
+        for override in getattr(args, "set", None) or []:
+            commands[node] += ["--set", override]  # every node loads the same scenario
     if args.duration is not None:
         commands["plant"] += ["--duration", repr(args.duration)]
     if options.deadline_fraction is not None:

@@ -7,7 +7,16 @@ add_executable(scara_rogue_commander rogue_commander.cpp)
 target_link_libraries(scara_rogue_commander PRIVATE scara::dds_common scara::msgs_fastdds CLI11::CLI11 spdlog::spdlog)
 scara_set_warnings(scara_rogue_commander)
 
-scara_add_test(dds_loop_test SOURCES dds_loop_test.cpp LIBS nlohmann_json::nlohmann_json LABELS dds TIMEOUT 180)
+# As scara_add_test, plus RUN_SERIAL: these tests run four processes and a real-time loop each,
+# and CI runs ctest -j2 on 2 cores; sharing the cores with another test would turn the realtime
+# tests' miss counts into a measure of the neighbour.
+add_executable(dds_loop_test dds_loop_test.cpp)
+target_link_libraries(dds_loop_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(dds_loop_test PRIVATE SCARA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                 SCARA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+scara_set_warnings(dds_loop_test)
+gtest_discover_tests(dds_loop_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                     PROPERTIES TIMEOUT 180 LABELS dds RUN_SERIAL TRUE DISCOVERY_TIMEOUT 30)
 # The end-to-end tests run the binaries; build them first.
 add_dependencies(dds_loop_test scara_plant scara_controller scara_trajgen scara_monitor scara_inproc
                  scara_rogue_commander)

@@ -30,6 +30,7 @@ void expect_same_run(const nlohmann::json& dds, const nlohmann::json& in) {
   EXPECT_NEAR(dds["duration_s"].get<double>(), in["duration_s"].get<double>(), kTolerance);
   EXPECT_NEAR(dds["adaptive_weight_norm"].get<double>(), in["adaptive_weight_norm"].get<double>(), 1e-9);
   EXPECT_EQ(dds["diverged"], in["diverged"]);
+  EXPECT_EQ(dds["plant_solver_fallbacks"], in["plant_solver_fallbacks"]);
 }
 
 void run_lockstep_vs_inproc(const std::string& name, int domain, std::vector<std::string> options,

@@ -1,11 +1,20 @@
 // scara_controller: a DSC or FADSC tracking controller on DDS; answers each state with a torque.
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include "controller_node.hpp"
 #include "scara/dds/signals.hpp"
+
+namespace {
+std::vector<scara::ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
+  std::vector<scara::ScenarioOverride> parsed;
+  for (const auto& text : texts) parsed.push_back(scara::parse_override(text));
+  return parsed;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"SCARA controller node: answers every joint state with a torque command"};
@@ -25,12 +34,14 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--discovery-timeout", options.discovery_timeout_s, "seconds to wait for the plant and monitor")
       ->check(CLI::PositiveNumber);
+  std::vector<std::string> overrides;
+  app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
   CLI11_PARSE(app, argc, argv);
 
   scara::dds::install_stop_signals();
   try {
     const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
-    scara::Scenario scenario = scara::load_scenario_file(scenario_path);
+    scara::Scenario scenario = scara::load_scenario_file(scenario_path, parse_overrides(overrides));
     if (disturbance == "off") scara::disable_disturbance(scenario);
     options.domain = scara::dds::resolve_domain(domain, config);
     scara::controller_node::ControllerNode node(scenario, config, options);

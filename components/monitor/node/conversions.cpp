@@ -46,6 +46,7 @@ PlantFigures from_msg(const msg::Metrics& m) noexcept {
   f.diverged = m.diverged();
   f.diverged_at_s = m.diverged_at_s();
   f.safe_stop = m.safe_stop();
+  f.plant_solver_fallbacks = m.plant_solver_fallbacks();
   f.latency_samples = m.latency_samples();
   f.latency_ns = {m.latency_p50_ns(), m.latency_p90_ns(), m.latency_p99_ns(), m.latency_p999_ns(), m.latency_max_ns()};
   return f;

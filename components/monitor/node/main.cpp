@@ -1,12 +1,21 @@
 // scara_monitor: records the distributed loop; writes report.json and trace.csv.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include "monitor_node.hpp"
 #include "scara/dds/signals.hpp"
+
+namespace {
+std::vector<scara::ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
+  std::vector<scara::ScenarioOverride> parsed;
+  for (const auto& text : texts) parsed.push_back(scara::parse_override(text));
+  return parsed;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"SCARA monitor node: tracking metrics, trace and report of the distributed loop"};
@@ -30,12 +39,14 @@ int main(int argc, char** argv) {
   app.add_option("--disturbance", disturbance, "on or off (for the report)")->check(CLI::IsMember({"on", "off"}));
   app.add_option("--final-timeout", options.final_timeout_s, "seconds to wait for stragglers after the plant ends")
       ->check(CLI::PositiveNumber);
+  std::vector<std::string> overrides;
+  app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
   CLI11_PARSE(app, argc, argv);
 
   scara::dds::install_stop_signals();
   try {
     const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
-    const scara::Scenario scenario = scara::load_scenario_file(scenario_path);
+    const scara::Scenario scenario = scara::load_scenario_file(scenario_path, parse_overrides(overrides));
     options.domain = scara::dds::resolve_domain(domain, config);
     options.run.scenario = scenario.name;
     options.run.disturbance = disturbance == "on";

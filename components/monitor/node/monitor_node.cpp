@@ -180,6 +180,7 @@ nlohmann::json MonitorNode::run() {
   report["diverged"] = f.diverged;
   if (f.diverged) report["diverged_at_s"] = f.diverged_at_s;
   report["safe_stop"] = f.safe_stop;
+  report["plant_solver_fallbacks"] = f.plant_solver_fallbacks;
   report["adaptive_weight_norm"] = last_weight_norm_;
   report["deadline_misses"] = f.deadline_misses;
   report["deadline_miss_detail"] = {{"max_consecutive", f.max_consecutive_misses},

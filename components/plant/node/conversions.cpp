@@ -48,6 +48,7 @@ void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& 
   out.diverged(figures.diverged);
   out.diverged_at_s(figures.diverged_at_s);
   out.safe_stop(figures.safe_stop);
+  out.plant_solver_fallbacks(figures.plant_solver_fallbacks);
   out.latency_samples(figures.latency.samples);
   out.latency_p50_ns(figures.latency.p50_ns);
   out.latency_p90_ns(figures.latency.p90_ns);

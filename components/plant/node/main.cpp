@@ -1,6 +1,7 @@
 // scara_plant: the simulated SCARA arm on DDS; owns the clock of the distributed loop.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -8,6 +9,14 @@
 #include "plant_node.hpp"
 #include "scara/dds/realtime.hpp"
 #include "scara/dds/signals.hpp"
+
+namespace {
+std::vector<scara::ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
+  std::vector<scara::ScenarioOverride> parsed;
+  for (const auto& text : texts) parsed.push_back(scara::parse_override(text));
+  return parsed;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"SCARA plant node: publishes the joint state, applies torque commands"};
@@ -46,12 +55,14 @@ int main(int argc, char** argv) {
   app.add_option("--rt-priority", fifo_priority, "SCHED_FIFO priority of the loop (0: none)")->check(CLI::Range(0, 99));
   app.add_option("--cpu", cpu, "pin the loop thread to this CPU (-1: none)");
   app.add_flag("!--no-mlock", lock_memory, "do not mlockall");
+  std::vector<std::string> overrides;
+  app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
   CLI11_PARSE(app, argc, argv);
 
   scara::dds::install_stop_signals();
   try {
     const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
-    scara::Scenario scenario = scara::load_scenario_file(scenario_path);
+    scara::Scenario scenario = scara::load_scenario_file(scenario_path, parse_overrides(overrides));
     if (disturbance == "off") scara::disable_disturbance(scenario);
     options.clock = clock == "realtime" ? scara::plant_node::ClockMode::kRealtime
                                         : scara::plant_node::ClockMode::kLockstep;

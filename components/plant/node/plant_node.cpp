@@ -243,6 +243,7 @@ RunFigures PlantNode::run() {
   slot_.store(slot_word(static_cast<std::uint64_t>(periods_), kClosed), std::memory_order_release);
 
   figures.deadline_misses = misses;
+  figures.plant_solver_fallbacks = static_cast<std::uint64_t>(plant_.fallback_steps());
   figures.rejected.non_finite = rejected_non_finite_.load();
   figures.rejected.stale = rejected_stale_.load();
   figures.rejected.unknown_controller = rejected_unknown_.load();

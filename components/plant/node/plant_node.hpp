@@ -71,6 +71,7 @@ struct RunFigures {
   bool diverged = false;
   double diverged_at_s = 0.0;
   bool safe_stop = false;
+  std::uint64_t plant_solver_fallbacks = 0;
   bool interrupted = false;      // stopped by a signal before the last period
   bool controller_silent = false;  // lockstep watchdog fired
   LatencySummary latency;

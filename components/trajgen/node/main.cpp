@@ -1,11 +1,20 @@
 // scara_trajgen: the desired trajectory on DDS, clocked by the plant's state stream.
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include "scara/dds/signals.hpp"
 #include "trajgen_node.hpp"
+
+namespace {
+std::vector<scara::ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
+  std::vector<scara::ScenarioOverride> parsed;
+  for (const auto& text : texts) parsed.push_back(scara::parse_override(text));
+  return parsed;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"SCARA trajectory generator node: publishes the joint reference"};
@@ -21,12 +30,14 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--discovery-timeout", options.discovery_timeout_s, "seconds to wait for controller and monitor")
       ->check(CLI::PositiveNumber);
+  std::vector<std::string> overrides;
+  app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
   CLI11_PARSE(app, argc, argv);
 
   scara::dds::install_stop_signals();
   try {
     const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
-    const scara::Scenario scenario = scara::load_scenario_file(scenario_path);
+    const scara::Scenario scenario = scara::load_scenario_file(scenario_path, parse_overrides(overrides));
     options.domain = scara::dds::resolve_domain(domain, config);
     scara::trajgen_node::TrajgenNode node(scenario, config, options);
     spdlog::info("scara_trajgen: trajectory {} on domain {}, lookahead {}, waiting for readers", options.trajectory,
