@@ -14,6 +14,7 @@ endif()
 
 option(SCARA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SCARA_BUILD_DDS "Build the Fast DDS nodes and executables" ON)
+option(SCARA_BUILD_BENCH "Build the benchmarks in bench/ (needs Google Benchmark)" ON)
 
 include(cmake/warnings.cmake)
 
@@ -36,6 +37,10 @@ add_subdirectory(components/inproc)
 if(SCARA_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/components/dds/CMakeLists.txt)
   add_subdirectory(idl)
   add_subdirectory(components/dds)
+endif()
+
+if(SCARA_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
 endif()
 
 if(SCARA_BUILD_TESTS)

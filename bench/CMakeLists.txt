@@ -1,0 +1,22 @@
+# Benchmarks: never run by ctest. bench/run runs them and writes docs/benchmarks.md.
+find_package(benchmark 1.7 QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "Google Benchmark not found: bench/ targets skipped")
+  return()
+endif()
+
+# The cores a benchmark touches, and where the scenario files are.
+add_library(scara_bench_fixtures INTERFACE)
+target_include_directories(scara_bench_fixtures INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(scara_bench_fixtures INTERFACE scara::inproc_loop scara::scenario)
+target_compile_definitions(scara_bench_fixtures INTERFACE SCARA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Google Benchmark timings of controller, fuzzy basis, plant and in-process loop.
+add_executable(scara_controller_bench controller_bench.cpp allocation_counter.cpp)
+target_link_libraries(scara_controller_bench PRIVATE scara_bench_fixtures benchmark::benchmark)
+scara_set_warnings(scara_controller_bench)
+
+# Fixed-work driver for valgrind --tool=callgrind (instructions per update, load-independent).
+add_executable(scara_bench_instructions instruction_driver.cpp)
+target_link_libraries(scara_bench_instructions PRIVATE scara_bench_fixtures)
+scara_set_warnings(scara_bench_instructions)
