@@ -6,10 +6,13 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "scara/common/types.hpp"
+#include "scara/monitor/latency_histogram.hpp"
+#include "scara/monitor/timing_monitor.hpp"
 #include "scara/monitor/tracking_metrics.hpp"
 
 namespace scara {
@@ -29,6 +32,29 @@ nlohmann::json make_report(const RunDescription& run, const TrackingMetrics& met
 // naming the path when it cannot be written.
 void write_report(const std::string& path, const nlohmann::json& report);
 
+// The timing part of report.json (docs/report-schema.md): "deadline_miss_sources", "miss_timeline"
+// (at most `list_cap` events per source), "monitor_latency_us", "plant_wake_jitter_us",
+// "controller_compute_us", "arrivals".
+nlohmann::json timing_report(const TimingMonitor& timing, std::size_t list_cap = 1000);
+// Percentiles of a histogram in microseconds: {"p50", "p90", "p99", "p999", "max", "samples"}.
+nlohmann::json percentiles_us(const LatencyHistogram& histogram);
+
+// latency_histogram.csv: "bin_us,count", one line per non-empty bin (bin_us = the bin's lower edge).
+void write_histogram_csv(const std::string& path, const LatencyHistogram& histogram);
+// deadline_misses.csv: "t,period,source", every stored event in period order.
+void write_misses_csv(const std::string& path, const MissTimeline& timeline);
+// Writes `text` to `path` atomically (temporary file, then rename); throws naming the path.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+// A trace row read back.
+struct TraceRow {
+  double t = 0.0;
+  JointVector q = JointVector::Zero(), qd = JointVector::Zero(), tau = JointVector::Zero();
+};
+// Reads the complete rows of a trace.csv (a trailing partial row, as a killed writer may leave,
+// is ignored). Returns no rows when the file is missing or has no header.
+std::vector<TraceRow> read_trace(const std::string& path);
+
 // trace.csv: one row per control period, flushed as it goes so a killed writer leaves every
 // complete row readable. Columns: t, q1..q4, qd1..qd4, tau1..tau4. Rows are collected in a
 // buffer and handed to the kernel whole, in one write(2), every `rows_per_flush` rows: a
@@ -36,7 +62,9 @@ void write_report(const std::string& path, const nlohmann::json& report);
 class TraceWriter {
  public:
   // Throws std::runtime_error naming the path when it cannot be created.
-  explicit TraceWriter(const std::string& path, int rows_per_flush = 100);
+  // `append`: keep the complete rows of an existing trace (a killed monitor's), cut a trailing
+  // partial row, and append after them; otherwise start a new file.
+  explicit TraceWriter(const std::string& path, int rows_per_flush = 100, bool append = false);
   ~TraceWriter();
   TraceWriter(const TraceWriter&) = delete;
   TraceWriter& operator=(const TraceWriter&) = delete;
