@@ -124,9 +124,12 @@ void ControllerNode::on_reference(const msg::JointReference& reference) {
 void ControllerNode::answer_locked(const msg::JointState& state, const JointReference& reference) {
   const auto k = static_cast<std::int64_t>(state.seq());
   const double t = static_cast<double>(k) * period_s_;  // t_k = k T, as in the in-process loop
+  const std::int64_t compute_start_ns = dds::monotonic_ns();
   const JointVector torque = controller_->update(t, from_msg(state), reference);
+  const std::int64_t compute_end_ns = dds::monotonic_ns();
   to_msg(torque, state, commands_sent_, options_.controller_id, controller_->adaptive_weight_norm(),
-         dds::monotonic_ns(), command_msg_);
+         compute_end_ns, command_msg_);
+  set_compute_time(compute_end_ns - compute_start_ns, command_msg_);  // the monitor's compute-time figures
   command_writer_->write(&command_msg_);
   last_answered_ = k;
   ++commands_sent_;

@@ -35,4 +35,8 @@ void to_msg(const JointVector& torque, const msg::JointState& answered, std::uin
   out.adaptive_weight_norm(adaptive_weight_norm);
 }
 
+void set_compute_time(std::int64_t compute_time_ns, msg::TorqueCommand& out) noexcept {
+  out.compute_time_ns(compute_time_ns);
+}
+
 }  // namespace scara::controller_node

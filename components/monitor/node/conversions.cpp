@@ -24,6 +24,11 @@ JointVector torque_of(const msg::TorqueCommand& command) noexcept {
   return out;
 }
 
+std::int64_t compute_time_of(const msg::TorqueCommand& command) noexcept {
+  // 0 from a writer that does not measure (an older controller, a test's rogue): not a measurement.
+  return command.compute_time_ns() > 0 ? command.compute_time_ns() : -1;
+}
+
 bool torque_is_finite(const msg::TorqueCommand& command) noexcept {
   for (int j = 0; j < kJointCount; ++j) {
     if (!std::isfinite(command.torque()[j])) return false;

@@ -11,6 +11,7 @@ struct PlantFigures;  // monitor_node.hpp
 JointVector position_of(const msg::JointState& state) noexcept;
 JointVector position_of(const msg::JointReference& reference) noexcept;
 JointVector torque_of(const msg::TorqueCommand& command) noexcept;
+std::int64_t compute_time_of(const msg::TorqueCommand& command) noexcept;  // update() time, ns (< 0: none)
 bool torque_is_finite(const msg::TorqueCommand& command) noexcept;
 PlantFigures from_msg(const msg::Metrics& metrics) noexcept;
 

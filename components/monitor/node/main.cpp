@@ -30,7 +30,9 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_path, "scenario file (.yaml)")->required()->check(CLI::ExistingFile);
   app.add_option("--dds-config", dds_config, "topics/QoS/domain config")->check(CLI::ExistingFile);
   app.add_option("--domain", domain, "DDS domain id (default: the config's)")->check(CLI::Range(0, 232));
-  app.add_option("--out", options.out_dir, "output folder for report.json and trace.csv");
+  bool out_given = false;
+  app.add_option("--out", options.out_dir, "output folder for report.json and trace.csv")
+      ->each([&](const std::string&) { out_given = true; });
   app.add_option("--controller", options.run.controller, "controller kind (for the report)")
       ->check(CLI::IsMember({"dsc", "fadsc"}));
   app.add_option("--trajectory", options.run.trajectory, "trajectory (for the report)")->check(CLI::IsMember({1, 2}));
@@ -38,6 +40,13 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--disturbance", disturbance, "on or off (for the report)")->check(CLI::IsMember({"on", "off"}));
   app.add_option("--final-timeout", options.final_timeout_s, "seconds to wait for stragglers after the plant ends")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--watch", options.watch,
+               "attach to a running deployment (joins late, takes no part in lockstep flow control); "
+               "writes its own report into --out (default runs/watch-<domain>)");
+  app.add_flag("--resume", options.resume,
+               "a restarted monitor: keep the complete rows of --out/trace.csv and append after them");
+  app.add_option("--status-every", options.status_every_s, "seconds between status.json rewrites / status lines")
       ->check(CLI::PositiveNumber);
   std::vector<std::string> overrides;
   app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
@@ -50,6 +59,7 @@ int main(int argc, char** argv) {
     options.domain = scara::dds::resolve_domain(domain, config);
     options.run.scenario = scenario.name;
     options.run.disturbance = disturbance == "on";
+    if (options.watch && !out_given) options.out_dir = "runs/watch-" + std::to_string(options.domain);
     std::filesystem::create_directories(options.out_dir);
     scara::monitor_node::MonitorNode node(scenario, config, options);
     spdlog::info("scara_monitor: domain {}, writing to {}", options.domain, options.out_dir);
@@ -57,6 +67,7 @@ int main(int argc, char** argv) {
     spdlog::info("scara_monitor: {} periods, {} lost samples, {} deadline misses, complete {}",
                  report["periods"].get<long long>(), report["lost_samples"].get<long long>(),
                  report["deadline_misses"].get<long long>(), report["complete"].get<bool>());
+    if (options.watch) return 0;  // a watcher's view is partial by design; its report says which part
     return report["complete"].get<bool>() ? 0 : 1;
   } catch (const std::exception& error) {
     spdlog::error("scara_monitor: {}", error.what());

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <thread>
+
+#include <spdlog/spdlog.h>
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
@@ -15,6 +18,21 @@
 namespace scara::monitor_node {
 
 using namespace eprosima::fastdds::dds;
+
+namespace {
+TimingMonitor::Config timing_config(const Scenario& scenario, const dds::DdsConfig& config, const Options& options) {
+  TimingMonitor::Config c;
+  c.period_ns = static_cast<std::int64_t>(std::llround(scenario.control_period_s * 1e9));
+  c.late_after_ns = 2 * c.period_ns;  // an arrival more than two periods after the previous one
+  c.realtime = options.run.clock == "realtime";
+  c.reference_lookahead = config.reference_lookahead;
+  return c;
+}
+
+nlohmann::json joints_json(const JointVector& v) {
+  return nlohmann::json::array({v(0), v(1), v(2), v(3)});
+}
+}  // namespace
 
 template <typename Sample>
 class MonitorNode::Listener : public DataReaderListener {
@@ -33,9 +51,23 @@ class MonitorNode::Listener : public DataReaderListener {
 };
 
 MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config, Options options)
-    : scenario_(scenario), config_(config), options_(std::move(options)), period_s_(scenario.control_period_s) {
+    : scenario_(scenario),
+      config_(config),
+      options_(std::move(options)),
+      period_s_(scenario.control_period_s),
+      timing_(timing_config(scenario_, config_, options_)) {
   rows_.reserve(static_cast<std::size_t>(std::llround(scenario_.duration_s / period_s_)) + 16);
-  trace_ = std::make_unique<TraceWriter>(options_.out_dir + "/trace.csv");
+  if (options_.resume) {
+    // A restarted monitor: the killed one's complete rows stay, count in the metrics, and recording
+    // goes on after the last of them.
+    for (const TraceRow& row : read_trace(options_.out_dir + "/trace.csv")) {
+      metrics_.add(row.q - row.qd, period_s_);
+      held_torque_ = row.tau;
+      resume_next_ = std::llround(row.t / period_s_) + 1;
+      ++resumed_rows_;
+    }
+  }
+  trace_ = std::make_unique<TraceWriter>(options_.out_dir + "/trace.csv", 100, options_.resume);
   state_listener_ = std::make_unique<Listener<msg::JointState>>(*this);
   reference_listener_ = std::make_unique<Listener<msg::JointReference>>(*this);
   command_listener_ = std::make_unique<Listener<msg::TorqueCommand>>(*this);
@@ -50,8 +82,10 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
   p.reader(p.topic(config_.command, TypeSupport(new msg::TorqueCommandPubSubType())), deep, command_listener_.get());
   p.reader(p.topic(config_.controller_status, TypeSupport(new msg::ControllerStatusPubSubType())),
            config_.controller_status.reader_profile, status_listener_.get());
-  progress_writer_ = p.writer(p.topic(config_.monitor_status, TypeSupport(new msg::MonitorStatusPubSubType())),
-                              config_.monitor_status.writer_profile);
+  if (!options_.watch) {  // a watcher must not take part in the lockstep flow control
+    progress_writer_ = p.writer(p.topic(config_.monitor_status, TypeSupport(new msg::MonitorStatusPubSubType())),
+                                config_.monitor_status.writer_profile);
+  }
   p.reader(p.topic(config_.metrics, TypeSupport(new msg::MetricsPubSubType())), config_.metrics.reader_profile,
            metrics_listener_.get());
 }
@@ -64,7 +98,11 @@ MonitorNode::Row& MonitorNode::row_locked(std::uint64_t k) {
 }
 
 void MonitorNode::on_sample(const msg::JointState& sample) {
+  const std::int64_t arrival_ns = dds::monotonic_ns();
   std::lock_guard<std::mutex> lock(mutex_);
+  timing_.on_state(sample.seq(), arrival_ns, sample.send_time_ns(), sample.previous_latency_ns(),
+                   sample.deadline_misses(), sample.wake_late_ns());
+  if (first_state_seq_ < 0) first_state_seq_ = static_cast<std::int64_t>(sample.seq());
   if (sample.seq() < next_row_) return;
   Row& row = row_locked(sample.seq());
   if (row.has_state) ++duplicates_;
@@ -73,7 +111,10 @@ void MonitorNode::on_sample(const msg::JointState& sample) {
 }
 
 void MonitorNode::on_sample(const msg::JointReference& sample) {
+  const std::int64_t arrival_ns = dds::monotonic_ns();
   std::lock_guard<std::mutex> lock(mutex_);
+  timing_.on_reference(sample.seq(), arrival_ns);
+  if (first_reference_seq_ < 0) first_reference_seq_ = static_cast<std::int64_t>(sample.seq());
   if (sample.seq() < next_row_) return;
   Row& row = row_locked(sample.seq());
   row.has_reference = true;
@@ -88,6 +129,11 @@ void MonitorNode::on_sample(const msg::TorqueCommand& sample) {
   if (!torque_is_finite(sample)) return;
   std::lock_guard<std::mutex> lock(mutex_);
   ++commands_seen_;
+  timing_.on_command(sample.controller_id(), compute_time_of(sample));
+  if (static_cast<std::int64_t>(sample.state_seq()) > newest_command_seq_) {
+    newest_command_seq_ = static_cast<std::int64_t>(sample.state_seq());
+    active_controller_id_ = sample.controller_id();
+  }
   if (sample.state_seq() < next_row_) return;
   Row& row = row_locked(sample.state_seq());
   if (row.has_command) return;
@@ -108,7 +154,26 @@ void MonitorNode::on_sample(const msg::Metrics& sample) {
   final_ = from_msg(sample);
 }
 
+void MonitorNode::start_locked() {
+  // The first period: the oldest one both the state and the reference writer still hold (0 for a
+  // monitor present from the start), or after the rows of a resumed trace.
+  if (started_ || first_state_seq_ < 0 || first_reference_seq_ < 0) return;
+  started_ = true;
+  next_row_ = static_cast<std::uint64_t>(std::max({first_state_seq_, first_reference_seq_, resume_next_}));
+  recording_from_ = static_cast<std::int64_t>(next_row_);
+  progress_published_ = next_row_;
+  if (next_row_ > 0 || resumed_rows_ > 0) {
+    spdlog::info("scara_monitor: joined late: first state received is period {} (t = {:.3f} s); figures start at "
+                 "period {} (t = {:.3f} s){}",
+                 first_state_seq_, static_cast<double>(first_state_seq_) * period_s_, next_row_,
+                 static_cast<double>(next_row_) * period_s_,
+                 resumed_rows_ > 0 ? fmt::format("; {} rows kept from the earlier trace", resumed_rows_) : "");
+  }
+}
+
 void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
+  start_locked();
+  if (!started_ && !force) return;
   while (next_row_ < limit && next_row_ < rows_.size()) {
     Row& row = rows_[static_cast<std::size_t>(next_row_)];
     const bool answered = row.has_command || newest_command_state_ > static_cast<std::int64_t>(next_row_);
@@ -122,6 +187,8 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
     if (row.has_state && row.has_reference) {
       const double t = static_cast<double>(next_row_) * period_s_;
       metrics_.add(row.position - row.desired, period_s_);
+      current_error_ = (row.position - row.desired).cwiseAbs();
+      ++rows_written_;
       trace_->write(t, row.position, row.desired, held_torque_);
     }
     ++next_row_;
@@ -135,6 +202,7 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
 }
 
 void MonitorNode::publish_progress_locked(bool always) {
+  if (progress_writer_ == nullptr) return;  // --watch
   if (!always && next_row_ < progress_published_ + 32) return;
   progress_published_ = next_row_;
   progress_msg_.seq(progress_msg_.seq() + 1);
@@ -142,6 +210,60 @@ void MonitorNode::publish_progress_locked(bool always) {
   progress_msg_.send_time_ns(dds::monotonic_ns());
   progress_msg_.rows_recorded(next_row_);
   progress_writer_->write(&progress_msg_);
+}
+
+nlohmann::json MonitorNode::status_locked(const char* state) const {
+  const auto& tl = timing_.timeline();
+  const std::uint64_t period = next_row_ > 0 ? next_row_ - 1 : 0;
+  return {{"schema", 1},
+          {"state", state},
+          {"mode", options_.watch ? "watch" : (options_.resume ? "resume" : "run")},
+          {"domain", options_.domain},
+          {"updated_unix_s", static_cast<double>(std::time(nullptr))},
+          {"updated_mono_ns", dds::monotonic_ns()},
+          {"joined_at_period", first_state_seq_},
+          {"first_period", recording_from_},
+          {"rows_recorded", next_row_},
+          {"period", rows_written_ > 0 ? static_cast<std::int64_t>(period) : -1},
+          {"sim_time_s", rows_written_ > 0 ? static_cast<double>(period) * period_s_ : 0.0},
+          {"periods_total", final_ ? static_cast<std::int64_t>(final_->periods)
+                                   : static_cast<std::int64_t>(std::llround(scenario_.duration_s / period_s_))},
+          {"active_controller_id", active_controller_id_},
+          {"deadline_misses", {{"plant", timing_.plant_misses_seen()},
+                               {"state_late", tl.count(MissSource::kStateLate)},
+                               {"state_gap", tl.count(MissSource::kStateGap)},
+                               {"reference_late", tl.count(MissSource::kReferenceLate)},
+                               {"reference_gap", tl.count(MissSource::kReferenceGap)}}},
+          {"tracking_error", joints_json(current_error_)},
+          {"mape", joints_json(metrics_.mape())},
+          {"iae", joints_json(metrics_.iae())},
+          {"iae_mean", joints_json(metrics_.iae_mean())},
+          {"adaptive_weight_norm", last_weight_norm_},
+          {"latency_us", {{"p50", static_cast<double>(timing_.latency().percentile_ns(0.5)) / 1e3},
+                          {"p99", static_cast<double>(timing_.latency().percentile_ns(0.99)) / 1e3},
+                          {"max", static_cast<double>(timing_.latency().max_ns()) / 1e3}}}};
+}
+
+void MonitorNode::write_status_locked(const char* state, bool log) {
+  const nlohmann::json status = status_locked(state);
+  try {
+    write_file_atomically(options_.out_dir + "/status.json", status.dump() + "\n");
+  } catch (const std::exception& error) {
+    spdlog::warn("scara_monitor: {}", error.what());
+  }
+  if (!log) return;
+  if (rows_written_ == 0) {
+    spdlog::info("scara_monitor: {}: no period recorded yet", state);
+    return;
+  }
+  const auto& m = status["deadline_misses"];
+  spdlog::info("scara_monitor: t {:.3f} s period {}/{} ctrl {} | misses plant {} state late {} gap {} | "
+               "|e| {:.2e} {:.2e} {:.2e} {:.2e} | IAE/T {:.2e} {:.2e} {:.2e} {:.2e} | latency p99 {:.0f} us",
+               status["sim_time_s"].get<double>(), status["period"].get<std::int64_t>(),
+               status["periods_total"].get<std::int64_t>(), active_controller_id_, m["plant"].get<std::uint64_t>(),
+               m["state_late"].get<std::uint64_t>(), m["state_gap"].get<std::uint64_t>(), current_error_(0),
+               current_error_(1), current_error_(2), current_error_(3), metrics_.iae_mean()(0), metrics_.iae_mean()(1),
+               metrics_.iae_mean()(2), metrics_.iae_mean()(3), status["latency_us"]["p99"].get<double>());
 }
 
 nlohmann::json MonitorNode::run() {
@@ -153,6 +275,11 @@ nlohmann::json MonitorNode::run() {
     std::lock_guard<std::mutex> lock(mutex_);
     drain_locked(false, final_ ? final_->periods : static_cast<std::uint64_t>(rows_.size()));
     publish_progress_locked(false);
+    if (const std::int64_t now = dds::monotonic_ns();
+        now - last_status_ns_ >= static_cast<std::int64_t>(options_.status_every_s * 1e9)) {
+      last_status_ns_ = now;
+      write_status_locked(final_ ? "finishing" : (started_ ? "running" : "waiting"), true);
+    }
     if (final_) {
       periods = final_->periods;
       if (!final_seen_ns) final_seen_ns = dds::monotonic_ns();
@@ -173,10 +300,12 @@ nlohmann::json MonitorNode::run() {
   }
   std::lock_guard<std::mutex> lock(mutex_);
   trace_->flush();
+  if (final_) timing_.finish(final_->periods, final_->deadline_misses);
 
   nlohmann::json report = make_report(options_.run, metrics_, static_cast<std::int64_t>(periods));
   const PlantFigures f = final_.value_or(PlantFigures{});
-  report["complete"] = complete;
+  // Complete: this monitor (with the rows it resumed) saw every period from 0 on.
+  report["complete"] = complete && recording_from_ == resume_next_;
   report["diverged"] = f.diverged;
   if (f.diverged) report["diverged_at_s"] = f.diverged_at_s;
   report["safe_stop"] = f.safe_stop;
@@ -203,7 +332,31 @@ nlohmann::json MonitorNode::run() {
                                    {"commands_sent", status_->commands_sent()},
                                    {"reference_waits", status_->reference_waits()}};
   }
+  const nlohmann::json timing = timing_report(timing_);
+  for (const auto& [key, value] : timing.items()) report[key] = value;
+  const std::uint64_t recorded = resumed_rows_ + rows_written_;
+  report["coverage"] = {{"mode", options_.watch ? "watch" : (options_.resume ? "resume" : "run")},
+                        {"joined_at_period", first_state_seq_},
+                        {"first_period", recording_from_},
+                        {"resumed_rows", resumed_rows_},
+                        {"rows_recorded", rows_written_},
+                        {"trace_rows", recorded},
+                        {"not_in_trace", periods > recorded ? periods - recorded : 0},
+                        {"metrics_periods", metrics_.samples()}};
+  const std::int64_t gap = recording_from_ > resume_next_ ? recording_from_ - resume_next_ : 0;
+  report["monitor_lost"] = {{"before_join", gap},
+                            {"gap_periods", gap > 0 ? nlohmann::json::array({resume_next_, recording_from_ - 1})
+                                                    : nlohmann::json(nullptr)},
+                            {"state_gaps", timing_.states().missing()},
+                            {"reference_gaps", timing_.references().missing()}};
+  try {
+    write_histogram_csv(options_.out_dir + "/latency_histogram.csv", timing_.latency());
+    write_misses_csv(options_.out_dir + "/deadline_misses.csv", timing_.timeline());
+  } catch (const std::exception& error) {
+    spdlog::error("scara_monitor: {}", error.what());
+  }
   write_report(options_.out_dir + "/report.json", report);
+  write_status_locked("done", false);
   return report;
 }
 

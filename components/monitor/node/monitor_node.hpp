@@ -5,6 +5,11 @@
 // plus the distributed figures. The plant's final Metrics sample (authoritative for periods,
 // deadline misses, rejected commands and loop latency) ends the run.
 // Not on the real-time path: listeners store samples under a mutex; the main thread does the rest.
+// Timing (TimingMonitor core): deadline misses by source with their times, latency and wake-up
+// jitter histograms, compute time per controller -> report.json, latency_histogram.csv,
+// deadline_misses.csv. Live view: status.json rewritten atomically every second and one status
+// line in the log. It may join late (--watch, or a restarted monitor with --resume): it starts at
+// the oldest period the writers' histories still hold and says so (docs/report-schema.md).
 
 #include <array>
 #include <cstdint>
@@ -19,6 +24,7 @@
 #include "scara/dds/config.hpp"
 #include "scara/dds/participant.hpp"
 #include "scara/monitor/report.hpp"
+#include "scara/monitor/timing_monitor.hpp"
 #include "scara/monitor/tracking_metrics.hpp"
 #include "scara/scenario/scenario.hpp"
 #include "scara_msgs.h"
@@ -46,6 +52,9 @@ struct Options {
   std::string out_dir;
   int domain = 0;
   double final_timeout_s = 5.0;  // after the final Metrics, how long to wait for stragglers
+  bool watch = false;            // attach to a running deployment: no MonitorStatus (no flow control)
+  bool resume = false;           // keep the rows of an existing trace.csv (a killed monitor's) and append
+  double status_every_s = 1.0;   // status.json and the status line
 };
 
 class MonitorNode {
@@ -80,6 +89,9 @@ class MonitorNode {
   // Emits rows in order while they are complete (or `force`, up to `limit`).
   void drain_locked(bool force, std::uint64_t limit);
   void publish_progress_locked(bool always);
+  void start_locked();                       // decides the first period once both streams arrive
+  nlohmann::json status_locked(const char* state) const;
+  void write_status_locked(const char* state, bool log);
 
   Scenario scenario_;
   dds::DdsConfig config_;
@@ -98,6 +110,14 @@ class MonitorNode {
   std::optional<PlantFigures> final_;
   std::optional<msg::ControllerStatus> status_;
   std::unique_ptr<TraceWriter> trace_;
+  TimingMonitor timing_;
+  bool started_ = false;
+  std::int64_t first_state_seq_ = -1, first_reference_seq_ = -1, resume_next_ = 0, recording_from_ = -1;
+  std::uint64_t resumed_rows_ = 0, rows_written_ = 0;
+  std::int64_t newest_command_seq_ = -1;
+  std::int32_t active_controller_id_ = -1;   // the sender of the newest accepted command
+  JointVector current_error_ = JointVector::Zero();
+  std::int64_t last_status_ns_ = 0;
 
   std::unique_ptr<Listener<msg::JointState>> state_listener_;
   std::unique_ptr<Listener<msg::JointReference>> reference_listener_;

@@ -17,6 +17,13 @@ void to_msg(const JointState& state, std::uint64_t period, double sim_time_s, st
   }
 }
 
+void set_timing(std::int64_t previous_latency_ns, std::uint64_t misses_before, std::int64_t wake_late_ns,
+                msg::JointState& out) noexcept {
+  out.previous_latency_ns(previous_latency_ns);
+  out.deadline_misses(misses_before);
+  out.wake_late_ns(wake_late_ns);
+}
+
 JointVector torque_of(const msg::TorqueCommand& command) noexcept {
   JointVector torque;
   for (int j = 0; j < kJointCount; ++j) torque(j) = command.torque()[j];

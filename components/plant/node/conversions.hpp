@@ -12,6 +12,9 @@ struct RunFigures;  // plant_node.hpp
 
 void to_msg(const JointState& state, std::uint64_t period, double sim_time_s, std::int64_t send_time_ns,
             msg::JointState& out) noexcept;
+// The monitor's timing stamp on JointState k (docs/report-schema.md).
+void set_timing(std::int64_t previous_latency_ns, std::uint64_t misses_before, std::int64_t wake_late_ns,
+                msg::JointState& out) noexcept;
 JointVector torque_of(const msg::TorqueCommand& command) noexcept;
 bool torque_is_finite(const msg::TorqueCommand& command) noexcept;
 void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& out) noexcept;

@@ -173,6 +173,7 @@ RunFigures PlantNode::run() {
   for (std::int64_t k = 0; k < periods_; ++k) {
     const std::int64_t release_ns = t0 + k * period_ns;
     if (realtime) dds::sleep_until_ns(release_ns);
+    const std::int64_t wake_late_ns = realtime ? dds::monotonic_ns() - release_ns : 0;  // clock jitter
     if (dds::stop_requested()) {
       figures.interrupted = true;
       break;
@@ -193,6 +194,7 @@ RunFigures PlantNode::run() {
     const std::int64_t send_ns = dds::monotonic_ns();
     state_send_ns_[static_cast<std::size_t>(k)] = send_ns;
     to_msg(plant_.state(), period, plant_.state().time_s, send_ns, state_msg_);
+    set_timing(k > 0 ? latency_ns_[static_cast<std::size_t>(k - 1)] : -1, misses, wake_late_ns, state_msg_);
     slot_.store(slot_word(period, kOpen), std::memory_order_release);  // open before the state leaves
     state_writer_->write(&state_msg_);
 
