@@ -112,6 +112,7 @@ def main(args, rest, repo):
             commands[node] += ["--set", override]  # every node loads the same scenario
     if args.duration is not None:
         commands["plant"] += ["--duration", repr(args.duration)]
+        commands["monitor"] += ["--duration", repr(args.duration)]  # its live view's period count
     if options.deadline_fraction is not None:
         commands["plant"] += ["--deadline-fraction", repr(options.deadline_fraction)]
     if options.expect_command_writers is not None:

@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
                "a restarted monitor: keep the complete rows of --out/trace.csv and append after them");
   app.add_option("--status-every", options.status_every_s, "seconds between status.json rewrites / status lines")
       ->check(CLI::PositiveNumber);
+  double duration_s = 0.0;
+  app.add_option("--duration", duration_s, "simulated seconds of the run (for the live view; default: the scenario's)")
+      ->check(CLI::PositiveNumber);
   std::vector<std::string> overrides;
   app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
   CLI11_PARSE(app, argc, argv);
@@ -55,7 +58,8 @@ int main(int argc, char** argv) {
   scara::dds::install_stop_signals();
   try {
     const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
-    const scara::Scenario scenario = scara::load_scenario_file(scenario_path, parse_overrides(overrides));
+    scara::Scenario scenario = scara::load_scenario_file(scenario_path, parse_overrides(overrides));
+    if (duration_s > 0.0) scenario.duration_s = duration_s;
     options.domain = scara::dds::resolve_domain(domain, config);
     options.run.scenario = scenario.name;
     options.run.disturbance = disturbance == "on";
