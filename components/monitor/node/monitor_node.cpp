@@ -103,6 +103,7 @@ void MonitorNode::on_sample(const msg::JointState& sample) {
   timing_.on_state(sample.seq(), arrival_ns, sample.send_time_ns(), sample.previous_latency_ns(),
                    sample.deadline_misses(), sample.wake_late_ns());
   if (first_state_seq_ < 0) first_state_seq_ = static_cast<std::int64_t>(sample.seq());
+  last_state_arrival_ns_ = arrival_ns;
   if (sample.seq() < next_row_) return;
   Row& row = row_locked(sample.seq());
   if (row.has_state) ++duplicates_;
@@ -292,6 +293,13 @@ nlohmann::json MonitorNode::run() {
         complete = true;
         break;
       }
+    }
+    if (options_.watch && started_ && !final_ &&
+        static_cast<double>(dds::monotonic_ns() - last_state_arrival_ns_) > options_.final_timeout_s * 1e9) {
+      spdlog::warn("scara_monitor: no state for {} s: the deployment has gone; ending the watch", options_.final_timeout_s);
+      drain_locked(false, static_cast<std::uint64_t>(rows_.size()));
+      periods = next_row_;
+      break;
     }
     if (dds::stop_requested()) {
       periods = next_row_;

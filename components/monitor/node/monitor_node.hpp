@@ -118,6 +118,7 @@ class MonitorNode {
   std::int32_t active_controller_id_ = -1;   // the sender of the newest accepted command
   JointVector current_error_ = JointVector::Zero();
   std::int64_t last_status_ns_ = 0;
+  std::int64_t last_state_arrival_ns_ = 0;
 
   std::unique_ptr<Listener<msg::JointState>> state_listener_;
   std::unique_ptr<Listener<msg::JointReference>> reference_listener_;
