@@ -14,6 +14,10 @@ Options beyond deploy/launch's common ones (given after them, they arrive here i
   --deadline-fraction F         realtime: a command must arrive within F of the period (plant)
   --expect-command-writers N    the plant waits for N command writers (tests add a rogue)
   --rt-priority P, --cpu C      optional SCHED_FIFO priority / CPU of the plant's loop
+  --secure                      DDS Security (docs/security.md): each process gets its own secure
+                                participant profile from --security-dir (default <build>/security,
+                                created there by deploy/security/setup when it has none)
+  --security-dir DIR            the output folder of deploy/security/setup
 """
 import argparse
 import json
@@ -36,6 +40,8 @@ def parse_rest(rest):
     parser.add_argument("--rt-priority", type=int, default=None)
     parser.add_argument("--cpu", type=int, default=None)
     parser.add_argument("--discovery-timeout", type=float, default=20.0)
+    parser.add_argument("--secure", action="store_true")
+    parser.add_argument("--security-dir", default=None)
     options = parser.parse_args(rest)
     if options.domain is not None and not 0 <= options.domain <= 232:
         parser.error(f"--domain: must be in 0..232, got {options.domain}")
@@ -83,6 +89,24 @@ def wait(process, timeout):
         return None
 
 
+def secure_environments(env, security_dir, repo):
+    """--secure: each node's environment names its own secure profiles file (deploy/security/setup)."""
+    security_dir = os.path.abspath(security_dir)
+    if not os.path.isfile(os.path.join(security_dir, "ca", "ca.pem")):
+        setup = os.path.join(repo, "deploy", "security", "setup")
+        print(f"deploy/launch: --secure: no security material in {security_dir}; creating it with {setup}",
+              file=sys.stderr)
+        if subprocess.run([sys.executable, setup, security_dir]).returncode != 0:
+            sys.exit(f"deploy/launch: --secure: {setup} {security_dir} failed")
+    result = {}
+    for node in NODES:
+        profile = os.path.join(security_dir, "profiles", node + ".xml")
+        if not os.path.isfile(profile):
+            sys.exit(f"deploy/launch: --secure: {profile} missing (rerun deploy/security/setup --force {security_dir})")
+        result[node] = dict(env, FASTRTPS_DEFAULT_PROFILES_FILE=profile)
+    return result
+
+
 def main(args, rest, repo):
     options = parse_rest(rest)
     build_dir = os.path.abspath(args.build_dir)
@@ -121,6 +145,10 @@ def main(args, rest, repo):
     if options.cpu is not None:
         commands["plant"] += ["--cpu", str(options.cpu)]
 
+    node_env = {node: env for node in NODES}
+    if options.secure:
+        node_env = secure_environments(env, options.security_dir or os.path.join(build_dir, "security"), repo)
+
     processes = {}
     logs = {}
     interrupted = []
@@ -134,7 +162,7 @@ def main(args, rest, repo):
     try:
         for node in NODES:
             logs[node] = open(os.path.join(out, node + ".log"), "w", encoding="utf-8")
-            processes[node] = subprocess.Popen(commands[node], cwd=repo, env=env, stdout=logs[node],
+            processes[node] = subprocess.Popen(commands[node], cwd=repo, env=node_env[node], stdout=logs[node],
                                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                                                start_new_session=True)
         with open(os.path.join(out, "pids.json"), "w", encoding="utf-8") as handle:

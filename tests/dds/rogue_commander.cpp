@@ -9,6 +9,8 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
@@ -30,7 +32,7 @@ class Rogue : public DataReaderListener {
     Topic* state = participant_->topic(config.state, TypeSupport(new scara::msg::JointStatePubSubType()));
     Topic* command = participant_->topic(config.command, TypeSupport(new scara::msg::TorqueCommandPubSubType()));
     writer_ = participant_->writer(command, config.command.writer_profile);
-    participant_->reader(state, config.state.reader_profile, this);
+    reader_ = participant_->reader(state, config.state.reader_profile, this);
   }
   ~Rogue() override { participant_.reset(); }
 
@@ -46,6 +48,17 @@ class Rogue : public DataReaderListener {
     }
   }
   std::uint64_t answered() const { return answered_; }
+  // How many readers of its commands / writers of the state it ever matched (tests/security).
+  int command_readers_ever_matched() const {
+    PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.total_count;
+  }
+  int state_writers_ever_matched() const {
+    SubscriptionMatchedStatus status;
+    reader_->get_subscription_matched_status(status);
+    return status.total_count;
+  }
 
  private:
   void send(std::int32_t id, std::uint64_t state_seq, double torque) {
@@ -63,6 +76,7 @@ class Rogue : public DataReaderListener {
   std::int32_t valid_id_, unknown_id_;
   std::unique_ptr<scara::dds::Participant> participant_;
   DataWriter* writer_ = nullptr;
+  DataReader* reader_ = nullptr;
   scara::msg::JointState state_;
   scara::msg::TorqueCommand command_;
   std::uint64_t sent_ = 0, answered_ = 0;
@@ -87,6 +101,8 @@ int main(int argc, char** argv) {
     spdlog::info("scara_rogue_commander: ready");
     scara::dds::wait_for_stop();
     spdlog::info("scara_rogue_commander: answered {} states with bad commands", rogue.answered());
+    spdlog::info("scara_rogue_commander: matched {} command readers and {} state writers in total",
+                 rogue.command_readers_ever_matched(), rogue.state_writers_ever_matched());
     return 0;
   } catch (const std::exception& error) {
     spdlog::error("scara_rogue_commander: {}", error.what());
