@@ -3,12 +3,17 @@
 #include <sys/stat.h>
 
 #include <chrono>
+#include <iostream>
+#include <memory>
 #include <cstdlib>
 #include <thread>
 
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/OStreamConsumer.hpp>
+#include <fastrtps/rtps/attributes/PropertyPolicy.h>
 
 #include "scara/dds/clock.hpp"
 #include "scara/dds/signals.hpp"
@@ -16,6 +21,36 @@
 namespace scara::dds {
 
 using namespace eprosima::fastdds::dds;
+
+namespace {
+
+// Fast DDS reports why a peer's certificate or permissions were refused (expired, unknown CA, bad
+// signature, ...) only as a SECURITY *warning*, and its default verbosity is Error. A secure
+// participant therefore logs warnings too, but only those of the security categories, less the
+// benign "No key material yet" (key exchange still under way at start-up, hundreds per run);
+// everything else stays at Error as before (docs/security.md).
+class SecurityLogConsumer : public OStreamConsumer {
+ public:
+  void Consume(const Log::Entry& entry) override {
+    const char* category = entry.context.category != nullptr ? entry.context.category : "";
+    if (entry.kind == Log::Kind::Error ||
+        (std::string(category).rfind("SECURITY", 0) == 0 && entry.message.rfind("No key material yet", 0) != 0)) {
+      OStreamConsumer::Consume(entry);
+    }
+  }
+
+ protected:
+  std::ostream& get_stream(const Log::Entry&) override { return std::cout; }
+};
+
+bool profile_is_secure(DomainParticipantFactory* factory, const std::string& profile) {
+  DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) return false;
+  return eprosima::fastrtps::rtps::PropertyPolicyHelper::find_property(qos.properties(), "dds.sec.auth.plugin") !=
+         nullptr;
+}
+
+}  // namespace
 
 std::string require_profiles_file() {
   const char* value = std::getenv(kProfilesEnvironment);
@@ -38,10 +73,18 @@ Participant::Participant(const DdsConfig& config, int domain, std::string name)
   if (factory->load_XML_profiles_file(profiles) != ReturnCode_t::RETCODE_OK) {
     throw DdsError(name_ + ": cannot load the DDS profiles file '" + profiles + "' (XML error, see log)");
   }
+  const bool secure = profile_is_secure(factory, config.participant_profile);
+  if (secure) {
+    Log::ClearConsumers();
+    Log::RegisterConsumer(std::make_unique<SecurityLogConsumer>());
+    Log::SetVerbosity(Log::Kind::Warning);
+  }
   participant_ = factory->create_participant_with_profile(static_cast<DomainId_t>(domain), config.participant_profile);
   if (participant_ == nullptr) {
+    Log::Flush();
     throw DdsError(name_ + ": cannot create a participant on domain " + std::to_string(domain) + " from profile '" +
-                   config.participant_profile + "' of '" + profiles + "'");
+                   config.participant_profile + "' of '" + profiles + "'" +
+                   (secure ? " (DDS Security: the reason is the SECURITY line above)" : ""));
   }
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
