@@ -20,3 +20,10 @@ scara_set_warnings(scara_controller_bench)
 add_executable(scara_bench_instructions instruction_driver.cpp)
 target_link_libraries(scara_bench_instructions PRIVATE scara_bench_fixtures)
 scara_set_warnings(scara_bench_instructions)
+
+# Fast DDS ping-pong of the loop's messages and QoS: the middleware floor of the loop latency.
+if(TARGET scara::dds_common AND TARGET scara::msgs_fastdds)
+  add_executable(scara_bench_pingpong dds_pingpong.cpp)
+  target_link_libraries(scara_bench_pingpong PRIVATE scara::dds_common scara::msgs_fastdds CLI11::CLI11)
+  scara_set_warnings(scara_bench_pingpong)
+endif()
