@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <regex>
 
 #include "process.hpp"
@@ -120,6 +121,38 @@ TEST_F(Security, SecureRealtimeLoopRunsAtOneKilohertz) {
   std::printf("[ secure realtime ] misses %lld, latency p50 %.1f p99 %.1f max %.1f us\n",
               static_cast<long long>(misses), r["loop_latency_us"]["p50"].get<double>(),
               r["loop_latency_us"]["p99"].get<double>(), r["loop_latency_us"]["max"].get<double>());
+}
+
+TEST_F(Security, SecureLoopStaysOnLoopback) {
+  // As DdsLoop.EveryPacketStaysOnLoopback, with the secure profiles.
+  const std::string dir = fresh_dir("security/loopback");
+  std::vector<std::string> argv{"strace", "-f", "-qq", "-e", "trace=sendto,sendmsg,connect", "-o",
+                                dir + "/strace.txt"};
+  const auto loop = secure_launch(dir + "/run", 187, "lockstep", "0.5");
+  argv.insert(argv.end(), loop.begin(), loop.end());
+  Child traced(argv, dir + "/launch.log");
+  ASSERT_EQ(traced.wait(150), 0) << read_file(dir + "/launch.log");
+  std::ifstream trace(dir + "/strace.txt");
+  ASSERT_TRUE(trace.good());
+  const std::regex inet(R"re(sa_family=AF_INET, sin_port=htons\((\d+)\), sin_addr=inet_addr\("([0-9.]+)"\))re");
+  std::string line;
+  int loopback = 0;
+  std::vector<std::string> foreign;
+  while (std::getline(trace, line)) {
+    if (line.find("AF_INET6") != std::string::npos || line.find("239.255.") != std::string::npos) {
+      foreign.push_back(line);
+    }
+    for (std::sregex_iterator it(line.begin(), line.end(), inet), end; it != end; ++it) {
+      if ((*it)[2] == "127.0.0.1") {
+        ++loopback;
+      } else {
+        foreign.push_back(line);
+      }
+    }
+  }
+  EXPECT_GT(loopback, 0) << "no send to 127.0.0.1 seen: the trace did not capture the DDS traffic";
+  EXPECT_TRUE(foreign.empty()) << foreign.size() << " syscalls to other addresses, first: " << foreign.front();
+  EXPECT_EQ(read_json(dir + "/run/report.json")["periods"], 500);
 }
 
 TEST_F(Security, UnauthenticatedParticipantMatchesNothing) {
