@@ -30,6 +30,25 @@ TEST(Figures, RegeneratesThePapersFiguresFromFreshTraces) {
   }
 }
 
+TEST(Figures, TimingFiguresFromARunFolder) {
+  // The files a distributed run writes (latency_histogram.csv, deadline_misses.csv), as the monitor writes them.
+  const std::filesystem::path run = std::filesystem::path(::testing::TempDir()) / "figures_timing";
+  std::filesystem::remove_all(run);
+  std::filesystem::create_directories(run);
+  std::ofstream(run / "latency_histogram.csv") << "bin_us,count\n120,3\n250,40\n251,38\n700,2\n20000,1\n";
+  std::ofstream(run / "deadline_misses.csv") << "t,period,source\n0.001000,1,plant\n0.004000,4,state_late\n"
+                                                "0.005000,5,reference_gap\n";
+  const std::string command = std::string(SCARA_SOURCE_DIR) + "/deploy/figures --timing " + run.string() +
+                              " --timing-only --out " + (run / "figures").string() + " > /dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  for (const char* name : {"latency_histogram.png", "deadline_misses.png"}) {
+    const auto png = run / "figures" / name;
+    ASSERT_TRUE(std::filesystem::exists(png)) << png;
+    EXPECT_GT(std::filesystem::file_size(png), 1000u) << png;
+    EXPECT_TRUE(is_png(png)) << png;
+  }
+}
+
 TEST(Figures, NamesTheMissingTraceWhenThereIsNone) {
   const std::filesystem::path runs = std::filesystem::path(::testing::TempDir()) / "figures_empty";
   std::filesystem::create_directories(runs);

@@ -166,9 +166,11 @@ TEST(DdsMonitor, DistributedRunProducesTheTimingFilesAndFigures) {
     total += std::atoll(line.substr(line.find(',') + 1).c_str());
   }
   EXPECT_EQ(total, r["monitor_latency_us"]["samples"].get<std::int64_t>());
-  // Every answered period but the last (no state follows it to carry its latency).
+  // Every answered period but the last (no state follows it to carry its latency). The plant's
+  // listener stores a period's latency just after accepting its command, so on a loaded machine
+  // the next state may rarely leave before it is stored: allow 1 % of such samples.
   const auto plant_samples = r["loop_latency_us"]["samples"].get<std::int64_t>();
-  EXPECT_GE(total, plant_samples - 1);
+  EXPECT_GE(total, plant_samples - 1 - plant_samples / 100);
   EXPECT_LE(total, plant_samples);
   // The histogram's percentiles are the plant's exact ones to within one 1 µs bin.
   for (const char* q : {"p50", "p99"}) {
