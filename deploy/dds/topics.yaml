@@ -28,8 +28,18 @@ topics:
     name: scara/monitor_status
     writer_profile: status_writer
     reader_profile: status_reader
+  promotion:                       # a standby controller (or a tool) -> scara_plant (hot swap)
+    name: scara/promotion_request
+    writer_profile: status_writer
+    reader_profile: status_reader
+  arbitration:                     # scara_plant -> monitor, anyone (active controller changes)
+    name: scara/arbitration
+    writer_profile: status_writer
+    reader_profile: status_reader
 monitor_reader_profile: monitor_reader   # the monitor's readers of the loop topics
 loop:
   reference_lookahead: 32          # trajgen keeps references k .. k+L-1 published ahead of state k
   lockstep_monitor_window: 128     # lockstep: the plant runs at most this many periods ahead of the monitor
-  accepted_controller_ids: [1]     # the plant applies commands from these ids only
+  accepted_controller_ids: [1, 2, 3, 4, 5, 6, 7, 8]  # the plant arbitrates between these ids only (docs/deployment.md)
+  standby_eligible_after: 200       # a standby serves or takes over only after this many answers (settled filters)
+  failover_after_periods: 3        # the plant promotes a standby after this many periods the active left unanswered

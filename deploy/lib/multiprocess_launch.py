@@ -1,21 +1,38 @@
-"""The multi-process deployment over Fast DDS (docs/dds.md), called by deploy/launch without --inproc.
+"""The multi-process deployment over Fast DDS (docs/dds.md, docs/deployment.md), called by
+deploy/launch without --inproc.
 
-Starts scara_monitor, scara_trajgen, scara_controller and scara_plant, each in its own process
-group with its own log file in --out, with FASTRTPS_DEFAULT_PROFILES_FILE set to the loopback-only
-profiles of deploy/dds/. The nodes wait for each other (the plant starts period 0 only once the
-controller, trajgen and monitor are matched), the plant runs for --duration simulated seconds and
-publishes its final figures, the monitor writes report.json and trace.csv and exits, and the
-controller and trajgen are then stopped with SIGTERM by their own process group. Nothing is ever
-stopped by name. Exit status: 0 when every process ended well, 1 otherwise.
+Starts scara_monitor, scara_trajgen, one or more scara_controller processes and scara_plant, each
+in its own process group with its own log file in --out, with FASTRTPS_DEFAULT_PROFILES_FILE set to
+the loopback-only profiles of deploy/dds/. The nodes wait for each other (the plant starts period 0
+only once every controller, trajgen and the monitor are matched), the plant runs for --duration
+simulated seconds and publishes its final figures, the monitor writes report.json and trace.csv and
+exits, and the controllers and trajgen are then stopped with SIGTERM by their own process group.
+Nothing is ever stopped by name.
+
+While the loop runs the launcher supervises: it prints a status line once a second (sim time,
+active controller, misses, tracking error: from the DDS-free status files live_plant.json and
+live_monitor.json that the plant and the monitor rewrite), reports a process that ends on its own
+at once with its exit status, and carries out hot swaps (scripted with --swap-at T:KIND, or asked
+for by deploy/swap through DIR/swap-requests/). On Ctrl-C or SIGTERM it stops every child (the
+plant first, so that it publishes its final figures) and still writes report.json. The plant's
+arbitration record (swaps, failovers) is merged into report.json under "arbitration".
+Exit status: 0 when every process ended well, 1 otherwise (a controller that died counts, even if a
+standby took over).
 
 Options beyond deploy/launch's common ones (given after them, they arrive here in `rest`):
   --clock lockstep|realtime     (default lockstep)
   --domain N                    DDS domain id (default: domain_id of deploy/dds/topics.yaml)
+  --standby KIND                start a standby controller of KIND (dsc|fadsc) too (repeatable)
+  --swap-at T:KIND              at sim time T s, hot-swap to a new controller of KIND (repeatable)
+  --settle N                    a swapped-in standby answers N states before it asks for promotion (500)
+  --failover-after N            the plant promotes a standby after N unanswered periods (config: 3)
   --deadline-fraction F         realtime: a command must arrive within F of the period (plant)
   --expect-command-writers N    the plant waits for N command writers (tests add a rogue)
   --rt-priority P, --cpu C      optional SCHED_FIFO priority / CPU of the plant's loop
+  --status-interval S           seconds between status lines (default 1; 0: none)
 """
 import argparse
+import glob
 import json
 import os
 import re
@@ -24,21 +41,35 @@ import subprocess
 import sys
 import time
 
-NODES = ["monitor", "trajgen", "controller", "plant"]  # start order; the plant (the clock) last
+KINDS = ["dsc", "fadsc"]
 
 
 def parse_rest(rest):
     parser = argparse.ArgumentParser(prog="deploy/launch (multi-process)")
     parser.add_argument("--clock", default="lockstep", choices=["lockstep", "realtime"])
     parser.add_argument("--domain", type=int, default=None)
+    parser.add_argument("--standby", action="append", default=[], choices=KINDS)
+    parser.add_argument("--swap-at", action="append", default=[], metavar="T:KIND")
+    parser.add_argument("--settle", type=int, default=500)
+    parser.add_argument("--failover-after", type=int, default=None)
     parser.add_argument("--deadline-fraction", type=float, default=None)
     parser.add_argument("--expect-command-writers", type=int, default=None)
     parser.add_argument("--rt-priority", type=int, default=None)
     parser.add_argument("--cpu", type=int, default=None)
     parser.add_argument("--discovery-timeout", type=float, default=20.0)
+    parser.add_argument("--status-interval", type=float, default=1.0)
     options = parser.parse_args(rest)
     if options.domain is not None and not 0 <= options.domain <= 232:
         parser.error(f"--domain: must be in 0..232, got {options.domain}")
+    swaps = []
+    for text in options.swap_at:
+        match = re.fullmatch(r"([0-9]*\.?[0-9]+):(dsc|fadsc)", text)
+        if not match:
+            parser.error(f"--swap-at: expected T:KIND with KIND dsc|fadsc, got '{text}'")
+        swaps.append((float(match.group(1)), match.group(2)))
+    options.swaps = sorted(swaps)
+    if options.settle < 1:
+        parser.error("--settle: must be >= 1")
     return options
 
 
@@ -49,6 +80,15 @@ def default_domain(topics_yaml):
             if match:
                 return int(match.group(1))
     sys.exit(f"deploy/launch: {topics_yaml}: no domain_id")
+
+
+def accepted_ids(topics_yaml):
+    with open(topics_yaml, encoding="utf-8") as handle:
+        for line in handle:
+            match = re.match(r"^\s*accepted_controller_ids:\s*\[([^\]]*)\]", line)
+            if match:
+                return [int(x) for x in match.group(1).split(",") if x.strip()]
+    sys.exit(f"deploy/launch: {topics_yaml}: no loop.accepted_controller_ids")
 
 
 def resolve_scenario(name, repo):
@@ -69,18 +109,70 @@ def binary(build_dir, node):
     return path
 
 
-def stop_group(process, sig):
+def read_json(path):
     try:
-        os.killpg(process.pid, sig)  # its own group: start_new_session=True made pgid == pid
-    except ProcessLookupError:
-        pass
-
-
-def wait(process, timeout):
-    try:
-        return process.wait(timeout=timeout)
-    except subprocess.TimeoutExpired:
+        with open(path, encoding="utf-8") as handle:
+            return json.load(handle)
+    except (OSError, ValueError):
         return None
+
+
+def write_json(path, value):
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as handle:
+        json.dump(value, handle, indent=1)
+    os.replace(tmp, path)
+
+
+def describe_exit(code):
+    return f"killed by signal {-code} ({signal.Signals(-code).name})" if code < 0 else f"exit status {code}"
+
+
+class Proc:
+    """One child in its own process group (pgid == pid)."""
+
+    def __init__(self, name, command, log_path, cwd, env, kind=None, controller_id=None):
+        self.name, self.kind, self.id, self.log_path = name, kind, controller_id, log_path
+        self.log = open(log_path, "w", encoding="utf-8")
+        self.popen = subprocess.Popen(command, cwd=cwd, env=env, stdout=self.log, stderr=subprocess.STDOUT,
+                                      stdin=subprocess.DEVNULL, start_new_session=True)
+        self.pid = self.popen.pid
+        self.code = None
+        self.expected = False  # we asked it to stop
+        self.reported = False
+        self.started = time.monotonic()
+
+    def poll(self):
+        if self.code is None:
+            self.code = self.popen.poll()
+        return self.code
+
+    def signal(self, sig):
+        if self.poll() is None:
+            try:
+                os.killpg(self.pid, sig)
+            except ProcessLookupError:
+                pass
+
+    def stop(self, grace=5.0):
+        """SIGTERM (and SIGCONT, for a stopped one), then SIGKILL after `grace`. Returns the exit code."""
+        if self.poll() is None:
+            self.expected = True
+            self.signal(signal.SIGTERM)
+            self.signal(signal.SIGCONT)
+            try:
+                self.code = self.popen.wait(timeout=grace)
+            except subprocess.TimeoutExpired:
+                self.signal(signal.SIGKILL)
+                self.code = self.popen.wait()
+                print(f"deploy/launch: {self.label()} ignored SIGTERM; killed", file=sys.stderr, flush=True)
+        self.log.close()
+        return self.code
+
+    def label(self):
+        if self.id is not None:
+            return f"scara_controller id {self.id} ({self.kind}, pid {self.pid})"
+        return f"scara_{self.name} (pid {self.pid})"
 
 
 def main(args, rest, repo):
@@ -88,42 +180,96 @@ def main(args, rest, repo):
     build_dir = os.path.abspath(args.build_dir)
     out = os.path.abspath(args.out or os.path.join(repo, "runs", f"dds-{options.clock}-{args.controller}-{args.trajectory}"))
     os.makedirs(out, exist_ok=True)
+    requests_dir = os.path.join(out, "swap-requests")
+    os.makedirs(requests_dir, exist_ok=True)
+    for stale in glob.glob(os.path.join(requests_dir, "*")) + glob.glob(os.path.join(out, "live_*.json")):
+        os.remove(stale)
     topics = os.path.join(repo, "deploy", "dds", "topics.yaml")
     profiles = os.path.join(repo, "deploy", "dds", "fastdds_profiles.xml")
     domain = options.domain if options.domain is not None else default_domain(topics)
     scenario = resolve_scenario(args.scenario, repo)
+    ids = accepted_ids(topics)
+    initial = [args.controller] + options.standby
+    if len(initial) > len(ids):
+        sys.exit(f"deploy/launch: {len(initial)} controllers but only {len(ids)} accepted ids in {topics}")
+    duration = args.duration if args.duration is not None else 10.0
+    plant_status = os.path.join(out, "live_plant.json")
+    monitor_status = os.path.join(out, "live_monitor.json")
 
     env = dict(os.environ)
     env["FASTRTPS_DEFAULT_PROFILES_FILE"] = profiles
     common = ["--scenario", scenario, "--dds-config", topics, "--domain", str(domain)]
     discovery = ["--discovery-timeout", repr(options.discovery_timeout)]
-    commands = {
-        "monitor": [binary(build_dir, "monitor"), *common, "--out", out, "--controller", args.controller,
-                    "--trajectory", str(args.trajectory), "--clock", options.clock,
-                    "--disturbance", args.disturbance],
-        "trajgen": [binary(build_dir, "trajgen"), *common, *discovery, "--trajectory", str(args.trajectory)],
-        "controller": [binary(build_dir, "controller"), *common, *discovery, "--kind", args.controller,
-                       "--disturbance", args.disturbance],
-        "plant": [binary(build_dir, "plant"), *common, *discovery, "--clock", options.clock,
-                  "--disturbance", args.disturbance],
-    }
-    for node in NODES:
-        for override in getattr(args, "set", None) or []:
-            commands[node] += ["--set", override]  # every node loads the same scenario
-    if args.duration is not None:
-        commands["plant"] += ["--duration", repr(args.duration)]
-    if options.deadline_fraction is not None:
-        commands["plant"] += ["--deadline-fraction", repr(options.deadline_fraction)]
-    if options.expect_command_writers is not None:
-        commands["plant"] += ["--expect-command-writers", str(options.expect_command_writers)]
-    if options.rt_priority is not None:
-        commands["plant"] += ["--rt-priority", str(options.rt_priority)]
-    if options.cpu is not None:
-        commands["plant"] += ["--cpu", str(options.cpu)]
+    overrides = []
+    for override in getattr(args, "set", None) or []:
+        overrides += ["--set", override]  # every node loads the same scenario
 
-    processes = {}
-    logs = {}
+    def controller_command(kind, controller_id, promote_after=0):
+        command = [binary(build_dir, "controller"), *common, *discovery, "--kind", kind, "--id", str(controller_id),
+                   "--disturbance", args.disturbance, *overrides]
+        if promote_after > 0:
+            command += ["--promote-after", str(promote_after)]
+        return command
+
+    monitor_cmd = [binary(build_dir, "monitor"), *common, "--out", out, "--controller", args.controller,
+                   "--trajectory", str(args.trajectory), "--clock", options.clock,
+                   "--disturbance", args.disturbance, *overrides]
+    trajgen_cmd = [binary(build_dir, "trajgen"), *common, *discovery, "--trajectory", str(args.trajectory), *overrides]
+    plant_cmd = [binary(build_dir, "plant"), *common, *discovery, "--clock", options.clock,
+                 "--disturbance", args.disturbance, "--status-file", plant_status,
+                 "--expect-state-readers", str(2 + len(initial)),
+                 "--expect-command-writers", str(options.expect_command_writers
+                                                 if options.expect_command_writers is not None
+                                                 else len(initial)),
+                 "--active-controller", str(ids[0]), *overrides]
+    if args.duration is not None:
+        plant_cmd += ["--duration", repr(args.duration)]
+    if options.deadline_fraction is not None:
+        plant_cmd += ["--deadline-fraction", repr(options.deadline_fraction)]
+    if options.failover_after is not None:
+        plant_cmd += ["--failover-after", str(options.failover_after)]
+    if options.rt_priority is not None:
+        plant_cmd += ["--rt-priority", str(options.rt_priority)]
+    if options.cpu is not None:
+        plant_cmd += ["--cpu", str(options.cpu)]
+
+    procs = {}            # name -> Proc, every child ever started
+    controllers = []      # Procs of controllers, in start order
+    failures = []         # (label, code) of children that ended on their own and badly
+    swaps_done = []       # launcher's view of each hot swap
     interrupted = []
+
+    def write_pids():
+        write_json(os.path.join(out, "pids.json"), {
+            "launcher": os.getpid(), "domain": domain, "clock": options.clock,
+            **{name: p.pid for name, p in procs.items() if p.id is None},
+            "controller": controllers[0].pid if controllers else None,
+            "controllers": [{"id": c.id, "kind": c.kind, "pid": c.pid, "log": c.log_path,
+                             "running": c.poll() is None} for c in controllers],
+        })
+
+    def start(name, command, kind=None, controller_id=None):
+        log = os.path.join(out, name + ".log")
+        proc = Proc(name, command, log, repo, env, kind, controller_id)
+        procs[name] = proc
+        if controller_id is not None:
+            controllers.append(proc)
+        print(f"deploy/launch: started {proc.label()}, log {log}", flush=True)
+        write_pids()
+        return proc
+
+    def free_id():
+        used = {c.id for c in controllers if c.poll() is None}
+        for candidate in ids:
+            if candidate not in used:
+                return candidate
+        return None
+
+    def kind_of(controller_id):
+        for c in reversed(controllers):
+            if c.id == controller_id:
+                return c.kind
+        return "?"
 
     def on_signal(signum, _frame):
         interrupted.append(signum)
@@ -131,60 +277,210 @@ def main(args, rest, repo):
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     codes = {}
+    swap_queue = [{"at": t, "to": kind, "source": "--swap-at", "settle": options.settle} for t, kind in options.swaps]
+    current_swap = None
     try:
-        for node in NODES:
-            logs[node] = open(os.path.join(out, node + ".log"), "w", encoding="utf-8")
-            processes[node] = subprocess.Popen(commands[node], cwd=repo, env=env, stdout=logs[node],
-                                               stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                               start_new_session=True)
-        with open(os.path.join(out, "pids.json"), "w", encoding="utf-8") as handle:
-            json.dump({node: p.pid for node, p in processes.items()}, handle)
+        start("monitor", monitor_cmd)
+        start("trajgen", trajgen_cmd)
+        for index, kind in enumerate(initial):
+            start("controller" if index == 0 else f"controller-{ids[index]}", controller_command(kind, ids[index]),
+                  kind, ids[index])
+        plant = start("plant", plant_cmd)
+        print(f"deploy/launch: domain {domain}, clock {options.clock}, {duration} s; "
+              f"active controller id {ids[0]} ({args.controller})"
+              + (f", standby {', '.join(f'id {ids[i + 1]} ({k})' for i, k in enumerate(options.standby))}"
+                 if options.standby else "")
+              + f"; pids in {out}/pids.json", flush=True)
 
-        duration = args.duration if args.duration is not None else 10.0
-        codes["plant"] = wait(processes["plant"], options.discovery_timeout + 3.0 * duration + 30.0)
-        if codes["plant"] is None:
-            print("deploy/launch: scara_plant did not finish in time; stopping it", file=sys.stderr)
+        deadline = time.monotonic() + options.discovery_timeout + 3.0 * duration + 60.0
+        next_status = time.monotonic() + options.status_interval
+        while True:
+            time.sleep(0.02)
+            live = read_json(plant_status) or {}
+            sim = live.get("sim_time_s", 0.0)
+            # A child that ends on its own is reported at once.
+            for proc in list(procs.values()):
+                code = proc.poll()
+                if code is not None and not proc.reported:
+                    proc.reported = True
+                    if proc is plant:
+                        continue
+                    if not proc.expected and code == 0 and proc.name == "monitor":
+                        pass  # it ends by itself once it has the plant's final figures
+                    elif not proc.expected:
+                        if code != 0:
+                            failures.append((proc.label(), code))
+                        print(f"deploy/launch: {proc.label()} ended unexpectedly: {describe_exit(code)} "
+                              f"at sim time {sim:.3f} s; see {proc.log_path}", file=sys.stderr, flush=True)
+                    write_pids()
+            if plant.poll() is not None:
+                codes["plant"] = plant.poll()
+                break
+            if time.monotonic() > deadline:
+                print("deploy/launch: scara_plant did not finish in time; stopping it", file=sys.stderr, flush=True)
+                break
+            # Swap requests from deploy/swap.
+            for path in sorted(glob.glob(os.path.join(requests_dir, "*.request.json"))):
+                request = read_json(path)
+                os.replace(path, path.replace(".request.json", ".accepted.json"))
+                if request and request.get("to") in KINDS:
+                    swap_queue.append({"at": 0.0, "to": request["to"], "source": "deploy/swap",
+                                       "settle": int(request.get("settle", options.settle)),
+                                       "reply": path.replace(".request.json", ".done.json")})
+            # Hot swap state machine: start the new standby, wait until the plant made it active
+            # (it asks for promotion itself once settled), then stop the old one.
+            if current_swap is None and swap_queue and swap_queue[0]["at"] <= sim and live:
+                current_swap = swap_queue.pop(0)
+                new_id = free_id()
+                old_id = live.get("active_controller")
+                if new_id is None:
+                    current_swap["result"] = "failed: no free controller id"
+                else:
+                    current_swap.update(from_id=old_id, from_kind=kind_of(old_id), to_id=new_id,
+                                        started_sim=sim, started_wall=time.monotonic())
+                    current_swap["proc"] = start(f"controller-{new_id}-{len(controllers)}",
+                                                 controller_command(current_swap["to"], new_id,
+                                                                    current_swap["settle"]),
+                                                 current_swap["to"], new_id)
+                    print(f"deploy/launch: swap at sim {sim:.3f} s: controller id {new_id} ({current_swap['to']}) "
+                          f"joins as standby, settles for {current_swap['settle']} periods, then takes over "
+                          f"from id {old_id}", flush=True)
+            if current_swap is not None and "result" not in current_swap:
+                proc = current_swap["proc"]
+                if live.get("active_controller") == current_swap["to_id"]:
+                    old = [c for c in controllers if c.id == current_swap["from_id"] and c.poll() is None]
+                    for c in old:
+                        c.stop()
+                        c.reported = True
+                    event = next((e for e in reversed(live.get("events", []))
+                                  if e["kind"] == "swap" and e["to"] == current_swap["to_id"]), {})
+                    current_swap["result"] = "done"
+                    current_swap["period"] = event.get("period")
+                    print(f"deploy/launch: swap done: id {current_swap['from_id']} ({current_swap['from_kind']}) -> "
+                          f"id {current_swap['to_id']} ({current_swap['to']}) at period {event.get('period')}, "
+                          f"torque step {event.get('torque_step')}; stopped the old process", flush=True)
+                    write_pids()
+                elif proc.poll() is not None:
+                    current_swap["result"] = f"failed: the new controller ended ({describe_exit(proc.poll())})"
+                elif time.monotonic() - current_swap["started_wall"] > 30.0 + options.discovery_timeout:
+                    proc.stop()
+                    current_swap["result"] = "failed: not promoted within the timeout; stopped the new controller"
+            if current_swap is not None and "result" in current_swap:
+                if current_swap["result"] != "done":
+                    print(f"deploy/launch: swap to {current_swap['to']} {current_swap['result']}",
+                          file=sys.stderr, flush=True)
+                summary = {k: v for k, v in current_swap.items() if k not in ("proc", "reply", "started_wall")}
+                swaps_done.append(summary)
+                if current_swap.get("reply"):
+                    write_json(current_swap["reply"], summary)
+                current_swap = None
+            if options.status_interval > 0 and time.monotonic() >= next_status:
+                next_status += options.status_interval
+                if live:
+                    mon = read_json(monitor_status) or {}
+                    active = live.get("active_controller")
+                    standbys = [f"{c.id} ({c.kind})" for c in controllers if c.poll() is None and c.id != active]
+                    error = mon.get("tracking_error_max")
+                    print(f"[status] t={sim:7.3f} s  active={active} ({kind_of(active)})  "
+                          f"standby={','.join(standbys) or '-'}  misses={live.get('deadline_misses')}  "
+                          f"served_by_standby={live.get('served_by_standby')}  "
+                          f"err={'%.3e' % error if error is not None else '-'} rad", flush=True)
         # The monitor ends by itself after the plant's final figures (or its own straggler timeout).
-        codes["monitor"] = wait(processes["monitor"], 15.0 if codes["plant"] is not None else 0.1)
+        try:
+            codes["monitor"] = procs["monitor"].popen.wait(timeout=15.0 if codes.get("plant") is not None else 0.1)
+        except subprocess.TimeoutExpired:
+            pass
     except KeyboardInterrupt:
-        print(f"deploy/launch: interrupted (signal {interrupted[-1] if interrupted else 'SIGINT'}), stopping",
-              file=sys.stderr)
+        print(f"deploy/launch: interrupted (signal {interrupted[-1] if interrupted else 'SIGINT'}), stopping "
+              f"every process", file=sys.stderr, flush=True)
     finally:
-        # Stop whatever still runs, each by its own process group: SIGTERM, then SIGKILL.
-        for node in reversed(NODES):
-            process = processes.get(node)
-            if process is not None and process.poll() is None:
-                stop_group(process, signal.SIGTERM)
-        for node in reversed(NODES):
-            process = processes.get(node)
-            if process is None:
+        # No second signal may cut the clean-up short: every child is stopped by its own process
+        # group, the plant first (it then publishes its final figures), the monitor last (it writes
+        # report.json with what it has).
+        for s in previous:
+            signal.signal(s, signal.SIG_IGN)
+        order = ([procs["plant"]] if "plant" in procs else []) + \
+                [p for n, p in procs.items() if n not in ("plant", "monitor")] + \
+                ([procs["monitor"]] if "monitor" in procs else [])
+        for proc in order:
+            if proc.name == "monitor" and proc.poll() is None:
+                try:
+                    proc.popen.wait(timeout=6.0)  # it ends by itself once it has the plant's final figures
+                except subprocess.TimeoutExpired:
+                    pass
+            was_running = proc.poll() is None
+            code = proc.stop()
+            if proc.name in codes:
                 continue
-            code = wait(process, 5.0)
-            if code is None:
-                stop_group(process, signal.SIGKILL)
-                code = process.wait()
-                print(f"deploy/launch: scara_{node} ignored SIGTERM; killed", file=sys.stderr)
-            if codes.get(node) is None:
-                # A node stopped by us: exiting 0 on SIGTERM is its clean shutdown, and only
-                # controller/trajgen are expected to need it.
-                codes[node] = code if node in ("controller", "trajgen") else (code if code != 0 else -1)
-        for handle in logs.values():
-            handle.close()
+            if not was_running:
+                codes.setdefault(proc.name, 0 if proc.expected else code)
+            else:
+                # A node stopped by us: exiting 0 on SIGTERM is its clean shutdown, and only the
+                # controllers and trajgen are expected to need it.
+                codes[proc.name] = code if (proc.id is not None or proc.name == "trajgen") else (code or -1)
+        if current_swap is not None:
+            current_swap.setdefault("result", "not completed: the run ended first")
+            summary = {k: v for k, v in current_swap.items() if k not in ("proc", "reply", "started_wall")}
+            swaps_done.append(summary)
+            if current_swap.get("reply"):
+                write_json(current_swap["reply"], summary)
+        write_pids()
+        merge_report(out, plant_status, controllers, swaps_done, failures, interrupted)
         for s, handler in previous.items():
             signal.signal(s, handler)
 
-    failed = {node: code for node, code in codes.items() if code != 0}
-    report_path = os.path.join(out, "report.json")
-    if os.path.isfile(report_path):
-        with open(report_path, encoding="utf-8") as handle:
-            report = json.load(handle)
+    failed = {name: code for name, code in codes.items() if code != 0}
+    report = read_json(os.path.join(out, "report.json"))
+    if report is not None:
         latency = report.get("loop_latency_us", {})
+        arbitration = report.get("arbitration", {})
         print(f"dds {options.clock} domain {domain}: {report.get('periods')} periods, "
               f"{report.get('deadline_misses')} deadline misses, {report.get('lost_samples')} lost samples, "
               f"latency p50 {latency.get('p50')} us p99 {latency.get('p99')} us max {latency.get('max')} us")
+        for event in arbitration.get("events", []):
+            print(f"  {event['kind']} at t={event['t_s']:.3f} s (period {event['period']}): "
+                  f"id {event['from']} ({event.get('from_kind')}) -> id {event['to']} ({event.get('to_kind')}), "
+                  f"torque step {event['torque_step']:.4g}, missed periods {event['missed_periods']}"
+                  + (f", takeover {event['takeover_ms']:.3f} ms" if event["kind"] == "failover" else ""))
         print(f"  wrote {out}/report.json, {out}/trace.csv and one log per process")
-    if failed or interrupted:
-        for node, code in failed.items():
-            print(f"deploy/launch: scara_{node} failed (exit {code}); see {out}/{node}.log", file=sys.stderr)
+    if failed or failures or interrupted:
+        for name, code in failed.items():
+            print(f"deploy/launch: scara_{name} failed ({describe_exit(code)}); see {out}/{name}.log",
+                  file=sys.stderr)
         return 1
     return 0
+
+
+def merge_report(out, plant_status, controllers, swaps_done, failures, interrupted):
+    """Adds the plant's arbitration record and the processes' fates to report.json (written by the
+    monitor; a minimal one from the plant's status when the monitor wrote none)."""
+    path = os.path.join(out, "report.json")
+    report = read_json(path)
+    live = read_json(plant_status) or {}
+    if report is None:
+        report = {"complete": False, "periods": live.get("periods"), "deadline_misses": live.get("deadline_misses"),
+                  "note": "the monitor wrote no report; figures from the plant's status file"}
+    kinds = {}
+    for c in controllers:
+        kinds[c.id] = c.kind
+    events = []
+    for event in live.get("events", []):
+        events.append({**event, "from_kind": kinds.get(event["from"]), "to_kind": kinds.get(event["to"])})
+    report["arbitration"] = {
+        "active_controller_final": live.get("active_controller"),
+        "active_kind_final": kinds.get(live.get("active_controller")),
+        "served_by_standby": live.get("served_by_standby"),
+        "promotion_requests": live.get("promotion_requests"),
+        "plant_status_final": bool(live.get("final")),
+        "events": events,
+        "swaps": [e for e in events if e["kind"] == "swap"],
+        "failovers": [e for e in events if e["kind"] == "failover"],
+        "launcher_swaps": swaps_done,
+    }
+    report["processes"] = {
+        "controllers": [{"id": c.id, "kind": c.kind, "pid": c.pid, "exit": c.code, "stopped_by_launcher": c.expected}
+                        for c in controllers],
+        "failed": [{"process": label, "exit": code} for label, code in failures],
+        "interrupted_by_signal": interrupted[-1] if interrupted else None,
+    }
+    write_json(path, report)

@@ -58,6 +58,17 @@ ControllerNode::ControllerNode(const Scenario& scenario, const dds::DdsConfig& c
   reference_reader_ = participant_->reader(reference, config_.reference.reader_profile, reference_listener_.get());
   command_writer_ = participant_->writer(command, config_.command.writer_profile);
   status_writer_ = participant_->writer(status, config_.controller_status.writer_profile);
+  Topic* promotion = participant_->topic(config_.promotion, TypeSupport(new msg::PromotionRequestPubSubType()));
+  promotion_writer_ = participant_->writer(promotion, config_.promotion.writer_profile);
+}
+
+void ControllerNode::request_promotion() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  promotion_msg_.seq(promotion_msg_.seq() + 1);
+  promotion_msg_.sim_time_s(last_answered_ < 0 ? 0.0 : static_cast<double>(last_answered_) * period_s_);
+  promotion_msg_.send_time_ns(dds::monotonic_ns());
+  promotion_msg_.controller_id(options_.controller_id);
+  promotion_writer_->write(&promotion_msg_);
 }
 
 ControllerNode::~ControllerNode() {

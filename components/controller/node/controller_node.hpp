@@ -8,6 +8,11 @@
 // indexed by k; if state k arrives before reference k, the state is parked and answered from the
 // reference listener when reference k lands. The two listeners can run on different transport
 // threads, so the pairing is guarded by one mutex that is uncontended in practice.
+//
+// Active or standby is the plant's decision, not the controller's (docs/deployment.md): every
+// controller answers every state exactly the same way; the plant applies the active's answer. A
+// standby that should take over (hot swap) publishes one PromotionRequest with its own id once it
+// has settled (request_promotion(), called by main after --promote-after answered states).
 
 #include <array>
 #include <cstdint>
@@ -44,6 +49,8 @@ class ControllerNode {
   bool start();
   void publish_status();
   std::uint64_t commands_sent() const;
+  // Publishes a PromotionRequest naming this controller (off the hot path).
+  void request_promotion();
 
  private:
   class StateListener;
@@ -81,6 +88,8 @@ class ControllerNode {
   eprosima::fastdds::dds::DataReader* reference_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* command_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* promotion_writer_ = nullptr;
+  msg::PromotionRequest promotion_msg_;
 };
 
 }  // namespace scara::controller_node

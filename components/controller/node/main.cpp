@@ -1,5 +1,7 @@
 // scara_controller: a DSC or FADSC tracking controller on DDS; answers each state with a torque.
+#include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -34,6 +36,10 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--discovery-timeout", options.discovery_timeout_s, "seconds to wait for the plant and monitor")
       ->check(CLI::PositiveNumber);
+  std::uint64_t promote_after = 0;
+  app.add_option("--promote-after", promote_after,
+                 "hot swap: once this many states are answered, ask the plant to make this controller active "
+                 "(0: never; a standby or the initial active)");
   std::vector<std::string> overrides;
   app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
   CLI11_PARSE(app, argc, argv);
@@ -54,6 +60,15 @@ int main(int argc, char** argv) {
       return 4;
     }
     spdlog::info("scara_controller: ready");
+    if (promote_after > 0) {
+      while (!scara::dds::stop_requested() && node.commands_sent() < promote_after) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      if (!scara::dds::stop_requested()) {
+        node.request_promotion();
+        spdlog::info("scara_controller: settled after {} answered states; promotion requested", node.commands_sent());
+      }
+    }
     scara::dds::wait_for_stop();
     spdlog::info("scara_controller: stopping after {} commands", node.commands_sent());
     return 0;

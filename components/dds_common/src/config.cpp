@@ -68,6 +68,8 @@ DdsConfig load_dds_config(const std::string& path) {
   config.controller_status = topic(topics, "controller_status", path);
   config.metrics = topic(topics, "metrics", path);
   config.monitor_status = topic(topics, "monitor_status", path);
+  config.promotion = topic(topics, "promotion", path);
+  config.arbitration = topic(topics, "arbitration", path);
   config.monitor_reader_profile = text(root, "monitor_reader_profile", path, "monitor_reader_profile");
   const YAML::Node loop = child(root, "loop", path, "loop");
   config.reference_lookahead = integer(loop, "reference_lookahead", path, "loop.reference_lookahead", 1, 60);
@@ -84,6 +86,10 @@ DdsConfig load_dds_config(const std::string& path) {
       fail(path, "loop.accepted_controller_ids", "must be a non-empty list of integers");
     }
   }
+  config.failover_after_periods =
+      integer(loop, "failover_after_periods", path, "loop.failover_after_periods", 1, 1000);
+  config.standby_eligible_after =
+      integer(loop, "standby_eligible_after", path, "loop.standby_eligible_after", 1, 1000000);
   return config;
 }
 

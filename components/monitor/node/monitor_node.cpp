@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <thread>
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -41,6 +43,7 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
   command_listener_ = std::make_unique<Listener<msg::TorqueCommand>>(*this);
   status_listener_ = std::make_unique<Listener<msg::ControllerStatus>>(*this);
   metrics_listener_ = std::make_unique<Listener<msg::Metrics>>(*this);
+  arbitration_listener_ = std::make_unique<Listener<msg::ArbitrationStatus>>(*this);
   participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_monitor");
   auto& p = *participant_;
   const std::string& deep = config_.monitor_reader_profile;
@@ -52,8 +55,40 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
            config_.controller_status.reader_profile, status_listener_.get());
   progress_writer_ = p.writer(p.topic(config_.monitor_status, TypeSupport(new msg::MonitorStatusPubSubType())),
                               config_.monitor_status.writer_profile);
+  p.reader(p.topic(config_.arbitration, TypeSupport(new msg::ArbitrationStatusPubSubType())),
+           config_.arbitration.reader_profile, arbitration_listener_.get());
   p.reader(p.topic(config_.metrics, TypeSupport(new msg::MetricsPubSubType())), config_.metrics.reader_profile,
            metrics_listener_.get());
+}
+
+void MonitorNode::on_sample(const msg::ArbitrationStatus& sample) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  arbitration_.emplace_back(sample.since_period(), sample.active_controller_id());
+  std::sort(arbitration_.begin(), arbitration_.end());
+}
+
+std::int32_t MonitorNode::active_for_locked(std::uint64_t k) const {
+  std::int32_t active = config_.accepted_controller_ids.front();
+  for (const auto& [since, id] : arbitration_) {
+    if (since <= k) active = id;
+  }
+  return active;
+}
+
+void MonitorNode::write_live_locked() {
+  const std::int64_t now = dds::monotonic_ns();
+  if (now - last_live_ns_ < 250'000'000) return;
+  last_live_ns_ = now;
+  const nlohmann::json live = {{"rows", next_row_},
+                               {"sim_time_s", static_cast<double>(next_row_) * period_s_},
+                               {"tracking_error_max", last_error_},
+                               {"active_controller", active_for_locked(next_row_ > 0 ? next_row_ - 1 : 0)}};
+  const std::string path = options_.out_dir + "/live_monitor.json";
+  {
+    std::ofstream out(path + ".tmp");
+    out << live.dump() << "\n";
+  }
+  std::rename((path + ".tmp").c_str(), path.c_str());
 }
 
 MonitorNode::~MonitorNode() { participant_.reset(); }
@@ -90,10 +125,15 @@ void MonitorNode::on_sample(const msg::TorqueCommand& sample) {
   ++commands_seen_;
   if (sample.state_seq() < next_row_) return;
   Row& row = row_locked(sample.state_seq());
-  if (row.has_command) return;
+  for (int i = 0; i < row.answer_count; ++i) {
+    if (row.answers[static_cast<std::size_t>(i)].id == sample.controller_id()) return;  // duplicate
+  }
+  if (row.answer_count == kAnswersPerRow) return;
+  Answer& answer = row.answers[static_cast<std::size_t>(row.answer_count++)];
+  answer.id = sample.controller_id();
+  answer.torque = torque_of(sample);
+  answer.adaptive_weight_norm = sample.adaptive_weight_norm();
   row.has_command = true;
-  row.torque = torque_of(sample);
-  row.adaptive_weight_norm = sample.adaptive_weight_norm();
   newest_command_state_ = std::max(newest_command_state_, static_cast<std::int64_t>(sample.state_seq()));
 }
 
@@ -111,17 +151,27 @@ void MonitorNode::on_sample(const msg::Metrics& sample) {
 void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
   while (next_row_ < limit && next_row_ < rows_.size()) {
     Row& row = rows_[static_cast<std::size_t>(next_row_)];
-    const bool answered = row.has_command || newest_command_state_ > static_cast<std::int64_t>(next_row_);
+    // The applied answer: the active's; if it is not (yet) there, wait until newer commands show
+    // the loop went on without it (a miss or a standby's answer), then take the first other one.
+    const std::int32_t active = active_for_locked(next_row_);
+    const Answer* chosen = nullptr;
+    for (int i = 0; i < row.answer_count; ++i) {
+      if (row.answers[static_cast<std::size_t>(i)].id == active) chosen = &row.answers[static_cast<std::size_t>(i)];
+    }
+    const bool moved_on = newest_command_state_ > static_cast<std::int64_t>(next_row_) + 2;
+    if (chosen == nullptr && row.answer_count > 0 && (moved_on || force)) chosen = &row.answers[0];
+    const bool answered = chosen != nullptr || moved_on;
     if (!force && !(row.has_state && row.has_reference && answered)) return;
-    if (row.has_command) {
-      held_torque_ = row.torque;  // else: the plant held the previous command (deadline miss)
-      last_weight_norm_ = row.adaptive_weight_norm;
+    if (chosen != nullptr) {
+      held_torque_ = chosen->torque;  // else: the plant held the previous command (deadline miss)
+      last_weight_norm_ = chosen->adaptive_weight_norm;
     }
     if (!row.has_state && missing_state_++ == 0) first_missing_state_ = static_cast<std::int64_t>(next_row_);
     if (!row.has_reference) ++missing_reference_;
     if (row.has_state && row.has_reference) {
       const double t = static_cast<double>(next_row_) * period_s_;
       metrics_.add(row.position - row.desired, period_s_);
+      last_error_ = (row.position - row.desired).cwiseAbs().maxCoeff();
       trace_->write(t, row.position, row.desired, held_torque_);
     }
     ++next_row_;
@@ -153,6 +203,7 @@ nlohmann::json MonitorNode::run() {
     std::lock_guard<std::mutex> lock(mutex_);
     drain_locked(false, final_ ? final_->periods : static_cast<std::uint64_t>(rows_.size()));
     publish_progress_locked(false);
+    write_live_locked();
     if (final_) {
       periods = final_->periods;
       if (!final_seen_ns) final_seen_ns = dds::monotonic_ns();

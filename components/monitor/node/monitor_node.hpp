@@ -5,6 +5,11 @@
 // plus the distributed figures. The plant's final Metrics sample (authoritative for periods,
 // deadline misses, rejected commands and loop latency) ends the run.
 // Not on the real-time path: listeners store samples under a mutex; the main thread does the rest.
+// Several controllers (hot swap / failover, docs/deployment.md): each row keeps the answer of
+// every controller; the trace's torque is the answer of the controller the plant applies for that
+// period as announced by its ArbitrationStatus samples, or (a missed or standby-served period)
+// the first other valid answer. The main loop writes live_monitor.json (rows, current tracking
+// error) every 250 ms for deploy/launch's status line.
 
 #include <array>
 #include <cstdint>
@@ -63,19 +68,28 @@ class MonitorNode {
   template <typename Sample>
   class Listener;
 
+  static constexpr int kAnswersPerRow = 4;
+  struct Answer {
+    std::int32_t id = -1;
+    JointVector torque = JointVector::Zero();
+    double adaptive_weight_norm = 0.0;
+  };
   struct Row {
     bool has_state = false, has_reference = false, has_command = false;
     JointVector position = JointVector::Zero();
     JointVector desired = JointVector::Zero();
-    JointVector torque = JointVector::Zero();
-    double adaptive_weight_norm = 0.0;
+    std::array<Answer, kAnswersPerRow> answers{};
+    int answer_count = 0;
   };
+  std::int32_t active_for_locked(std::uint64_t k) const;
+  void write_live_locked();
 
   void on_sample(const msg::JointState& sample);
   void on_sample(const msg::JointReference& sample);
   void on_sample(const msg::TorqueCommand& sample);
   void on_sample(const msg::ControllerStatus& sample);
   void on_sample(const msg::Metrics& sample);
+  void on_sample(const msg::ArbitrationStatus& sample);
   Row& row_locked(std::uint64_t k);
   // Emits rows in order while they are complete (or `force`, up to `limit`).
   void drain_locked(bool force, std::uint64_t limit);
@@ -98,12 +112,16 @@ class MonitorNode {
   std::optional<PlantFigures> final_;
   std::optional<msg::ControllerStatus> status_;
   std::unique_ptr<TraceWriter> trace_;
+  std::vector<std::pair<std::uint64_t, std::int32_t>> arbitration_;  // (since_period, active id), in order
+  double last_error_ = 0.0;  // max_j |q_j - q_dj| of the newest recorded row
+  std::int64_t last_live_ns_ = 0;
 
   std::unique_ptr<Listener<msg::JointState>> state_listener_;
   std::unique_ptr<Listener<msg::JointReference>> reference_listener_;
   std::unique_ptr<Listener<msg::TorqueCommand>> command_listener_;
   std::unique_ptr<Listener<msg::ControllerStatus>> status_listener_;
   std::unique_ptr<Listener<msg::Metrics>> metrics_listener_;
+  std::unique_ptr<Listener<msg::ArbitrationStatus>> arbitration_listener_;
   std::unique_ptr<dds::Participant> participant_;
   eprosima::fastdds::dds::DataWriter* progress_writer_ = nullptr;
   msg::MonitorStatus progress_msg_;

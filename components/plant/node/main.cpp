@@ -1,6 +1,10 @@
 // scara_plant: the simulated SCARA arm on DDS; owns the clock of the distributed loop.
+#include <atomic>
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -11,6 +15,40 @@
 #include "scara/dds/signals.hpp"
 
 namespace {
+using scara::plant_node::ArbitrationEvent;
+using scara::plant_node::EventKind;
+
+std::string event_json(const ArbitrationEvent& e, double period_s) {
+  return fmt::format(
+      "{{\"kind\": \"{}\", \"period\": {}, \"t_s\": {:.6f}, \"from\": {}, \"to\": {}, \"torque_step\": {:.9g}, "
+      "\"last_from_period\": {}, \"first_served_period\": {}, \"missed_periods\": {}, \"takeover_ms\": {:.6f}}}",
+      e.kind == EventKind::kSwap ? "swap" : "failover", e.period, static_cast<double>(e.period) * period_s, e.from,
+      e.to, e.torque_step, e.last_from_period, e.first_served_period, e.missed_periods,
+      e.takeover_ns < 0 ? -1.0 : static_cast<double>(e.takeover_ns) / 1e6);
+}
+
+// The DDS-free live status of the plant (docs/deployment.md): written by a thread of its own,
+// never by the loop; write to a temporary file and rename, so a reader never sees half a file.
+void write_status(const std::string& path, const scara::plant_node::LiveFigures& f, double period_s, bool final,
+                  const std::string& extra) {
+  if (path.empty()) return;
+  std::string events;
+  for (const auto& e : f.events) events += (events.empty() ? "" : ", ") + event_json(e, period_s);
+  std::string ids;
+  for (const auto id : f.controllers) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+  const std::string text = fmt::format(
+      "{{\"final\": {}, \"periods\": {}, \"sim_time_s\": {:.6f}, \"deadline_misses\": {}, \"active_controller\": {}, "
+      "\"served_by_standby\": {}, \"controllers_seen\": [{}], \"events\": [{}]{}}}\n",
+      final ? "true" : "false", f.periods, f.sim_time_s, f.deadline_misses, f.active_id, f.served_by_standby, ids,
+      events, extra);
+  const std::string tmp = path + ".tmp";
+  if (FILE* out = std::fopen(tmp.c_str(), "w")) {
+    std::fputs(text.c_str(), out);
+    std::fclose(out);
+    std::rename(tmp.c_str(), path.c_str());
+  }
+}
+
 std::vector<scara::ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
   std::vector<scara::ScenarioOverride> parsed;
   for (const auto& text : texts) parsed.push_back(scara::parse_override(text));
@@ -52,6 +90,22 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--accept-controller", options.accepted_controller_ids,
                  "controller ids whose commands are applied (default: the config's)");
+  app.add_option("--active-controller", options.initial_active_id,
+                 "the controller id that is active at period 0 (default: the first accepted id)");
+  app.add_option("--failover-after", options.failover_after_periods,
+                 "promote a standby after this many periods unanswered by the active (default: the config's)")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--failover-timeout", options.failover_timeout_s,
+                 "lockstep: seconds the active may be silent before a standby's answer is applied")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--standby-grace", options.standby_grace_s,
+                 "lockstep: seconds to wait for live standbys once the active has answered")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--standby-eligible-after", options.standby_eligible_after,
+                 "a standby serves a period only after this many answers (default: the config's)")
+      ->check(CLI::Range(1, 1000000));
+  std::string status_file;
+  app.add_option("--status-file", status_file, "write the live status (JSON) here every 200 ms and at the end");
   app.add_option("--rt-priority", fifo_priority, "SCHED_FIFO priority of the loop (0: none)")->check(CLI::Range(0, 99));
   app.add_option("--cpu", cpu, "pin the loop thread to this CPU (-1: none)");
   app.add_flag("!--no-mlock", lock_memory, "do not mlockall");
@@ -83,7 +137,43 @@ int main(int argc, char** argv) {
       }
     }
     spdlog::info("scara_plant: peers matched, starting the loop");
-    const scara::plant_node::RunFigures f = node.run();
+    const double period_s = scenario.control_period_s;
+    std::atomic<bool> loop_done{false};
+    std::thread status_thread([&] {
+      while (!loop_done.load()) {
+        write_status(status_file, node.live(), period_s, false, "");
+        for (int i = 0; i < 20 && !loop_done.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    });
+    scara::plant_node::RunFigures f;
+    try {
+      f = node.run();
+    } catch (...) {
+      loop_done.store(true);
+      status_thread.join();
+      throw;
+    }
+    loop_done.store(true);
+    status_thread.join();
+    {
+      scara::plant_node::LiveFigures last = node.live();
+      last.periods = static_cast<std::int64_t>(f.periods);
+      last.sim_time_s = f.sim_time_s;
+      last.deadline_misses = f.deadline_misses;
+      last.active_id = f.final_active_id;
+      last.served_by_standby = f.served_by_standby;
+      last.events = f.events;
+      write_status(status_file, last, period_s, true,
+                   fmt::format(", \"promotion_requests\": {}, \"interrupted\": {}", f.promotion_requests,
+                               f.interrupted ? "true" : "false"));
+    }
+    for (const auto& e : f.events) {
+      spdlog::info("scara_plant: {} at period {}: controller {} -> {}, torque step {:.3g}, {} missed periods{}",
+                   e.kind == EventKind::kSwap ? "swap" : "failover", e.period, e.from, e.to, e.torque_step,
+                   e.missed_periods,
+                   e.kind == EventKind::kFailover ? fmt::format(", takeover {:.3f} ms", static_cast<double>(e.takeover_ns) / 1e6)
+                                                  : std::string());
+    }
     spdlog::info("scara_plant: {} periods, {} deadline misses, rejected: {} non-finite, {} stale/duplicate, "
                  "{} unknown controller, {} late; latency p50 {:.1f} us p99 {:.1f} us max {:.1f} us",
                  f.periods, f.deadline_misses, f.rejected.non_finite, f.rejected.stale, f.rejected.unknown_controller,

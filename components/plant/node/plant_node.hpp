@@ -15,7 +15,20 @@
 // record every period, can never fall behind the writers' history and lose samples.
 // The loop allocates nothing, logs nothing and takes no lock: the listener hands the command
 // over through one atomic slot word and a futex.
+//
+// Arbitration (hot swap and failover, docs/deployment.md): every accepted controller id answers
+// every state; the listener keeps the newest answer of each (up to kMaxControllers) in its own
+// candidate slot. The plant has one *active* id. For period k it applies the active's answer to k
+// if that arrives in time (realtime: before the deadline; lockstep: within failover_timeout_s),
+// otherwise the answer to k of the best standby (the earliest registered one that answered k), so
+// a dead or stalled active costs no period as long as a standby is alive. After
+// failover_after_periods consecutive periods without the active's answer the standby that served
+// becomes the active (failover); a resumed controller stays a standby. A PromotionRequest moves
+// the active id (hot swap) at the start of the next period, provided the requested controller
+// answered the previous period. Every change is published as an ArbitrationStatus sample and
+// recorded as an ArbitrationEvent (preallocated, no allocation on the loop).
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -43,6 +56,25 @@ struct Options {
   int expect_metrics_readers = 1;     // monitor
   int expect_command_writers = 1;     // controller (tests add a rogue)
   std::vector<std::int32_t> accepted_controller_ids;
+  std::int32_t initial_active_id = -1;  // -1: the first accepted id
+  int failover_after_periods = 0;       // 0: loop.failover_after_periods of the config
+  double failover_timeout_s = 0.01;     // lockstep: how long the active may be silent before a standby serves
+  double standby_grace_s = 0.005;       // lockstep: after the active answered, how long to wait for live standbys
+  int standby_eligible_after = 0;       // a standby serves only after this many answers (0: the config's)
+};
+
+enum class EventKind { kSwap = 1, kFailover = 2 };
+
+// One change of the active controller.
+struct ArbitrationEvent {
+  EventKind kind = EventKind::kSwap;
+  std::int64_t period = 0;              // the first period with `to` as the active
+  std::int32_t from = -1, to = -1;
+  double torque_step = 0.0;             // max_j |tau_applied(period) - tau_applied(period - 1)|
+  std::int64_t last_from_period = -1;   // the last period applied from `from`
+  std::int64_t first_served_period = -1;  // failover: the first period a standby served
+  std::uint64_t missed_periods = 0;     // swap: misses in [period, period + 10); failover: misses since last_from_period
+  std::int64_t takeover_ns = -1;        // failover: state send of last_from_period + 1 -> standby's answer received
 };
 
 struct RejectCounts {
@@ -75,6 +107,21 @@ struct RunFigures {
   bool interrupted = false;      // stopped by a signal before the last period
   bool controller_silent = false;  // lockstep watchdog fired
   LatencySummary latency;
+  std::uint64_t served_by_standby = 0;  // periods applied from a standby's answer
+  std::uint64_t promotion_requests = 0;
+  std::int32_t final_active_id = -1;
+  std::vector<ArbitrationEvent> events;
+};
+
+// What the status thread of scara_plant reads while the loop runs (atomics, no lock).
+struct LiveFigures {
+  std::int64_t periods = 0;
+  double sim_time_s = 0.0;
+  std::uint64_t deadline_misses = 0;
+  std::int32_t active_id = -1;
+  std::uint64_t served_by_standby = 0;
+  std::vector<ArbitrationEvent> events;
+  std::vector<std::int32_t> controllers;  // ids that have answered, in registration order
 };
 
 // Nearest-rank percentiles of `samples` (sorted in place). Exposed for tests.
@@ -91,15 +138,32 @@ class PlantNode {
   bool wait_for_peers();
   // Runs the loop and publishes the final Metrics sample. Returns the figures.
   RunFigures run();
+  // Safe from any thread while run() runs (allocates; never called by the loop).
+  LiveFigures live() const;
+  static constexpr int kMaxControllers = 8;
+  static constexpr int kMaxEvents = 64;
 
  private:
   class CommandListener;
   class MonitorListener;
+  class PromotionListener;
+  struct Candidate {
+    std::atomic<std::int32_t> id{-1};
+    std::atomic<std::uint64_t> word{0};  // ((period + 1) << 1) | ready; written by the listener only
+    JointVector torque = JointVector::Zero();
+    std::int64_t received_ns = 0;
+    std::atomic<std::uint64_t> answers{0};  // answers to open periods so far (listener only writes)
+  };
   static constexpr std::uint64_t kOpen = 0, kAnswered = 1, kClosed = 2;
   static std::uint64_t slot_word(std::uint64_t period, std::uint64_t status) noexcept { return (period << 2) | status; }
 
   void on_command(const msg::TorqueCommand& command) noexcept;  // listener thread
   bool accepted_id(std::int32_t id) const noexcept;
+  int candidate_index(std::int32_t id) const noexcept;  // -1: not registered
+  bool answered(int index, std::uint64_t period) const noexcept;
+  bool eligible(int index) const noexcept;
+  void publish_arbitration(std::int32_t active, std::int32_t previous, std::uint64_t since, int reason) noexcept;
+  void record_event(const ArbitrationEvent& event) noexcept;
 
   Scenario scenario_;
   dds::DdsConfig config_;
@@ -112,21 +176,34 @@ class PlantNode {
   std::atomic<std::uint32_t> wake_{0};
   std::atomic<std::uint64_t> monitor_rows_{0};  // lockstep flow control (MonitorStatus)
   std::atomic<std::uint32_t> monitor_wake_{0};
-  JointVector pending_torque_ = JointVector::Zero();
+  std::array<Candidate, kMaxControllers> candidates_;
+  std::atomic<int> candidate_count_{0};
+  std::atomic<std::int32_t> requested_active_{-1};
+  std::atomic<std::uint64_t> promotion_requests_{0};
+  std::array<ArbitrationEvent, kMaxEvents> events_{};
+  std::atomic<int> event_count_{0};
+  // Live figures for the status thread.
+  std::atomic<std::int64_t> live_periods_{0};
+  std::atomic<std::uint64_t> live_misses_{0}, live_served_by_standby_{0};
+  std::atomic<std::int32_t> live_active_{-1};
   std::vector<std::int64_t> state_send_ns_;   // per period, preallocated
   std::vector<std::int64_t> latency_ns_;      // per period, -1 = no accepted command
   std::atomic<std::uint64_t> rejected_non_finite_{0}, rejected_stale_{0}, rejected_unknown_{0}, rejected_late_{0};
 
   msg::JointState state_msg_;
   msg::Metrics metrics_msg_;
+  msg::ArbitrationStatus arbitration_msg_;
 
   std::unique_ptr<CommandListener> listener_;   // outlives the participant's entities
   std::unique_ptr<MonitorListener> monitor_listener_;
+  std::unique_ptr<PromotionListener> promotion_listener_;
   std::unique_ptr<dds::Participant> participant_;
   eprosima::fastdds::dds::DataWriter* state_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* metrics_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* command_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* monitor_reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* promotion_reader_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* arbitration_writer_ = nullptr;
 };
 
 }  // namespace scara::plant_node

@@ -30,10 +30,14 @@ struct DdsConfig {
   TopicConfig controller_status;
   TopicConfig metrics;
   TopicConfig monitor_status;
+  TopicConfig promotion;
+  TopicConfig arbitration;
   std::string monitor_reader_profile;
   int reference_lookahead = 32;
   int lockstep_monitor_window = 128;
   std::vector<std::int32_t> accepted_controller_ids;
+  int failover_after_periods = 3;
+  int standby_eligible_after = 200;
 };
 
 // Throws ConfigError naming the file, the key and the rule.
