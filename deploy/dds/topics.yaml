@@ -42,4 +42,5 @@ loop:
   lockstep_monitor_window: 128     # lockstep: the plant runs at most this many periods ahead of the monitor
   accepted_controller_ids: [1, 2, 3, 4, 5, 6, 7, 8]  # the plant arbitrates between these ids only (docs/deployment.md)
   standby_eligible_after: 200       # a standby serves or takes over only after this many answers (settled filters)
-  failover_after_periods: 3        # the plant promotes a standby after this many periods the active left unanswered
+  failover_after_periods: 5        # the plant promotes a standby after this many periods the active left unanswered
+                                   # (a standby already serves from the first one: no period is lost meanwhile)

@@ -20,3 +20,13 @@ gtest_discover_tests(dds_loop_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
 # The end-to-end tests run the binaries; build them first.
 add_dependencies(dds_loop_test scara_plant scara_controller scara_trajgen scara_monitor scara_inproc
                  scara_rogue_commander)
+
+# Hot swap, failover and the launcher's supervision (docs/deployment.md); domains 110..119.
+add_executable(deployment_test deployment_test.cpp)
+target_link_libraries(deployment_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(deployment_test PRIVATE SCARA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                   SCARA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+scara_set_warnings(deployment_test)
+gtest_discover_tests(deployment_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                     PROPERTIES TIMEOUT 240 LABELS dds RUN_SERIAL TRUE DISCOVERY_TIMEOUT 30)
+add_dependencies(deployment_test scara_plant scara_controller scara_trajgen scara_monitor scara_inproc)

@@ -149,8 +149,10 @@ bool PlantNode::answered(int index, std::uint64_t period) const noexcept {
 }
 
 bool PlantNode::eligible(int index) const noexcept {
-  return index >= 0 && candidates_[static_cast<std::size_t>(index)].answers.load(std::memory_order_relaxed) >=
-                           static_cast<std::uint64_t>(options_.standby_eligible_after);
+  if (index < 0) return false;
+  const auto i = static_cast<std::size_t>(index);
+  return candidates_[i].answers.load(std::memory_order_relaxed) >=
+         std::max<std::uint64_t>(eligible_at_[i], static_cast<std::uint64_t>(options_.standby_eligible_after));
 }
 
 // Listener thread. Fast DDS calls one reader's listener from one thread at a time, so the
@@ -313,6 +315,7 @@ RunFigures PlantNode::run() {
       swap_event.last_from_period = last_active_period;
       swap_pending = true;
       swapped_now = true;
+      demoted_[static_cast<std::size_t>(candidate_index(requested))] = false;  // asked for: trusted again
       active = requested;
       active_silent = 0;
       first_served = -1;
@@ -378,10 +381,13 @@ RunFigures PlantNode::run() {
       applied = active_index;
     } else {
       const int count = candidate_count_.load(std::memory_order_acquire);
-      for (int i = 0; i < count && applied < 0; ++i) {
-        // The earliest registered standby that answered k and has followed the loop long enough
-        // (a standby that just joined has unsettled filters and must not serve).
-        if (i != active_index && answered(i, period) && eligible(i)) applied = i;
+      for (int pass = 0; pass < 2 && applied < 0; ++pass) {
+        for (int i = 0; i < count && applied < 0; ++i) {
+          // The earliest registered standby that answered k and has followed the loop long enough
+          // (a standby that just joined has unsettled filters and must not serve); demoted ones last.
+          if (demoted_[static_cast<std::size_t>(i)] != (pass == 1)) continue;
+          if (i != active_index && answered(i, period) && eligible(i)) applied = i;
+        }
       }
     }
     const JointVector previous = held;
@@ -427,7 +433,10 @@ RunFigures PlantNode::run() {
         first_served = k;
         first_served_ns = candidates_[static_cast<std::size_t>(applied)].received_ns;
       }
-      if (active_silent >= failover_after && applied >= 0) {
+      const std::uint64_t needed =
+          applied >= 0 && demoted_[static_cast<std::size_t>(applied)] ? kDemotedFailoverFactor * failover_after
+                                                                        : failover_after;
+      if (active_silent >= needed && applied >= 0) {
         if (swap_pending) {
           record_event(swap_event);
           swap_pending = false;
@@ -444,6 +453,13 @@ RunFigures PlantNode::run() {
         const std::size_t first_unanswered = static_cast<std::size_t>(last_active_period + 1);
         event.takeover_ns = first_served_ns - state_send_ns_[first_unanswered];
         record_event(event);
+        if (active_index >= 0) {
+          const auto demoted = static_cast<std::size_t>(active_index);
+          eligible_at_[demoted] = candidates_[demoted].answers.load(std::memory_order_relaxed) +
+                                  static_cast<std::uint64_t>(options_.standby_eligible_after);
+          demoted_[demoted] = true;
+        }
+        demoted_[static_cast<std::size_t>(applied)] = false;
         active = event.to;
         live_active_.store(active, std::memory_order_relaxed);
         publish_arbitration(active, event.from, period + 1, 2);

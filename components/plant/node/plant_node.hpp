@@ -162,6 +162,15 @@ class PlantNode {
   int candidate_index(std::int32_t id) const noexcept;  // -1: not registered
   bool answered(int index, std::uint64_t period) const noexcept;
   bool eligible(int index) const noexcept;
+  // Loop only: a controller demoted by a failover must earn eligibility again (its answers so far
+  // + standby_eligible_after), so a stalled controller that resumes does not take control back.
+  std::array<std::uint64_t, kMaxControllers> eligible_at_{};
+  // Loop only: demoted by a failover. Such a standby still serves a period rather than letting it
+  // miss (after every other standby), but it is promoted by a failover only after
+  // kDemotedFailoverFactor times failover_after_periods of silence (a dead active, not a hiccup),
+  // or by a PromotionRequest.
+  std::array<bool, kMaxControllers> demoted_{};
+  static constexpr std::uint64_t kDemotedFailoverFactor = 20;
   void publish_arbitration(std::int32_t active, std::int32_t previous, std::uint64_t since, int reason) noexcept;
   void record_event(const ArbitrationEvent& event) noexcept;
 

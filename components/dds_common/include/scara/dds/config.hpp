@@ -36,7 +36,7 @@ struct DdsConfig {
   int reference_lookahead = 32;
   int lockstep_monitor_window = 128;
   std::vector<std::int32_t> accepted_controller_ids;
-  int failover_after_periods = 3;
+  int failover_after_periods = 5;
   int standby_eligible_after = 200;
 };
 
