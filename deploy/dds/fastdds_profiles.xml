@@ -28,6 +28,12 @@
       <transport_descriptor>
         <transport_id>scara_udp_loopback</transport_id>
         <type>UDPv4</type>
+        <!-- Unicast discovery announces to the well-known ports of participant ids 0..N-1 on
+             127.0.0.1; the default N = 4 is too few once standbys and swapped-in controllers join
+             (monitor, trajgen, plant and up to 8 controllers + tools): a participant with id >= 4
+             was never announced to, and a controller joining late did not match the plant
+             (measured: no match within 7 s). 16 covers the deployment (docs/deployment.md). -->
+        <maxInitialPeersRange>16</maxInitialPeersRange>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>

@@ -24,7 +24,7 @@ Options beyond deploy/launch's common ones (given after them, they arrive here i
   --domain N                    DDS domain id (default: domain_id of deploy/dds/topics.yaml)
   --standby KIND                start a standby controller of KIND (dsc|fadsc) too (repeatable)
   --swap-at T:KIND              at sim time T s, hot-swap to a new controller of KIND (repeatable)
-  --settle N                    a swapped-in standby answers N states before it asks for promotion (500)
+  --settle N                    a swapped-in standby answers N states before it asks for promotion (1000)
   --failover-after N            the plant promotes a standby after N unanswered periods (config: 3)
   --deadline-fraction F         realtime: a command must arrive within F of the period (plant)
   --expect-command-writers N    the plant waits for N command writers (tests add a rogue)
@@ -50,7 +50,7 @@ def parse_rest(rest):
     parser.add_argument("--domain", type=int, default=None)
     parser.add_argument("--standby", action="append", default=[], choices=KINDS)
     parser.add_argument("--swap-at", action="append", default=[], metavar="T:KIND")
-    parser.add_argument("--settle", type=int, default=500)
+    parser.add_argument("--settle", type=int, default=1000)
     parser.add_argument("--failover-after", type=int, default=None)
     parser.add_argument("--deadline-fraction", type=float, default=None)
     parser.add_argument("--expect-command-writers", type=int, default=None)
@@ -352,12 +352,14 @@ def main(args, rest, repo):
                     for c in old:
                         c.stop()
                         c.reported = True
+                    # Normally a swap event; a failover if the old active fell silent first.
                     event = next((e for e in reversed(live.get("events", []))
-                                  if e["kind"] == "swap" and e["to"] == current_swap["to_id"]), {})
+                                  if e["to"] == current_swap["to_id"]), {})
+                    current_swap["by"] = event.get("kind")
                     current_swap["result"] = "done"
                     current_swap["period"] = event.get("period")
                     print(f"deploy/launch: swap done: id {current_swap['from_id']} ({current_swap['from_kind']}) -> "
-                          f"id {current_swap['to_id']} ({current_swap['to']}) at period {event.get('period')}, "
+                          f"id {current_swap['to_id']} ({current_swap['to']}) by {event.get('kind')} at period {event.get('period')}, "
                           f"torque step {event.get('torque_step')}; stopped the old process", flush=True)
                     write_pids()
                 elif proc.poll() is not None:
