@@ -30,6 +30,11 @@ Options beyond deploy/launch's common ones (given after them, they arrive here i
   --expect-command-writers N    the plant waits for N command writers (tests add a rogue)
   --rt-priority P, --cpu C      optional SCHED_FIFO priority / CPU of the plant's loop
   --status-interval S           seconds between status lines (default 1; 0: none)
+  --secure                      DDS Security (docs/security.md): each process gets its own secure
+                                participant profile from --security-dir (default <build>/security,
+                                created there by deploy/security/setup when it has none); every
+                                controller uses the controller's
+  --security-dir DIR            the output folder of deploy/security/setup
 """
 import argparse
 import glob
@@ -58,6 +63,8 @@ def parse_rest(rest):
     parser.add_argument("--cpu", type=int, default=None)
     parser.add_argument("--discovery-timeout", type=float, default=20.0)
     parser.add_argument("--status-interval", type=float, default=1.0)
+    parser.add_argument("--secure", action="store_true")
+    parser.add_argument("--security-dir", default=None)
     options = parser.parse_args(rest)
     if options.domain is not None and not 0 <= options.domain <= 232:
         parser.error(f"--domain: must be in 0..232, got {options.domain}")
@@ -107,6 +114,27 @@ def binary(build_dir, node):
         sys.exit(f"deploy/launch: {path} not found or not executable; build first: "
                  f"cmake -S . -B build && cmake --build build -j2")
     return path
+
+
+NODES = ["monitor", "trajgen", "controller", "plant"]
+
+
+def secure_environments(env, security_dir, repo):
+    """--secure: each node's environment names its own secure profiles file (deploy/security/setup)."""
+    security_dir = os.path.abspath(security_dir)
+    if not os.path.isfile(os.path.join(security_dir, "ca", "ca.pem")):
+        setup = os.path.join(repo, "deploy", "security", "setup")
+        print(f"deploy/launch: --secure: no security material in {security_dir}; creating it with {setup}",
+              file=sys.stderr)
+        if subprocess.run([sys.executable, setup, security_dir]).returncode != 0:
+            sys.exit(f"deploy/launch: --secure: {setup} {security_dir} failed")
+    result = {}
+    for node in NODES:
+        profile = os.path.join(security_dir, "profiles", node + ".xml")
+        if not os.path.isfile(profile):
+            sys.exit(f"deploy/launch: --secure: {profile} missing (rerun deploy/security/setup --force {security_dir})")
+        result[node] = dict(env, FASTRTPS_DEFAULT_PROFILES_FILE=profile)
+    return result
 
 
 def read_json(path):
@@ -233,6 +261,10 @@ def main(args, rest, repo):
     if options.cpu is not None:
         plant_cmd += ["--cpu", str(options.cpu)]
 
+    node_env = {node: env for node in NODES}
+    if options.secure:
+        node_env = secure_environments(env, options.security_dir or os.path.join(build_dir, "security"), repo)
+
     procs = {}            # name -> Proc, every child ever started
     controllers = []      # Procs of controllers, in start order
     failures = []         # (label, code) of children that ended on their own and badly
@@ -250,7 +282,8 @@ def main(args, rest, repo):
 
     def start(name, command, kind=None, controller_id=None):
         log = os.path.join(out, name + ".log")
-        proc = Proc(name, command, log, repo, env, kind, controller_id)
+        role = "controller" if controller_id is not None else name
+        proc = Proc(name, command, log, repo, node_env[role], kind, controller_id)
         procs[name] = proc
         if controller_id is not None:
             controllers.append(proc)
