@@ -187,7 +187,8 @@ class Proc:
         if self.poll() is None:
             self.expected = True
             self.signal(signal.SIGTERM)
-            self.signal(signal.SIGCONT)
+            if self.stopped():
+                self.signal(signal.SIGCONT)  # only then: a stray signal can abort Fast DDS's SHM waits (EINTR)
             try:
                 self.code = self.popen.wait(timeout=grace)
             except subprocess.TimeoutExpired:
@@ -196,6 +197,13 @@ class Proc:
                 print(f"deploy/launch: {self.label()} ignored SIGTERM; killed", file=sys.stderr, flush=True)
         self.log.close()
         return self.code
+
+    def stopped(self):
+        try:
+            with open(f"/proc/{self.pid}/stat", encoding="ascii") as handle:
+                return handle.read().rsplit(")", 1)[1].split()[0] in ("T", "t")
+        except (OSError, IndexError):
+            return False
 
     def label(self):
         if self.id is not None:
