@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "scratch.hpp"
+
 namespace {
 
 bool is_png(const std::filesystem::path& path) {
@@ -17,7 +19,7 @@ bool is_png(const std::filesystem::path& path) {
 }
 
 TEST(Figures, RegeneratesThePapersFiguresFromFreshTraces) {
-  const std::filesystem::path runs = std::filesystem::path(::testing::TempDir()) / "figures_runs";
+  const std::filesystem::path runs = scara::test::scratch_dir("figures_runs");
   std::filesystem::remove_all(runs);
   const std::string command = "SCARA_BUILD_DIR=" + std::string(SCARA_BINARY_DIR) + " " + SCARA_SOURCE_DIR +
                               "/deploy/figures --make-traces --runs " + runs.string() + " > /dev/null";
@@ -31,7 +33,7 @@ TEST(Figures, RegeneratesThePapersFiguresFromFreshTraces) {
 }
 
 TEST(Figures, NamesTheMissingTraceWhenThereIsNone) {
-  const std::filesystem::path runs = std::filesystem::path(::testing::TempDir()) / "figures_empty";
+  const std::filesystem::path runs = scara::test::scratch_dir("figures_empty");
   std::filesystem::create_directories(runs);
   const std::string command = std::string(SCARA_SOURCE_DIR) + "/deploy/figures --runs " + runs.string() +
                               " > " + (runs / "err.txt").string() + " 2>&1";

@@ -8,9 +8,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "scratch.hpp"
+
 namespace {
 
-std::string run_dir(const std::string& name) { return ::testing::TempDir() + "/inproc_" + name; }
+std::string run_dir(const std::string& name) { return scara::test::scratch_dir("inproc_" + name).string(); }
 
 int launch(const std::string& arguments) {
   const std::string command = std::string(SCARA_SOURCE_DIR) + "/deploy/launch --inproc --build-dir " +

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "scratch.hpp"
 #include "test_support.hpp"
 
 namespace scara {
@@ -22,7 +23,7 @@ std::string variant(const std::string& name, const std::string& from, const std:
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos) << "'" << from << "' not in default.yaml";
   if (at != std::string::npos) text.replace(at, from.size(), to);
-  const std::string path = ::testing::TempDir() + "/scenario_" + name + ".yaml";
+  const std::string path = (test::scratch_dir("scenarios") / ("scenario_" + name + ".yaml")).string();
   std::ofstream(path) << text;
   return path;
 }
@@ -112,7 +113,7 @@ TEST(ScenarioValidation, NamesTheFileKeyAndRule) {
 
 TEST(ScenarioValidation, ReportsAMissingFileAndBrokenYaml) {
   EXPECT_THROW(load_scenario_file("/nonexistent/x.yaml"), ScenarioError);
-  const std::string broken = ::testing::TempDir() + "/broken.yaml";
+  const std::string broken = (test::scratch_dir("scenarios") / "broken.yaml").string();
   std::ofstream(broken) << "name: [unclosed\n";
   try {
     load_scenario_file(broken);
