@@ -30,3 +30,13 @@ scara_set_warnings(dds_monitor_test)
 gtest_discover_tests(dds_monitor_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                      PROPERTIES TIMEOUT 180 LABELS dds RUN_SERIAL TRUE DISCOVERY_TIMEOUT 30)
 add_dependencies(dds_monitor_test scara_plant scara_controller scara_trajgen scara_monitor)
+
+# Hot swap, failover and the launcher's supervision (docs/deployment.md); domains 110..119.
+add_executable(deployment_test deployment_test.cpp)
+target_link_libraries(deployment_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(deployment_test PRIVATE SCARA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                   SCARA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+scara_set_warnings(deployment_test)
+gtest_discover_tests(deployment_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                     PROPERTIES TIMEOUT 240 LABELS dds RUN_SERIAL TRUE DISCOVERY_TIMEOUT 30)
+add_dependencies(deployment_test scara_plant scara_controller scara_trajgen scara_monitor scara_inproc)

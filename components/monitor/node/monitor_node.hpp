@@ -10,6 +10,11 @@
 // deadline_misses.csv. Live view: status.json rewritten atomically every second and one status
 // line in the log. It may join late (--watch, or a restarted monitor with --resume): it starts at
 // the oldest period the writers' histories still hold and says so (docs/report-schema.md).
+// Several controllers (hot swap / failover, docs/deployment.md): each row keeps the answer of
+// every controller; the trace's torque is the answer of the controller the plant applies for that
+// period as announced by its ArbitrationStatus samples, or (a missed or standby-served period)
+// the first other valid answer. The main loop writes live_monitor.json (rows, current tracking
+// error) every 250 ms for deploy/launch's status line.
 
 #include <array>
 #include <cstdint>
@@ -72,19 +77,28 @@ class MonitorNode {
   template <typename Sample>
   class Listener;
 
+  static constexpr int kAnswersPerRow = 4;
+  struct Answer {
+    std::int32_t id = -1;
+    JointVector torque = JointVector::Zero();
+    double adaptive_weight_norm = 0.0;
+  };
   struct Row {
     bool has_state = false, has_reference = false, has_command = false;
     JointVector position = JointVector::Zero();
     JointVector desired = JointVector::Zero();
-    JointVector torque = JointVector::Zero();
-    double adaptive_weight_norm = 0.0;
+    std::array<Answer, kAnswersPerRow> answers{};
+    int answer_count = 0;
   };
+  std::int32_t active_for_locked(std::uint64_t k) const;
+  void write_live_locked();
 
   void on_sample(const msg::JointState& sample);
   void on_sample(const msg::JointReference& sample);
   void on_sample(const msg::TorqueCommand& sample);
   void on_sample(const msg::ControllerStatus& sample);
   void on_sample(const msg::Metrics& sample);
+  void on_sample(const msg::ArbitrationStatus& sample);
   Row& row_locked(std::uint64_t k);
   // Emits rows in order while they are complete (or `force`, up to `limit`).
   void drain_locked(bool force, std::uint64_t limit);
@@ -115,16 +129,20 @@ class MonitorNode {
   std::int64_t first_state_seq_ = -1, first_reference_seq_ = -1, resume_next_ = 0, recording_from_ = -1;
   std::uint64_t resumed_rows_ = 0, rows_written_ = 0;
   std::int64_t newest_command_seq_ = -1;
-  std::int32_t active_controller_id_ = -1;   // the sender of the newest accepted command
+  std::int32_t active_controller_id_ = -1;   // the sender of the newest accepted command (before any row)
   JointVector current_error_ = JointVector::Zero();
   std::int64_t last_status_ns_ = 0;
   std::int64_t last_state_arrival_ns_ = 0;
+  std::vector<std::pair<std::uint64_t, std::int32_t>> arbitration_;  // (since_period, active id), in order
+  double last_error_ = 0.0;  // max_j |q_j - q_dj| of the newest recorded row
+  std::int64_t last_live_ns_ = 0;
 
   std::unique_ptr<Listener<msg::JointState>> state_listener_;
   std::unique_ptr<Listener<msg::JointReference>> reference_listener_;
   std::unique_ptr<Listener<msg::TorqueCommand>> command_listener_;
   std::unique_ptr<Listener<msg::ControllerStatus>> status_listener_;
   std::unique_ptr<Listener<msg::Metrics>> metrics_listener_;
+  std::unique_ptr<Listener<msg::ArbitrationStatus>> arbitration_listener_;
   std::unique_ptr<dds::Participant> participant_;
   eprosima::fastdds::dds::DataWriter* progress_writer_ = nullptr;
   msg::MonitorStatus progress_msg_;
