@@ -298,7 +298,15 @@ TEST(DdsMonitor, WatcherAttachesLateAndSaysWhereItStarts) {
   EXPECT_FALSE(w["complete"].get<bool>());
   EXPECT_EQ(w["monitor_lost"]["before_join"].get<std::int64_t>(), first);
   const auto periods = w["periods"].get<std::int64_t>();
-  EXPECT_EQ(w["coverage"]["rows_recorded"].get<std::int64_t>(), periods - first);
+  // Every period from `first` on is a recorded row or a counted lost sample (a late reader can lose
+  // one to the writers' KEEP_LAST history while it catches up; it says so).
+  const auto lost = w["lost_samples_detail"]["state"].get<std::int64_t>() +
+                    w["lost_samples_detail"]["reference"].get<std::int64_t>();
+  EXPECT_GE(w["coverage"]["rows_recorded"].get<std::int64_t>() + lost, periods - first);
+  EXPECT_LE(w["coverage"]["rows_recorded"].get<std::int64_t>(), periods - first);
+  // Stream gaps count from each stream's first sample, which may be before first_period.
+  EXPECT_GE(w["arrivals"]["state"]["gaps"].get<std::int64_t>() + w["arrivals"]["reference"]["gaps"].get<std::int64_t>(),
+            lost);
   // The deployment's own monitor is not disturbed by the watcher.
   const auto r = read_json(dir + "/run/report.json");
   EXPECT_TRUE(r["complete"].get<bool>());
