@@ -14,6 +14,7 @@ endif()
 
 option(SCARA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SCARA_BUILD_DDS "Build the Fast DDS nodes and executables" ON)
+option(SCARA_BUILD_CYCLONE "Build the Cyclone DDS interop executables where Cyclone DDS is found" ON)
 
 include(cmake/warnings.cmake)
 
@@ -40,6 +41,11 @@ if(SCARA_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
   foreach(node plant controller trajgen monitor)
     add_subdirectory(components/${node}/node)
   endforeach()
+endif()
+
+# Cyclone DDS side (docs/interop.md): built only where the CycloneDDS package is found.
+if(SCARA_BUILD_CYCLONE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/components/controller/cyclone/CMakeLists.txt)
+  add_subdirectory(components/controller/cyclone)
 endif()
 
 if(SCARA_BUILD_TESTS)

@@ -1,0 +1,216 @@
+#include "cyclone_controller.hpp"
+
+#include "conversions.hpp"
+#include "scara/dds/clock.hpp"
+#include "scara/dds/signals.hpp"
+#include "scara/scenario/factory.hpp"
+
+#include <chrono>
+#include <functional>
+#include <thread>
+
+namespace scara::cyclone_controller {
+
+namespace {
+
+bool wait_until(const std::function<bool()>& ready, double timeout_s) {
+  const std::int64_t deadline = dds::monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+  while (!ready()) {
+    if (dds::stop_requested() || dds::monotonic_ns() > deadline) return ready();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+}  // namespace
+
+CycloneControllerNode::CycloneControllerNode(const Scenario& scenario, const dds::DdsConfig& config,
+                                             const cyclone::QosProfiles& profiles, Options options)
+    : scenario_(scenario),
+      config_(config),
+      options_(std::move(options)),
+      command_qos_(profiles.writer(config_.command.writer_profile)),
+      controller_(make_controller(options_.kind, scenario_)),
+      period_s_(scenario_.control_period_s) {
+  if (options_.ownership_strength) command_qos_.strength = *options_.ownership_strength;
+  if (options_.role == Role::kStandby && !command_qos_.exclusive) writing_ = false;
+  controller_->reset();
+  state_qos_ = profiles.reader(config_.state.reader_profile);
+  const cyclone::EndpointQos reference_qos = profiles.reader(config_.reference.reader_profile);
+  const cyclone::EndpointQos status_qos = profiles.writer(config_.controller_status.writer_profile);
+
+  participant_ = std::make_unique<cyclone::Participant>(options_.domain, "scara_cyclone_controller");
+  state_topic_ = participant_->topic(config_.state, &scara_msg_JointState_desc);
+  const dds_entity_t reference = participant_->topic(config_.reference, &scara_msg_JointReference_desc);
+  const dds_entity_t command = participant_->topic(config_.command, &scara_msg_TorqueCommand_desc);
+  const dds_entity_t status = participant_->topic(config_.controller_status, &scara_msg_ControllerStatus_desc);
+  reference_reader_ = participant_->reader(reference, reference_qos, &reference_available, this, "reference");
+  command_writer_ = participant_->writer(command, command_qos_, "command");
+  status_writer_ = participant_->writer(status, status_qos, "controller status");
+}
+
+CycloneControllerNode::~CycloneControllerNode() {
+  publish_status();
+  participant_.reset();  // deletes every entity; no listener runs after this
+}
+
+void CycloneControllerNode::state_available(dds_entity_t reader, void* self) {
+  auto* node = static_cast<CycloneControllerNode*>(self);
+  scara_msg_JointState sample{};
+  void* samples[1] = {&sample};
+  dds_sample_info_t info{};
+  while (dds_take(reader, samples, &info, 1, 1) > 0) {
+    if (info.valid_data) node->on_state(sample);
+  }
+}
+
+void CycloneControllerNode::reference_available(dds_entity_t reader, void* self) {
+  auto* node = static_cast<CycloneControllerNode*>(self);
+  scara_msg_JointReference sample{};
+  void* samples[1] = {&sample};
+  dds_sample_info_t info{};
+  while (dds_take(reader, samples, &info, 1, 1) > 0) {
+    if (info.valid_data) node->on_reference(sample);
+  }
+}
+
+bool CycloneControllerNode::start() {
+  const bool matched = wait_until(
+      [&] { return cyclone::matched_readers(command_writer_) >= options_.expect_command_readers; },
+      options_.discovery_timeout_s);
+  if (!matched) return false;
+  // Created only now, as the Fast DDS controller does: the plant waits for its state readers, so
+  // it starts the loop only once this controller can answer.
+  state_reader_ = participant_->reader(state_topic_, state_qos_, &state_available, this, "state");
+  return true;
+}
+
+std::uint64_t CycloneControllerNode::commands_sent() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return commands_sent_;
+}
+
+void CycloneControllerNode::on_state(const scara_msg_JointState& state) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++states_received_;
+  const auto k = static_cast<std::int64_t>(state.seq);
+  if (k <= last_answered_) return;  // old or duplicate
+  const RefSlot& slot = ring_[static_cast<std::size_t>(k) % kRing];
+  if (slot.seq == k) {
+    answer_locked(state, slot.reference);
+    return;
+  }
+  // Reference k not here yet: park the state (a newer state replaces an older parked one).
+  parked_ = true;
+  parked_state_ = state;
+  ++reference_waits_;
+}
+
+void CycloneControllerNode::on_reference(const scara_msg_JointReference& reference) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto k = static_cast<std::int64_t>(reference.seq);
+  RefSlot& slot = ring_[static_cast<std::size_t>(k) % kRing];
+  slot.seq = k;
+  slot.reference = from_msg(reference);
+  if (parked_ && static_cast<std::int64_t>(parked_state_.seq) == k) {
+    parked_ = false;
+    answer_locked(parked_state_, slot.reference);
+  }
+}
+
+void CycloneControllerNode::answer_locked(const scara_msg_JointState& state, const JointReference& reference) {
+  const auto k = static_cast<std::int64_t>(state.seq);
+  const double t = static_cast<double>(k) * period_s_;  // t_k = k T, as in the in-process loop
+  const JointVector torque = controller_->update(t, from_msg(state), reference);
+  ++updates_;
+  // The command's seq is this controller's count of written commands: filled in when written.
+  to_msg(torque, state, commands_sent_, options_.controller_id, controller_->adaptive_weight_norm(),
+         dds::monotonic_ns(), command_msg_);
+  last_answered_ = k;
+  if (parked_ && static_cast<std::int64_t>(parked_state_.seq) <= k) parked_ = false;
+  if (writing_) write_command_locked();
+}
+
+void CycloneControllerNode::write_command_locked() {
+  command_msg_.seq = commands_sent_;
+  command_msg_.send_time_ns = dds::monotonic_ns();
+  dds_write(command_writer_, &command_msg_);
+  const auto k = static_cast<std::int64_t>(command_msg_.state_seq);
+  if (first_written_ < 0) first_written_ = k;
+  last_written_ = k;
+  ++commands_sent_;
+  if (options_.status_every > 0 && commands_sent_ % static_cast<std::uint64_t>(options_.status_every) == 0) {
+    write_status_locked(command_msg_.sim_time_s);
+  }
+}
+
+void CycloneControllerNode::write_status_locked(double sim_time_s) {
+  status_msg_.seq = status_seq_++;
+  status_msg_.sim_time_s = sim_time_s;
+  status_msg_.send_time_ns = dds::monotonic_ns();
+  status_msg_.controller_id = options_.controller_id;
+  status_msg_.kind = options_.kind == "dsc" ? 1 : 2;
+  status_msg_.states_received = states_received_;
+  status_msg_.commands_sent = commands_sent_;
+  status_msg_.reference_waits = reference_waits_;
+  status_msg_.adaptive_weight_norm = controller_->adaptive_weight_norm();
+  dds_write(status_writer_, &status_msg_);
+}
+
+void CycloneControllerNode::publish_status() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  write_status_locked(last_answered_ < 0 ? 0.0 : static_cast<double>(last_answered_) * period_s_);
+}
+
+std::string CycloneControllerNode::promote() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (promoted_ || options_.role == Role::kActive) return "already active";
+  promoted_ = true;
+  promoted_after_state_ = last_answered_;
+  std::string what;
+  if (command_qos_.exclusive) {
+    const int strength = options_.promoted_strength.value_or(command_qos_.strength.value_or(0) + 1000);
+    cyclone::QosPtr q(dds_create_qos(), dds_delete_qos);
+    dds_qset_ownership_strength(q.get(), strength);
+    const dds_return_t rc = dds_set_qos(command_writer_, q.get());
+    if (rc < 0) {
+      throw cyclone::CycloneError("promote: cannot set the command writer's ownership strength to " +
+                                  std::to_string(strength) + " (" + dds_strretcode(rc) + ")");
+    }
+    command_qos_.strength = strength;
+    what = "EXCLUSIVE ownership: command writer strength raised to " + std::to_string(strength);
+  } else {
+    writing_ = true;
+    what = "SHARED ownership: writing commands from state " + std::to_string(last_answered_ + 1);
+  }
+  // The newest computed answer has not been written by us: write it now (a lockstep plant may be
+  // waiting for exactly this period; a realtime plant rejects it as stale if it was answered).
+  if (last_answered_ >= 0 && last_written_ < last_answered_) {
+    write_command_locked();
+    what += "; wrote the pending answer to state " + std::to_string(last_answered_);
+  }
+  return what;
+}
+
+nlohmann::json CycloneControllerNode::summary() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  nlohmann::json s = {{"vendor", "cyclonedds"},
+                      {"kind", options_.kind},
+                      {"controller_id", options_.controller_id},
+                      {"role", options_.role == Role::kActive ? "active" : "standby"},
+                      {"ownership", command_qos_.exclusive ? "EXCLUSIVE" : "SHARED"},
+                      {"ownership_strength", command_qos_.strength.value_or(0)},
+                      {"promoted", promoted_},
+                      {"states_received", states_received_},
+                      {"updates", updates_},
+                      {"commands_sent", commands_sent_},
+                      {"reference_waits", reference_waits_},
+                      {"last_answered_state", last_answered_},
+                      {"first_written_state", first_written_},
+                      {"last_written_state", last_written_},
+                      {"adaptive_weight_norm", controller_->adaptive_weight_norm()}};
+  if (promoted_) s["promoted_after_state"] = promoted_after_state_;
+  return s;
+}
+
+}  // namespace scara::cyclone_controller

@@ -1,0 +1,118 @@
+#pragma once
+// scara_cyclone_controller's node: the Fast DDS controller node (components/controller/node/)
+// on Cyclone DDS's C API, with the same topics, types, QoS profiles and pairing:
+// every JointState k is answered with τ_k = update(t_k = k T, state_k, reference_k) from the
+// same TrackingController core (scara::make_controller). References arrive ahead into a ring
+// indexed by k; a state that arrives before its reference is parked and answered from the
+// reference listener when reference k lands; old or duplicate states are ignored. The command
+// is computed and written inside the state listener (Cyclone's receive thread), guarded by one
+// mutex shared with the reference listener.
+//
+// Roles (issue 4's hot swap, the Cyclone side; docs/interop.md):
+//   active   answers every state (like the Fast DDS controller);
+//   standby  consumes every state and reference and runs update() on each, so its filters and
+//            adaptive weights are those of the active controller at all times (a warm standby).
+//            With SHARED ownership on the command topic (today's profile) a standby writes
+//            nothing; with EXCLUSIVE ownership it writes at its (lower) ownership strength and the
+//            readers keep the stronger writer's samples.
+//   promote() turns a standby active: it writes from now on (SHARED), or raises its writer's
+//            ownership strength to the promoted strength (EXCLUSIVE); if the newest state it
+//            computed has not been answered by it yet, that command is written at once (so a
+//            lockstep plant waiting for that period gets its answer).
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cyclone_dds.hpp"
+#include "scara/controller/tracking_controller.hpp"
+#include "scara/dds/config.hpp"
+#include "scara/scenario/scenario.hpp"
+#include "scara_msgs.h"
+
+namespace scara::cyclone_controller {
+
+enum class Role { kActive, kStandby };
+
+struct Options {
+  std::string kind = "fadsc";
+  std::int32_t controller_id = 1;
+  int domain = 0;
+  int expect_command_readers = 2;  // plant, monitor
+  double discovery_timeout_s = 20.0;
+  int status_every = 500;          // commands between ControllerStatus samples
+  Role role = Role::kActive;
+  std::optional<int> ownership_strength;  // default: the command writer profile's
+  std::optional<int> promoted_strength;   // EXCLUSIVE ownership: the strength after promote()
+};
+
+class CycloneControllerNode {
+ public:
+  CycloneControllerNode(const Scenario& scenario, const dds::DdsConfig& config, const cyclone::QosProfiles& profiles,
+                        Options options);  // throws
+  ~CycloneControllerNode();
+  CycloneControllerNode(const CycloneControllerNode&) = delete;
+  CycloneControllerNode& operator=(const CycloneControllerNode&) = delete;
+
+  // Waits until the plant and the monitor read our commands, then subscribes to the state.
+  bool start();
+  // Standby -> active (see above). Returns a line saying what it did. Throws CycloneError if
+  // the ownership strength cannot be changed.
+  std::string promote();
+  void publish_status();
+  std::uint64_t commands_sent() const;
+  bool exclusive_ownership() const noexcept { return command_qos_.exclusive; }
+  // What this controller did, for --summary (tests read it).
+  nlohmann::json summary() const;
+
+ private:
+  static constexpr std::size_t kRing = 256;
+  static void state_available(dds_entity_t reader, void* self);
+  static void reference_available(dds_entity_t reader, void* self);
+
+  void on_state(const scara_msg_JointState& state);
+  void on_reference(const scara_msg_JointReference& reference);
+  void answer_locked(const scara_msg_JointState& state, const JointReference& reference);
+  void write_command_locked();
+  void write_status_locked(double sim_time_s);
+
+  Scenario scenario_;
+  dds::DdsConfig config_;
+  Options options_;
+  cyclone::EndpointQos command_qos_;
+  cyclone::EndpointQos state_qos_;
+  std::unique_ptr<TrackingController> controller_;
+  double period_s_;
+
+  mutable std::mutex mutex_;  // guards everything below
+  struct RefSlot {
+    std::int64_t seq = -1;
+    JointReference reference;
+  };
+  std::array<RefSlot, kRing> ring_{};
+  bool parked_ = false;
+  scara_msg_JointState parked_state_{};
+  std::int64_t last_answered_ = -1;   // newest state update() was run for
+  std::int64_t last_written_ = -1;    // newest state whose command this controller wrote
+  std::int64_t first_written_ = -1;
+  bool writing_ = true;               // false: SHARED-ownership standby (computes, writes nothing)
+  bool promoted_ = false;
+  std::int64_t promoted_after_state_ = -1;
+  std::uint64_t states_received_ = 0, updates_ = 0, commands_sent_ = 0, reference_waits_ = 0, status_seq_ = 0;
+  scara_msg_TorqueCommand command_msg_{};
+  scara_msg_ControllerStatus status_msg_{};
+
+  std::unique_ptr<cyclone::Participant> participant_;
+  dds_entity_t state_topic_ = 0;
+  dds_entity_t state_reader_ = 0;
+  dds_entity_t reference_reader_ = 0;
+  dds_entity_t command_writer_ = 0;
+  dds_entity_t status_writer_ = 0;
+};
+
+}  // namespace scara::cyclone_controller

@@ -1,0 +1,95 @@
+#pragma once
+// scara_cyclone_observer: a Cyclone DDS participant that reads every topic the Fast DDS loop
+// publishes (state, reference, command, controller status, metrics) and checks what arrives:
+//   values     every double finite, magnitudes below --max-abs, sim_time_s = seq T (state,
+//              reference) or state_seq T (command), send_time_ns positive and non-decreasing per
+//              writer, controller id among the accepted ones, status/metrics enums in range;
+//   sequence   per writer (a topic may have several: two controllers during a swap), seq must
+//              go up by exactly one from the first sample seen: a jump is a gap (counted as the
+//              number of missing samples), a repeat or a step back is out of order. Metrics carry
+//              the period count in seq, not a counter, and are exempt.
+// At the end (stop signal, or --exit-after-final seconds after the plant's final Metrics) it writes
+// a JSON summary (schema in docs/interop.md) that the interop tests read.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cyclone_dds.hpp"
+#include "scara/dds/config.hpp"
+#include "scara_msgs.h"
+
+namespace scara::cyclone_observer {
+
+struct Options {
+  int domain = 0;
+  double period_s = 0.0;     // > 0: check sim_time_s against seq T
+  double max_abs = 1e6;      // plausibility bound on every position, velocity, torque
+  std::size_t max_problems = 20;  // problems listed verbatim in the summary (all are counted)
+};
+
+struct StreamStats {
+  std::uint64_t samples = 0;
+  std::int64_t first_seq = -1, last_seq = -1;
+  std::uint64_t gaps = 0;          // samples missing between consecutive seqs
+  std::uint64_t out_of_order = 0;  // repeated or decreasing seq
+  std::uint64_t non_finite = 0;
+  std::uint64_t implausible = 0;
+  std::int64_t last_send_ns = 0;
+  // Commands only.
+  std::int64_t first_state_seq = -1, last_state_seq = -1;
+  std::vector<std::int32_t> controller_ids;
+};
+
+class Observer {
+ public:
+  Observer(const dds::DdsConfig& config, const cyclone::QosProfiles& profiles, Options options);  // throws
+  ~Observer();
+  Observer(const Observer&) = delete;
+  Observer& operator=(const Observer&) = delete;
+
+  bool final_seen() const;
+  nlohmann::json summary() const;
+
+ private:
+  template <typename Sample>
+  static void available(dds_entity_t reader, void* self);
+
+  void on_sample(const scara_msg_JointState& s, dds_instance_handle_t writer);
+  void on_sample(const scara_msg_JointReference& s, dds_instance_handle_t writer);
+  void on_sample(const scara_msg_TorqueCommand& s, dds_instance_handle_t writer);
+  void on_sample(const scara_msg_ControllerStatus& s, dds_instance_handle_t writer);
+  void on_sample(const scara_msg_Metrics& s, dds_instance_handle_t writer);
+
+  StreamStats& stream_locked(const std::string& topic, dds_instance_handle_t writer);
+  void sequence_locked(StreamStats& stream, const std::string& topic, std::uint64_t seq);
+  void send_time_locked(StreamStats& stream, const std::string& topic, std::int64_t send_ns, std::uint64_t seq);
+  void problem_locked(StreamStats& stream, bool non_finite, const std::string& text);
+  void values_locked(StreamStats& stream, const std::string& topic, std::uint64_t seq, const double* values,
+                     std::size_t count, const char* field);
+  void sim_time_locked(StreamStats& stream, const std::string& topic, std::uint64_t seq, double sim_time_s,
+                       std::uint64_t period);
+
+  dds::DdsConfig config_;
+  Options options_;
+
+  mutable std::mutex mutex_;
+  // topic -> writer (Cyclone's publication handle) -> stats, in order of first sample.
+  std::map<std::string, std::map<dds_instance_handle_t, StreamStats>> streams_;
+  std::map<std::string, std::vector<dds_instance_handle_t>> writer_order_;
+  std::vector<bool> answered_;  // by state_seq: some accepted controller answered it
+  std::uint64_t problems_total_ = 0;
+  std::vector<std::string> problems_;
+  std::optional<scara_msg_Metrics> final_;
+  std::optional<scara_msg_ControllerStatus> last_status_;
+
+  std::unique_ptr<cyclone::Participant> participant_;
+};
+
+}  // namespace scara::cyclone_observer

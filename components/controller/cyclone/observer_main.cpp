@@ -1,0 +1,84 @@
+// scara_cyclone_observer: reads every topic of the (Fast DDS) loop over Cyclone DDS and checks
+// values and sequence continuity; writes a JSON summary (docs/interop.md). Exit code 0 when the
+// summary's "ok" is true, 1 when a check failed, 2 on bad input.
+#include <chrono>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "observer.hpp"
+#include "scara/dds/clock.hpp"
+#include "scara/dds/signals.hpp"
+#include "scara/scenario/scenario.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"SCARA observer on Cyclone DDS: checks every topic of the loop"};
+  std::string dds_config = "deploy/dds/topics.yaml";
+  std::string qos_profiles;
+  std::string scenario_path;
+  std::string out_path;
+  int domain = -1;
+  double exit_after_final_s = 0.0;
+  scara::cyclone_observer::Options options;
+  app.add_option("--dds-config", dds_config, "topics/QoS/domain config")->check(CLI::ExistingFile);
+  app.add_option("--qos-profiles", qos_profiles,
+                 "the XML QoS profiles the topics config names (default: fastdds_profiles.xml beside it)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--scenario", scenario_path, "scenario file (.yaml): its control period checks sim_time_s")
+      ->check(CLI::ExistingFile);
+  app.add_option("--domain", domain, "DDS domain id (default: the config's)")->check(CLI::Range(0, 232));
+  app.add_option("--out", out_path, "write the JSON summary here (default: stdout only)");
+  app.add_option("--max-abs", options.max_abs, "plausibility bound on every position, velocity and torque")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--exit-after-final", exit_after_final_s,
+                 "end this many seconds after the plant's final Metrics (default: run until SIGTERM/SIGINT)")
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  scara::dds::install_stop_signals();
+  try {
+    scara::cyclone::require_cyclone_config();
+    const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
+    const scara::cyclone::QosProfiles profiles(qos_profiles.empty() ? scara::cyclone::default_profiles_path(dds_config)
+                                                                    : qos_profiles);
+    if (!scenario_path.empty()) options.period_s = scara::load_scenario_file(scenario_path).control_period_s;
+    options.domain = scara::dds::resolve_domain(domain, config);
+    nlohmann::json summary;
+    {
+      scara::cyclone_observer::Observer observer(config, profiles, options);
+      spdlog::info("scara_cyclone_observer: domain {}, reading every topic", options.domain);
+      std::int64_t final_at_ns = -1;
+      while (!scara::dds::stop_requested()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        if (exit_after_final_s > 0.0 && observer.final_seen()) {
+          if (final_at_ns < 0) final_at_ns = scara::dds::monotonic_ns();
+          if (static_cast<double>(scara::dds::monotonic_ns() - final_at_ns) > exit_after_final_s * 1e9) break;
+        }
+      }
+      summary = observer.summary();
+    }
+    const std::string text = summary.dump(2);
+    if (!out_path.empty()) {
+      const std::string temporary = out_path + ".tmp";
+      {
+        std::ofstream out(temporary, std::ios::trunc);
+        out << text << '\n';
+        if (!out) throw std::runtime_error("--out: cannot write '" + temporary + "'");
+      }
+      if (std::rename(temporary.c_str(), out_path.c_str()) != 0) {
+        throw std::runtime_error("--out: cannot move the summary into place at '" + out_path + "'");
+      }
+    }
+    spdlog::info("scara_cyclone_observer: ok {}, every topic {}, gaps {}, out of order {}, non-finite {}, "
+                 "implausible {}", summary["ok"].get<bool>(), summary["every_topic_seen"].get<bool>(),
+                 summary["gaps"].get<std::uint64_t>(), summary["out_of_order"].get<std::uint64_t>(),
+                 summary["non_finite"].get<std::uint64_t>(), summary["implausible"].get<std::uint64_t>());
+    return summary["ok"].get<bool>() ? 0 : 1;
+  } catch (const std::exception& error) {
+    spdlog::error("scara_cyclone_observer: {}", error.what());
+    return 2;
+  }
+}
