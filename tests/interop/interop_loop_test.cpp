@@ -1,0 +1,180 @@
+// The Cyclone controller and observer in the Fast DDS loop (issue 6, docs/interop.md).
+// Domains: 201 (Fast DDS reference run), 202 (Cyclone lockstep), 203 (realtime swap).
+#include <gtest/gtest.h>
+
+#include <csignal>
+
+#include "interop_harness.hpp"
+
+namespace scara::interop_test {
+namespace {
+
+constexpr double kTolerance = 1e-12;
+const std::string kDuration = "2";  // simulated seconds: 2000 periods
+
+std::string logs_of(const LoopRun& run) {
+  std::string text;
+  for (const auto& entry : std::filesystem::directory_iterator(run.dir)) {
+    if (entry.path().extension() == ".log") {
+      text += "---- " + entry.path().filename().string() + "\n" + read_file(entry.path().string());
+    }
+  }
+  return text;
+}
+
+// Every topic seen, every stream continuous, every value finite and plausible.
+void expect_observer_clean(const nlohmann::json& o, std::uint64_t periods) {
+  EXPECT_TRUE(o["ok"].get<bool>()) << o.dump(2);
+  EXPECT_TRUE(o["every_topic_seen"].get<bool>()) << o.dump(2);
+  EXPECT_EQ(o["gaps"].get<std::uint64_t>(), 0U);
+  EXPECT_EQ(o["out_of_order"].get<std::uint64_t>(), 0U);
+  EXPECT_EQ(o["non_finite"].get<std::uint64_t>(), 0U);
+  EXPECT_EQ(o["implausible"].get<std::uint64_t>(), 0U) << o["problems"].dump(2);
+  ASSERT_TRUE(o["final_metrics_seen"].get<bool>());
+  EXPECT_EQ(o["periods"].get<std::uint64_t>(), periods);
+  const auto& state = o["topics"]["state"];
+  ASSERT_EQ(state["writers"].size(), 1U);
+  EXPECT_EQ(state["samples"].get<std::uint64_t>(), periods);
+  EXPECT_EQ(state["writers"][0]["first_seq"].get<std::int64_t>(), 0);
+  EXPECT_EQ(state["writers"][0]["last_seq"].get<std::int64_t>(), static_cast<std::int64_t>(periods) - 1);
+  const auto& reference = o["topics"]["reference"];
+  ASSERT_EQ(reference["writers"].size(), 1U);
+  EXPECT_EQ(reference["writers"][0]["first_seq"].get<std::int64_t>(), 0);
+  EXPECT_GE(reference["writers"][0]["last_seq"].get<std::int64_t>(), static_cast<std::int64_t>(periods) - 1);
+}
+
+nlohmann::json run_inproc(const std::string& name) {
+  const std::string dir = fresh_dir(name);
+  Child inproc_run(inproc(dir, kDuration), dir + "/inproc.log");
+  EXPECT_EQ(inproc_run.wait(120.0), 0) << read_file(dir + "/inproc.log");
+  return read_json(dir + "/report.json");
+}
+
+TEST(InteropLockstep, CycloneControllerReproducesFastDdsControllerReport) {
+  const nlohmann::json inproc_report = run_inproc("lockstep-inproc");
+
+  LoopRun fast;
+  fast.dir = fresh_dir("lockstep-fastdds");
+  fast.domain = 201;
+  fast.duration = kDuration;
+  fast.controllers = {{"fastdds"}};
+  fast.start();
+  ASSERT_EQ(fast.finish(180.0), 0) << logs_of(fast);
+  ASSERT_EQ(fast.monitor_code, 0) << logs_of(fast);
+
+  LoopRun cyc;
+  cyc.dir = fresh_dir("lockstep-cyclone");
+  cyc.domain = 202;
+  cyc.duration = kDuration;
+  cyc.controllers = {{"cyclone"}};
+  cyc.start();
+  ASSERT_EQ(cyc.finish(180.0), 0) << logs_of(cyc);
+  ASSERT_EQ(cyc.monitor_code, 0) << logs_of(cyc);
+  EXPECT_EQ(cyc.controller_codes.at(0), 0) << logs_of(cyc);
+  EXPECT_EQ(cyc.observer_code, 0) << logs_of(cyc);
+
+  const nlohmann::json fast_report = read_json(fast.dir + "/monitor/report.json");
+  const nlohmann::json cyc_report = read_json(cyc.dir + "/monitor/report.json");
+  const auto periods = inproc_report["periods"].get<std::uint64_t>();
+  ASSERT_EQ(cyc_report["periods"].get<std::uint64_t>(), periods);
+  EXPECT_TRUE(cyc_report["complete"].get<bool>());
+  EXPECT_FALSE(cyc_report["diverged"].get<bool>());
+  EXPECT_EQ(cyc_report["deadline_misses"].get<std::uint64_t>(), 0U);
+  EXPECT_EQ(cyc_report["lost_samples"].get<std::uint64_t>(), 0U) << cyc_report.dump(2);
+  for (const char* reason : {"non_finite", "stale_or_duplicate", "unknown_controller", "late"}) {
+    EXPECT_EQ(cyc_report["rejected_commands"][reason].get<std::uint64_t>(), 0U) << reason;
+  }
+
+  const double vs_fast = max_metric_difference(cyc_report, fast_report);
+  const double vs_inproc = max_metric_difference(cyc_report, inproc_report);
+  std::printf("max |cyclone - fastdds| = %.3e, max |cyclone - inproc| = %.3e, max |fastdds - inproc| = %.3e\n",
+              vs_fast, vs_inproc, max_metric_difference(fast_report, inproc_report));
+  EXPECT_LE(vs_fast, kTolerance);
+  EXPECT_LE(vs_inproc, kTolerance);
+  EXPECT_LE(std::abs(cyc_report["adaptive_weight_norm"].get<double>() -
+                     inproc_report["adaptive_weight_norm"].get<double>()),
+            kTolerance * std::max(1.0, inproc_report["adaptive_weight_norm"].get<double>()));
+
+  // The Cyclone observer saw every topic of the run, continuous and plausible; every command came
+  // from the one Cyclone controller and every state was answered.
+  const nlohmann::json o = read_json(cyc.dir + "/observer.json");
+  expect_observer_clean(o, periods);
+  EXPECT_EQ(o["unanswered_states"].get<std::uint64_t>(), 0U);
+  const auto& commands = o["topics"]["command"]["writers"];
+  ASSERT_EQ(commands.size(), 1U) << o.dump(2);
+  EXPECT_EQ(commands[0]["first_state_seq"].get<std::int64_t>(), 0);
+  EXPECT_EQ(commands[0]["last_state_seq"].get<std::int64_t>(), static_cast<std::int64_t>(periods) - 1);
+  EXPECT_EQ(commands[0]["samples"].get<std::uint64_t>(), periods);
+  const nlohmann::json summary = read_json(cyc.dir + "/controller0-summary.json");
+  EXPECT_EQ(summary["commands_sent"].get<std::uint64_t>(), periods);
+  EXPECT_EQ(summary["updates"].get<std::uint64_t>(), periods);
+
+  // The Fast DDS run's observer: the same checks hold with the Fast DDS controller.
+  expect_observer_clean(read_json(fast.dir + "/observer.json"), periods);
+}
+
+// Realtime: the Fast DDS controller is active, the Cyclone controller a warm standby. The swap,
+// make-before-break: promote the standby (SIGUSR1), let both answer for a while, stop the Fast DDS
+// controller. The Cyclone controller must then carry the loop to its end.
+TEST(InteropRealtime, CycloneStandbyPromotedBySwapCarriesTheLoop) {
+  LoopRun run;
+  run.dir = fresh_dir("realtime-swap");
+  run.domain = 203;
+  run.clock = "realtime";
+  run.duration = "3";
+  run.controllers = {{"fastdds", "active"}, {"cyclone", "standby"}};
+  run.start();
+  Child& fast = *run.controller_processes.at(0);
+  Child& standby = *run.controller_processes.at(1);
+  ASSERT_TRUE(wait_for_text(run.plant->log(), "starting the loop", 60.0)) << logs_of(run);
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  standby.signal_group(SIGUSR1);
+  ASSERT_TRUE(wait_for_text(standby.log(), "promoted:", 10.0)) << logs_of(run);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(fast.stop(), 0) << logs_of(run);
+  const int plant_code = run.finish(120.0);
+  ASSERT_EQ(plant_code, 0) << logs_of(run);
+  ASSERT_EQ(run.monitor_code, 0) << logs_of(run);
+
+  const nlohmann::json report = read_json(run.dir + "/monitor/report.json");
+  const auto periods = report["periods"].get<std::uint64_t>();
+  EXPECT_EQ(periods, 3000U);
+  EXPECT_TRUE(report["complete"].get<bool>());
+  EXPECT_FALSE(report["diverged"].get<bool>());
+  EXPECT_EQ(report["rejected_commands"]["unknown_controller"].get<std::uint64_t>(), 0U);
+  EXPECT_EQ(report["rejected_commands"]["non_finite"].get<std::uint64_t>(), 0U);
+
+  const nlohmann::json summary = read_json(run.dir + "/controller1-summary.json");
+  ASSERT_TRUE(summary["promoted"].get<bool>()) << summary.dump(2);
+  EXPECT_EQ(summary["role"], "standby");
+  EXPECT_EQ(summary["ownership"], "SHARED");  // today's command profile; EXCLUSIVE is issue 4's
+  const auto promoted_after = summary["promoted_after_state"].get<std::int64_t>();
+  EXPECT_GT(promoted_after, 0);
+  // Warm before the swap: it ran update() for (nearly) every state, not only after promotion.
+  EXPECT_GT(summary["updates"].get<std::uint64_t>(), static_cast<std::uint64_t>(promoted_after) / 2);
+  EXPECT_EQ(summary["last_written_state"].get<std::int64_t>(), static_cast<std::int64_t>(periods) - 1);
+
+  // The observer: two command writers, the Fast DDS one from state 0 until it was stopped, the
+  // Cyclone one from its promotion to the end, overlapping (make-before-break: no handover gap).
+  const nlohmann::json o = read_json(run.dir + "/observer.json");
+  EXPECT_TRUE(o["every_topic_seen"].get<bool>());
+  EXPECT_EQ(o["gaps"].get<std::uint64_t>(), 0U) << o["problems"].dump(2);
+  EXPECT_EQ(o["non_finite"].get<std::uint64_t>(), 0U);
+  EXPECT_EQ(o["implausible"].get<std::uint64_t>(), 0U) << o["problems"].dump(2);
+  const auto& writers = o["topics"]["command"]["writers"];
+  ASSERT_EQ(writers.size(), 2U) << o.dump(2);
+  const auto& first = writers[0]["first_state_seq"].get<std::int64_t>() == 0 ? writers[0] : writers[1];
+  const auto& second = &first == &writers[0] ? writers[1] : writers[0];
+  EXPECT_EQ(first["first_state_seq"].get<std::int64_t>(), 0);
+  EXPECT_LT(first["last_state_seq"].get<std::int64_t>(), static_cast<std::int64_t>(periods) - 1);
+  EXPECT_EQ(second["last_state_seq"].get<std::int64_t>(), static_cast<std::int64_t>(periods) - 1);
+  EXPECT_LE(second["first_state_seq"].get<std::int64_t>(), first["last_state_seq"].get<std::int64_t>() + 1);
+  // If the plant had refused the Cyclone controller's commands, every period after the swap would
+  // be a deadline miss.
+  const auto after_swap = static_cast<std::uint64_t>(static_cast<std::int64_t>(periods) - 1 -
+                                                     first["last_state_seq"].get<std::int64_t>());
+  EXPECT_LT(report["deadline_misses"].get<std::uint64_t>(), after_swap) << report.dump(2);
+}
+
+}  // namespace
+}  // namespace scara::interop_test
