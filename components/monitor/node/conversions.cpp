@@ -1,5 +1,7 @@
 #include "conversions.hpp"
 
+#include <cmath>
+
 #include "monitor_node.hpp"
 
 namespace scara::monitor_node {
@@ -22,11 +24,21 @@ JointVector torque_of(const msg::TorqueCommand& command) noexcept {
   return out;
 }
 
+bool torque_is_finite(const msg::TorqueCommand& command) noexcept {
+  for (int j = 0; j < kJointCount; ++j) {
+    if (!std::isfinite(command.torque()[j])) return false;
+  }
+  return true;
+}
+
 PlantFigures from_msg(const msg::Metrics& m) noexcept {
   PlantFigures f;
   f.clock_mode = m.clock_mode();
   f.periods = m.periods();
   f.deadline_misses = m.deadline_misses();
+  f.max_consecutive_misses = m.max_consecutive_misses();
+  f.last_miss_period = m.last_miss_period();
+  f.answered_after_longest_gap = m.answered_after_longest_gap();
   f.rejected_non_finite = m.rejected_non_finite();
   f.rejected_stale = m.rejected_stale();
   f.rejected_unknown_controller = m.rejected_unknown_controller();

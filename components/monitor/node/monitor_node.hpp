@@ -29,6 +29,9 @@ struct PlantFigures {
   int clock_mode = 0;
   std::uint64_t periods = 0;
   std::uint64_t deadline_misses = 0;
+  std::uint64_t max_consecutive_misses = 0;
+  std::int64_t last_miss_period = -1;
+  std::uint64_t answered_after_longest_gap = 0;
   std::uint64_t rejected_non_finite = 0, rejected_stale = 0, rejected_unknown_controller = 0, rejected_late = 0;
   bool diverged = false;
   double diverged_at_s = 0.0;
@@ -75,6 +78,7 @@ class MonitorNode {
   Row& row_locked(std::uint64_t k);
   // Emits rows in order while they are complete (or `force`, up to `limit`).
   void drain_locked(bool force, std::uint64_t limit);
+  void publish_progress_locked(bool always);
 
   Scenario scenario_;
   dds::DdsConfig config_;
@@ -89,6 +93,7 @@ class MonitorNode {
   double last_weight_norm_ = 0.0;
   TrackingMetrics metrics_;
   std::uint64_t missing_state_ = 0, missing_reference_ = 0, commands_seen_ = 0, duplicates_ = 0;
+  std::int64_t first_missing_state_ = -1;
   std::optional<PlantFigures> final_;
   std::optional<msg::ControllerStatus> status_;
   std::unique_ptr<TraceWriter> trace_;
@@ -99,6 +104,9 @@ class MonitorNode {
   std::unique_ptr<Listener<msg::ControllerStatus>> status_listener_;
   std::unique_ptr<Listener<msg::Metrics>> metrics_listener_;
   std::unique_ptr<dds::Participant> participant_;
+  eprosima::fastdds::dds::DataWriter* progress_writer_ = nullptr;
+  msg::MonitorStatus progress_msg_;
+  std::uint64_t progress_published_ = 0;
 };
 
 }  // namespace scara::monitor_node
