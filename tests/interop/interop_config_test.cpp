@@ -148,23 +148,22 @@ TEST(InteropConfig, ShippedCycloneConfigIsLoopbackOnly) {
 TEST(InteropConfig, ExecutablesRefuseToStartWithoutTheCycloneConfig) {
   const std::string dir = fresh_dir("config-refuse");
   struct Case {
-    Env env;
-    std::string uri;
+    std::optional<std::string> uri;  // nullopt: unset
     std::string expect;
   };
   const std::vector<Case> cases = {
-      {Env::kNoCycloneConfig, "", "CYCLONEDDS_URI is not set"},
-      {Env::kCustomCycloneUri, "", "CYCLONEDDS_URI is not set"},
-      {Env::kCustomCycloneUri, "<CycloneDDS/>", "not inline XML"},
-      {Env::kCustomCycloneUri, "file:///nonexistent/cyclonedds.xml", "no such file"},
+      {std::nullopt, "CYCLONEDDS_URI is not set"},
+      {"", "CYCLONEDDS_URI is not set"},
+      {"<CycloneDDS/>", "not inline XML"},
+      {"file:///nonexistent/cyclonedds.xml", "no such file"},
   };
   int i = 0;
   for (const Case& c : cases) {
     for (const std::string& exe : {cyclone("controller"), cyclone("observer")}) {
-      std::vector<std::string> argv{exe, "--domain", "204", "--dds-config", kTopics};
+      std::vector<std::string> argv{exe, "--domain", "205", "--dds-config", kTopics};
       if (exe == cyclone("controller")) argv.insert(argv.end(), {"--scenario", kScenario});
       const std::string log = dir + "/run" + std::to_string(i++) + ".log";
-      Child child(argv, log, c.env, c.uri);
+      Child child(with_cyclone_uri(c.uri, argv), log);
       EXPECT_EQ(child.wait(30.0), 2) << exe << ": " << read_file(log);
       const std::string text = read_file(log);
       EXPECT_NE(text.find(c.expect), std::string::npos) << exe << ": " << text;

@@ -1,131 +1,62 @@
 #pragma once
-// Interop test helpers: start the Fast DDS nodes and the Cyclone executables of one run, each in
-// its own process group with its own log, stop them by that group (never by name), read their
-// JSON. Fast DDS children get FASTRTPS_DEFAULT_PROFILES_FILE = deploy/dds/fastdds_profiles.xml,
-// Cyclone children CYCLONEDDS_URI = deploy/dds/cyclonedds.xml: every packet stays on 127.0.0.1.
+// Interop test helpers, on top of the Fast DDS tests' helpers (tests/dds/process.hpp: Child, which
+// starts a command in its own process group with FASTRTPS_DEFAULT_PROFILES_FILE set to the
+// project's loopback profile and stops it by that group, never by name; read_json, fresh_dir,
+// launch, inproc, max_metric_difference). Here: CYCLONEDDS_URI for the Cyclone children, and one
+// distributed run mixing Fast DDS nodes, Cyclone controllers and the Cyclone observer.
 #include <signal.h>
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <map>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <optional>
+
 #include <nlohmann/json.hpp>
+
+#include "../dds/process.hpp"
 
 namespace scara::interop_test {
 
-inline const std::string kSource = SCARA_SOURCE_DIR;
-inline const std::string kBuild = SCARA_BINARY_DIR;
-inline const std::string kProfiles = kSource + "/deploy/dds/fastdds_profiles.xml";
+using test::Child;
+using test::inproc;
+using test::kBuild;
+using test::kProfiles;
+using test::kSource;
+using test::kTopics;
+using test::launch;
+using test::max_metric_difference;
+using test::read_file;
+using test::read_json;
+
 inline const std::string kCycloneConfig = kSource + "/deploy/dds/cyclonedds.xml";
-inline const std::string kTopics = kSource + "/deploy/dds/topics.yaml";
 inline const std::string kScenario = kSource + "/deploy/scenarios/default.yaml";
 
-enum class Env { kLoopback, kNoCycloneConfig, kCustomCycloneUri };
-
-class Child {
- public:
-  // stdout+stderr to `log`. kLoopback: both vendors' loopback configs; kNoCycloneConfig:
-  // CYCLONEDDS_URI unset; kCustomCycloneUri: CYCLONEDDS_URI = `uri`.
-  Child(const std::vector<std::string>& argv, const std::string& log, Env env = Env::kLoopback,
-        const std::string& uri = "")
-      : log_(log) {
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::setpgid(0, 0);
-      ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", kProfiles.c_str(), 1);
-      if (env == Env::kLoopback) {
-        ::setenv("CYCLONEDDS_URI", ("file://" + kCycloneConfig).c_str(), 1);
-      } else if (env == Env::kNoCycloneConfig) {
-        ::unsetenv("CYCLONEDDS_URI");
-      } else {
-        ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
-      }
-      if (!log.empty()) {
-        FILE* out = std::freopen(log.c_str(), "w", stdout);
-        if (out != nullptr) ::dup2(::fileno(stdout), 2);
-      }
-      std::vector<char*> args;
-      for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-      args.push_back(nullptr);
-      ::execv(args[0], args.data());
-      ::_exit(127);
-    }
-    ::setpgid(pid_, pid_);
-  }
-  ~Child() {
-    if (running()) {
-      signal_group(SIGKILL);
-      wait(5.0);
-    }
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
-  pid_t pid() const { return pid_; }
-  const std::string& log() const { return log_; }
-  bool running() const { return pid_ > 0 && !done_; }
-  void signal_group(int sig) const {
-    if (pid_ > 0 && !done_) ::kill(-pid_, sig);
-  }
-  // Exit code (128 + signal if killed), or -1 on timeout.
-  int wait(double timeout_s) {
-    if (done_) return code_;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    for (;;) {
-      int status = 0;
-      const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-      if (r == pid_) {
-        done_ = true;
-        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        return code_;
-      }
-      if (std::chrono::steady_clock::now() > deadline) return -1;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-  }
-  // SIGTERM to the group, then SIGKILL after grace_s.
-  int stop(double grace_s = 5.0) {
-    if (!running()) return code_;
-    signal_group(SIGTERM);
-    const int code = wait(grace_s);
-    if (code != -1) return code;
-    signal_group(SIGKILL);
-    return wait(5.0);
-  }
-
- private:
-  std::string log_;
-  pid_t pid_ = -1;
-  bool done_ = false;
-  int code_ = -1;
-};
-
-inline std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+// Every child inherits CYCLONEDDS_URI from the test process: the shipped loopback config. Call at
+// the start of each test (idempotent).
+inline void use_cyclone_loopback_config() {
+  ::setenv("CYCLONEDDS_URI", ("file://" + kCycloneConfig).c_str(), 1);
 }
 
-inline nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(read_file(path)); }
-
-inline std::string fresh_dir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(kBuild) / "test-runs" / "interop" / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
+// argv run with CYCLONEDDS_URI unset (value empty: unset) or set to `value`, through env(1).
+inline std::vector<std::string> with_cyclone_uri(const std::optional<std::string>& value,
+                                                 const std::vector<std::string>& argv) {
+  std::vector<std::string> out{"/usr/bin/env"};
+  if (value) {
+    out.push_back("CYCLONEDDS_URI=" + *value);
+  } else {
+    out.insert(out.end(), {"-u", "CYCLONEDDS_URI"});
+  }
+  out.insert(out.end(), argv.begin(), argv.end());
+  return out;
 }
+
+inline std::string fresh_dir(const std::string& name) { return test::fresh_dir("interop-" + name); }
 
 // Polls `path` until it contains `text`, or timeout_s passes.
 inline bool wait_for_text(const std::string& path, const std::string& text, double timeout_s) {
@@ -144,23 +75,6 @@ inline std::string cyclone(const std::string& name) {
   return kBuild + "/components/controller/cyclone/scara_cyclone_" + name;
 }
 
-inline std::vector<std::string> inproc(const std::string& out, const std::string& duration) {
-  return {kBuild + "/components/inproc/scara_inproc", "--scenario-dir", kSource + "/deploy/scenarios", "--out", out,
-          "--duration", duration, "--quiet"};
-}
-
-// Largest absolute difference of the per-joint tracking figures of two reports.
-inline double max_metric_difference(const nlohmann::json& a, const nlohmann::json& b) {
-  double worst = 0.0;
-  for (std::size_t j = 0; j < 4; ++j) {
-    for (const char* key : {"mape", "iae", "iae_mean"}) {
-      const double d = std::abs(a["joints"][j][key].get<double>() - b["joints"][j][key].get<double>());
-      if (!(d <= worst)) worst = d;  // NaN propagates as a failure
-    }
-  }
-  return worst;
-}
-
 // One distributed run: Fast DDS plant, trajgen and monitor; one or two controllers (Fast DDS or
 // Cyclone); the Cyclone observer. Every publisher waits for every reader of its topics, the
 // observer included, so nothing is published before all readers are matched.
@@ -174,15 +88,29 @@ struct LoopRun {
     std::string role = "active";
   };
   std::vector<Controller> controllers;
+  // Non-empty: every Cyclone process runs under `strace -f` writing its socket sends here
+  // (<prefix>-observer.txt, <prefix>-controllerN.txt).
+  std::string strace_prefix;
 
   std::unique_ptr<Child> observer, monitor, trajgen, plant;
   std::vector<std::unique_ptr<Child>> controller_processes;
+  std::string plant_log() const { return dir + "/plant.log"; }
+  std::string controller_log(std::size_t i) const {
+    return dir + "/controller" + std::to_string(i) + "-" + controllers.at(i).vendor + ".log";
+  }
 
   std::vector<std::string> common() const {
     return {"--scenario", kScenario, "--dds-config", kTopics, "--domain", std::to_string(domain)};
   }
 
+  // Start order matters for discovery (docs/interop.md): the Fast DDS participants announce
+  // themselves only to the unicast discovery ports of participant indices 0..3 of 127.0.0.1
+  // (Fast DDS's default maxInitialPeersRange of 4), the Cyclone ones to indices 0..50. Each
+  // participant takes the lowest free index, so the Fast DDS nodes are started first and each is
+  // waited for until it has created its participant (its first log line names the domain):
+  // they take indices 0..3 and all meet; the Cyclone processes come after and reach everyone.
   void start() {
+    use_cyclone_loopback_config();
     const auto n = static_cast<int>(controllers.size());
     auto with = [&](std::vector<std::string> argv, const std::vector<std::string>& extra) {
       const auto c = common();
@@ -190,30 +118,50 @@ struct LoopRun {
       argv.insert(argv.end(), extra.begin(), extra.end());
       return argv;
     };
-    observer = std::make_unique<Child>(
-        with({cyclone("observer")}, {"--out", dir + "/observer.json"}), dir + "/observer.log");
+    const std::string created = "domain " + std::to_string(domain);
+    auto started = [&](const std::string& log) {
+      if (!wait_for_text(log, created, 30.0)) start_error += log + " never reported its participant; ";
+    };
     monitor = std::make_unique<Child>(
         with({node("monitor")}, {"--out", dir + "/monitor", "--clock", clock}), dir + "/monitor.log");
+    started(dir + "/monitor.log");
     trajgen = std::make_unique<Child>(
         with({node("trajgen")}, {"--expect-reference-readers", std::to_string(n + 2)}), dir + "/trajgen.log");
+    started(dir + "/trajgen.log");
+    controller_processes.resize(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) {
-      const Controller& c = controllers[static_cast<std::size_t>(i)];
-      const std::string log = dir + "/controller" + std::to_string(i) + "-" + c.vendor + ".log";
-      if (c.vendor == "fastdds") {
-        controller_processes.push_back(
-            std::make_unique<Child>(with({node("controller")}, {"--expect-command-readers", "3"}), log));
-      } else {
-        controller_processes.push_back(std::make_unique<Child>(
-            with({cyclone("controller")}, {"--expect-command-readers", "3", "--role", c.role, "--summary",
-                                           dir + "/controller" + std::to_string(i) + "-summary.json"}),
-            log));
-      }
+      const auto index = static_cast<std::size_t>(i);
+      if (controllers[index].vendor != "fastdds") continue;
+      controller_processes[index] = std::make_unique<Child>(
+          with({node("controller")}, {"--expect-command-readers", "3"}), controller_log(index));
+      started(controller_log(index));
     }
     plant = std::make_unique<Child>(
         with({node("plant")}, {"--clock", clock, "--duration", duration, "--expect-state-readers",
                                std::to_string(n + 3), "--expect-metrics-readers", "2"}),
-        dir + "/plant.log");
+        plant_log());
+    started(plant_log());
+    auto traced = [&](const std::string& name, std::vector<std::string> argv) {
+      if (strace_prefix.empty()) return argv;
+      std::vector<std::string> out{"/usr/bin/strace", "-f", "-qq", "-e", "trace=sendto,sendmsg,sendmmsg,connect",
+                                   "-o", strace_prefix + "-" + name + ".txt"};
+      out.insert(out.end(), argv.begin(), argv.end());
+      return out;
+    };
+    observer = std::make_unique<Child>(
+        traced("observer", with({cyclone("observer")}, {"--out", dir + "/observer.json"})), dir + "/observer.log");
+    for (int i = 0; i < n; ++i) {
+      const auto index = static_cast<std::size_t>(i);
+      if (controllers[index].vendor != "cyclone") continue;
+      controller_processes[index] = std::make_unique<Child>(
+          traced("controller" + std::to_string(i),
+                 with({cyclone("controller")}, {"--expect-command-readers", "3", "--role", controllers[index].role,
+                                                "--summary", dir + "/controller" + std::to_string(i) +
+                                                                 "-summary.json"})),
+          controller_log(index));
+    }
   }
+  std::string start_error;  // empty when every Fast DDS node created its participant
 
   // Waits for the plant and the monitor, then stops the controllers, trajgen and observer by
   // their process groups. Returns the plant's exit code.

@@ -1,8 +1,13 @@
 // The Cyclone controller and observer in the Fast DDS loop (issue 6, docs/interop.md).
-// Domains: 201 (Fast DDS reference run), 202 (Cyclone lockstep), 203 (realtime swap).
+// Domains: 201 (Fast DDS reference run), 202 (Cyclone lockstep), 203 (realtime swap),
+// 204 (loopback under strace); the config test's refusals name 205 but never create a participant.
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <regex>
+#include <set>
+
+#include <fstream>
 
 #include "interop_harness.hpp"
 
@@ -53,14 +58,10 @@ nlohmann::json run_inproc(const std::string& name) {
 TEST(InteropLockstep, CycloneControllerReproducesFastDdsControllerReport) {
   const nlohmann::json inproc_report = run_inproc("lockstep-inproc");
 
-  LoopRun fast;
-  fast.dir = fresh_dir("lockstep-fastdds");
-  fast.domain = 201;
-  fast.duration = kDuration;
-  fast.controllers = {{"fastdds"}};
-  fast.start();
-  ASSERT_EQ(fast.finish(180.0), 0) << logs_of(fast);
-  ASSERT_EQ(fast.monitor_code, 0) << logs_of(fast);
+  // The Fast DDS controller's run, exactly as tests/dds runs it (deploy/launch).
+  const std::string fast_dir = fresh_dir("lockstep-fastdds");
+  Child fast(launch(fast_dir + "/dds", 201, "lockstep", kDuration), fast_dir + "/launch.log");
+  ASSERT_EQ(fast.wait(120), 0) << read_file(fast_dir + "/launch.log");
 
   LoopRun cyc;
   cyc.dir = fresh_dir("lockstep-cyclone");
@@ -68,12 +69,14 @@ TEST(InteropLockstep, CycloneControllerReproducesFastDdsControllerReport) {
   cyc.duration = kDuration;
   cyc.controllers = {{"cyclone"}};
   cyc.start();
+  ASSERT_TRUE(cyc.start_error.empty()) << cyc.start_error << logs_of(cyc);
   ASSERT_EQ(cyc.finish(180.0), 0) << logs_of(cyc);
   ASSERT_EQ(cyc.monitor_code, 0) << logs_of(cyc);
   EXPECT_EQ(cyc.controller_codes.at(0), 0) << logs_of(cyc);
   EXPECT_EQ(cyc.observer_code, 0) << logs_of(cyc);
 
-  const nlohmann::json fast_report = read_json(fast.dir + "/monitor/report.json");
+  const nlohmann::json fast_report = read_json(fast_dir + "/dds/report.json");
+  ASSERT_EQ(fast_report["lost_samples"], 0) << "the Fast DDS reference run itself lost samples: " << fast_report.dump(2);
   const nlohmann::json cyc_report = read_json(cyc.dir + "/monitor/report.json");
   const auto periods = inproc_report["periods"].get<std::uint64_t>();
   ASSERT_EQ(cyc_report["periods"].get<std::uint64_t>(), periods);
@@ -109,8 +112,8 @@ TEST(InteropLockstep, CycloneControllerReproducesFastDdsControllerReport) {
   EXPECT_EQ(summary["commands_sent"].get<std::uint64_t>(), periods);
   EXPECT_EQ(summary["updates"].get<std::uint64_t>(), periods);
 
-  // The Fast DDS run's observer: the same checks hold with the Fast DDS controller.
-  expect_observer_clean(read_json(fast.dir + "/observer.json"), periods);
+  // The trace rows are the same rows as the Fast DDS controller's.
+  EXPECT_EQ(read_file(cyc.dir + "/monitor/trace.csv"), read_file(fast_dir + "/dds/trace.csv"));
 }
 
 // Realtime: the Fast DDS controller is active, the Cyclone controller a warm standby. The swap,
@@ -124,12 +127,13 @@ TEST(InteropRealtime, CycloneStandbyPromotedBySwapCarriesTheLoop) {
   run.duration = "3";
   run.controllers = {{"fastdds", "active"}, {"cyclone", "standby"}};
   run.start();
+  ASSERT_TRUE(run.start_error.empty()) << run.start_error << logs_of(run);
   Child& fast = *run.controller_processes.at(0);
   Child& standby = *run.controller_processes.at(1);
-  ASSERT_TRUE(wait_for_text(run.plant->log(), "starting the loop", 60.0)) << logs_of(run);
+  ASSERT_TRUE(wait_for_text(run.plant_log(), "starting the loop", 60.0)) << logs_of(run);
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   standby.signal_group(SIGUSR1);
-  ASSERT_TRUE(wait_for_text(standby.log(), "promoted:", 10.0)) << logs_of(run);
+  ASSERT_TRUE(wait_for_text(run.controller_log(1), "promoted:", 10.0)) << logs_of(run);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_EQ(fast.stop(), 0) << logs_of(run);
   const int plant_code = run.finish(120.0);
@@ -174,6 +178,44 @@ TEST(InteropRealtime, CycloneStandbyPromotedBySwapCarriesTheLoop) {
   const auto after_swap = static_cast<std::uint64_t>(static_cast<std::int64_t>(periods) - 1 -
                                                      first["last_state_seq"].get<std::int64_t>());
   EXPECT_LT(report["deadline_misses"].get<std::uint64_t>(), after_swap) << report.dump(2);
+}
+
+// Every socket send or connect of the Cyclone processes (discovery and data, to the Fast DDS
+// nodes and to each other) goes to 127.0.0.1: never multicast, never another interface.
+TEST(InteropLoopback, CycloneProcessesSendOnlyToLoopback) {
+  LoopRun run;
+  run.dir = fresh_dir("loopback");
+  run.domain = 204;
+  run.duration = "0.5";
+  run.controllers = {{"cyclone"}};
+  run.strace_prefix = run.dir + "/strace";
+  run.start();
+  ASSERT_TRUE(run.start_error.empty()) << run.start_error << logs_of(run);
+  ASSERT_EQ(run.finish(120.0), 0) << logs_of(run);
+  ASSERT_EQ(run.monitor_code, 0) << logs_of(run);
+  EXPECT_EQ(read_json(run.dir + "/monitor/report.json")["periods"], 500);
+
+  const std::regex inet(R"re(sa_family=AF_INET, sin_port=htons\((\d+)\), sin_addr=inet_addr\("([0-9.]+)"\))re");
+  for (const char* name : {"observer", "controller0"}) {
+    std::ifstream trace(run.dir + "/strace-" + name + ".txt");
+    ASSERT_TRUE(trace.good()) << name;
+    std::string line;
+    int loopback = 0;
+    std::set<std::string> foreign;
+    while (std::getline(trace, line)) {
+      if (line.find("AF_INET6") != std::string::npos) foreign.insert(line);
+      for (std::sregex_iterator it(line.begin(), line.end(), inet), end; it != end; ++it) {
+        if ((*it)[2] == "127.0.0.1") {
+          ++loopback;
+        } else {
+          foreign.insert(line);
+        }
+      }
+    }
+    EXPECT_GT(loopback, 0) << name << ": no send to 127.0.0.1 seen: the trace did not capture the DDS traffic";
+    EXPECT_TRUE(foreign.empty()) << name << ": " << foreign.size() << " sends elsewhere, first: " << *foreign.begin();
+    std::printf("[ loopback ] %s: %d sends/connects to 127.0.0.1, %zu elsewhere\n", name, loopback, foreign.size());
+  }
 }
 
 }  // namespace

@@ -70,7 +70,16 @@ EndpointQos parse_endpoint(const tinyxml2::XMLElement* element, bool writer, con
   // <times>: RTPS protocol timing (heartbeat, ack-nack delays) of Fast DDS's reliability engine.
   // It is no DDS QoS, is not sent in discovery and does not affect matching; Cyclone sets its own
   // in the config file (Internal/HeartbeatInterval). Accepted and not translated (docs/interop.md).
-  only_known(element, {"topic", "qos", "times"}, path, profile, element->Name());
+  // <historyMemoryPolicy>: how Fast DDS allocates its own history (PREALLOCATED...); local only.
+  only_known(element, {"topic", "qos", "times", "historyMemoryPolicy"}, path, profile, element->Name());
+  if (const auto* memory = element->FirstChildElement("historyMemoryPolicy")) {
+    const std::string k = text_of(memory);
+    if (k != "PREALLOCATED" && k != "PREALLOCATED_WITH_REALLOC" && k != "DYNAMIC" && k != "DYNAMIC_REUSABLE") {
+      fail_profile(path, profile,
+                   "<historyMemoryPolicy> must be PREALLOCATED, PREALLOCATED_WITH_REALLOC, DYNAMIC or "
+                   "DYNAMIC_REUSABLE, got '" + k + "'");
+    }
+  }
   if (const auto* topic = element->FirstChildElement("topic")) {
     only_known(topic, {"historyQos"}, path, profile, "topic");
     if (const auto* history = topic->FirstChildElement("historyQos")) {

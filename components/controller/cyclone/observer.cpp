@@ -6,7 +6,7 @@
 namespace scara::cyclone_observer {
 
 namespace {
-constexpr const char* kTopics[] = {"state", "reference", "command", "controller_status", "metrics"};
+constexpr const char* kTopics[] = {"state", "reference", "command", "controller_status", "metrics", "monitor_status"};
 }
 
 template <typename Sample>
@@ -37,6 +37,9 @@ Observer::Observer(const dds::DdsConfig& config, const cyclone::QosProfiles& pro
            &available<scara_msg_ControllerStatus>, this, "controller status");
   p.reader(p.topic(config_.metrics, &scara_msg_Metrics_desc), metrics_qos, &available<scara_msg_Metrics>, this,
            "metrics");
+  p.reader(p.topic(config_.monitor_status, &scara_msg_MonitorStatus_desc),
+           profiles.reader(config_.monitor_status.reader_profile), &available<scara_msg_MonitorStatus>, this,
+           "monitor status");
 }
 
 Observer::~Observer() { participant_.reset(); }
@@ -220,6 +223,14 @@ void Observer::on_sample(const scara_msg_Metrics& s, dds_instance_handle_t write
     problem_locked(stream, false, "metrics: seq " + std::to_string(s.seq) + " != periods " + std::to_string(s.periods));
   }
   if (s.final_report) final_ = s;
+}
+
+void Observer::on_sample(const scara_msg_MonitorStatus& s, dds_instance_handle_t writer) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  StreamStats& stream = stream_locked("monitor_status", writer);
+  sequence_locked(stream, "monitor_status", s.seq);
+  send_time_locked(stream, "monitor_status", s.send_time_ns, s.seq);
+  sim_time_locked(stream, "monitor_status", s.seq, s.sim_time_s, s.rows_recorded);
 }
 
 bool Observer::final_seen() const {

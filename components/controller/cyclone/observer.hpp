@@ -1,8 +1,9 @@
 #pragma once
 // scara_cyclone_observer: a Cyclone DDS participant that reads every topic the Fast DDS loop
-// publishes (state, reference, command, controller status, metrics) and checks what arrives:
+// publishes (state, reference, command, controller status, metrics, monitor status) and checks
+// what arrives:
 //   values     every double finite, magnitudes below --max-abs, sim_time_s = seq T (state,
-//              reference) or state_seq T (command), send_time_ns positive and non-decreasing per
+//              reference), state_seq T (command) or rows_recorded T (monitor status), send_time_ns positive and non-decreasing per
 //              writer, controller id among the accepted ones, status/metrics enums in range;
 //   sequence   per writer (a topic may have several: two controllers during a swap), seq must
 //              go up by exactly one from the first sample seen: a jump is a gap (counted as the
@@ -66,6 +67,7 @@ class Observer {
   void on_sample(const scara_msg_TorqueCommand& s, dds_instance_handle_t writer);
   void on_sample(const scara_msg_ControllerStatus& s, dds_instance_handle_t writer);
   void on_sample(const scara_msg_Metrics& s, dds_instance_handle_t writer);
+  void on_sample(const scara_msg_MonitorStatus& s, dds_instance_handle_t writer);
 
   StreamStats& stream_locked(const std::string& topic, dds_instance_handle_t writer);
   void sequence_locked(StreamStats& stream, const std::string& topic, std::uint64_t seq);
