@@ -3,6 +3,7 @@
 // except by the executables, which must refuse before creating one.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <fstream>
 
 #include "cyclone_dds.hpp"
@@ -170,6 +171,37 @@ TEST(InteropConfig, ExecutablesRefuseToStartWithoutTheCycloneConfig) {
       EXPECT_EQ(text.find("ready"), std::string::npos) << exe << ": " << text;
     }
   }
+}
+
+// The Cyclone half of an EXCLUSIVE-ownership swap (issue 4 has not switched the command topic to
+// EXCLUSIVE yet, so no Fast DDS node can take part): with a test copy of the profiles whose command
+// endpoints are EXCLUSIVE, a standby starts at its --ownership-strength and SIGUSR1 raises it to
+// --promoted-strength through dds_set_qos. Only Cyclone runs here (shipped loopback config).
+TEST(InteropConfig, ExclusiveOwnershipStandbyRaisesItsStrengthWhenPromoted) {
+  use_cyclone_loopback_config();
+  const std::string dir = fresh_dir("config-exclusive");
+  std::string text = read_file(kProfiles);
+  for (std::size_t at = text.find("<kind>SHARED</kind>"); at != std::string::npos;
+       at = text.find("<kind>SHARED</kind>", at)) {
+    text.replace(at, 19, "<kind>EXCLUSIVE</kind>");
+  }
+  const std::string profiles = dir + "/exclusive_profiles.xml";
+  std::ofstream(profiles) << text;
+  const std::string log = dir + "/controller.log";
+  Child standby({cyclone("controller"), "--scenario", kScenario, "--dds-config", kTopics, "--qos-profiles", profiles,
+                 "--domain", "206", "--expect-command-readers", "0", "--role", "standby", "--ownership-strength", "5",
+                 "--promoted-strength", "50", "--summary", dir + "/summary.json"},
+                log);
+  ASSERT_TRUE(wait_for_text(log, "ready (standby)", 30.0)) << read_file(log);
+  EXPECT_NE(read_file(log).find("EXCLUSIVE ownership"), std::string::npos) << read_file(log);
+  standby.signal_group(SIGUSR1);
+  ASSERT_TRUE(wait_for_text(log, "promoted:", 10.0)) << read_file(log);
+  EXPECT_EQ(standby.stop(), 0) << read_file(log);
+  EXPECT_NE(read_file(log).find("command writer strength raised to 50"), std::string::npos) << read_file(log);
+  const nlohmann::json summary = read_json(dir + "/summary.json");
+  EXPECT_EQ(summary["ownership"], "EXCLUSIVE");
+  EXPECT_EQ(summary["ownership_strength"], 50);
+  EXPECT_TRUE(summary["promoted"].get<bool>());
 }
 
 }  // namespace
