@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -15,6 +16,11 @@
 #include "scara/dds/signals.hpp"
 
 namespace {
+std::vector<scara::ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
+  std::vector<scara::ScenarioOverride> parsed;
+  for (const auto& text : texts) parsed.push_back(scara::parse_override(text));
+  return parsed;
+}
 std::atomic<bool> g_promote{false};
 extern "C" void on_promote(int) { g_promote.store(true); }
 }  // namespace
@@ -53,6 +59,8 @@ int main(int argc, char** argv) {
                  "EXCLUSIVE ownership: strength after promotion (default: the starting strength + 1000)")
       ->check(CLI::Range(0, 2147483647));
   app.add_option("--summary", summary_path, "write what this controller did as JSON here at exit");
+  std::vector<std::string> overrides;
+  app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
   CLI11_PARSE(app, argc, argv);
 
   scara::dds::install_stop_signals();
@@ -65,7 +73,7 @@ int main(int argc, char** argv) {
     const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
     const scara::cyclone::QosProfiles profiles(qos_profiles.empty() ? scara::cyclone::default_profiles_path(dds_config)
                                                                     : qos_profiles);
-    scara::Scenario scenario = scara::load_scenario_file(scenario_path);
+    scara::Scenario scenario = scara::load_scenario_file(scenario_path, parse_overrides(overrides));
     if (disturbance == "off") scara::disable_disturbance(scenario);
     options.domain = scara::dds::resolve_domain(domain, config);
     options.role = role == "standby" ? scara::cyclone_controller::Role::kStandby

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -13,6 +14,14 @@
 #include "scara/dds/clock.hpp"
 #include "scara/dds/signals.hpp"
 #include "scara/scenario/scenario.hpp"
+
+namespace {
+std::vector<scara::ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
+  std::vector<scara::ScenarioOverride> parsed;
+  for (const auto& text : texts) parsed.push_back(scara::parse_override(text));
+  return parsed;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"SCARA observer on Cyclone DDS: checks every topic of the loop"};
@@ -36,6 +45,8 @@ int main(int argc, char** argv) {
   app.add_option("--exit-after-final", exit_after_final_s,
                  "end this many seconds after the plant's final Metrics (default: run until SIGTERM/SIGINT)")
       ->check(CLI::PositiveNumber);
+  std::vector<std::string> overrides;
+  app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
   CLI11_PARSE(app, argc, argv);
 
   scara::dds::install_stop_signals();
@@ -44,7 +55,9 @@ int main(int argc, char** argv) {
     const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
     const scara::cyclone::QosProfiles profiles(qos_profiles.empty() ? scara::cyclone::default_profiles_path(dds_config)
                                                                     : qos_profiles);
-    if (!scenario_path.empty()) options.period_s = scara::load_scenario_file(scenario_path).control_period_s;
+    if (!scenario_path.empty()) {
+      options.period_s = scara::load_scenario_file(scenario_path, parse_overrides(overrides)).control_period_s;
+    }
     options.domain = scara::dds::resolve_domain(domain, config);
     nlohmann::json summary;
     {
