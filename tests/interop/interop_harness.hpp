@@ -83,6 +83,7 @@ struct LoopRun {
   int domain = 0;
   std::string clock = "lockstep";
   std::string duration = "2";
+  std::string kind = "fadsc";  // every controller's control law (and the monitor's report)
   struct Controller {
     std::string vendor;  // "fastdds" | "cyclone"
     std::string role = "active";
@@ -123,7 +124,7 @@ struct LoopRun {
       if (!wait_for_text(log, created, 30.0)) start_error += log + " never reported its participant; ";
     };
     monitor = std::make_unique<Child>(
-        with({node("monitor")}, {"--out", dir + "/monitor", "--clock", clock}), dir + "/monitor.log");
+        with({node("monitor")}, {"--out", dir + "/monitor", "--clock", clock, "--controller", kind}), dir + "/monitor.log");
     started(dir + "/monitor.log");
     trajgen = std::make_unique<Child>(
         with({node("trajgen")}, {"--expect-reference-readers", std::to_string(n + 2)}), dir + "/trajgen.log");
@@ -133,7 +134,7 @@ struct LoopRun {
       const auto index = static_cast<std::size_t>(i);
       if (controllers[index].vendor != "fastdds") continue;
       controller_processes[index] = std::make_unique<Child>(
-          with({node("controller")}, {"--expect-command-readers", "3"}), controller_log(index));
+          with({node("controller")}, {"--expect-command-readers", "3", "--kind", kind}), controller_log(index));
       started(controller_log(index));
     }
     plant = std::make_unique<Child>(
@@ -155,7 +156,7 @@ struct LoopRun {
       if (controllers[index].vendor != "cyclone") continue;
       controller_processes[index] = std::make_unique<Child>(
           traced("controller" + std::to_string(i),
-                 with({cyclone("controller")}, {"--expect-command-readers", "3", "--role", controllers[index].role,
+                 with({cyclone("controller")}, {"--expect-command-readers", "3", "--kind", kind, "--role", controllers[index].role,
                                                 "--summary", dir + "/controller" + std::to_string(i) +
                                                                  "-summary.json"})),
           controller_log(index));
