@@ -18,6 +18,9 @@ target_compile_definitions(interop_loop_test PRIVATE SCARA_SOURCE_DIR="${PROJECT
 scara_set_warnings(interop_loop_test)
 gtest_discover_tests(interop_loop_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                      PROPERTIES TIMEOUT 400 LABELS interop RUN_SERIAL TRUE DISCOVERY_TIMEOUT 30)
+if(SCARA_HAVE_ARBITRATION)  # issue 4's hot-swap topics in the IDL (components/controller/cyclone)
+  target_compile_definitions(interop_loop_test PRIVATE SCARA_HAVE_ARBITRATION=1)
+endif()
 # The end-to-end tests run the binaries; build them first.
 add_dependencies(interop_config_test scara_cyclone_controller scara_cyclone_observer)
 add_dependencies(interop_loop_test scara_plant scara_controller scara_trajgen scara_monitor scara_inproc

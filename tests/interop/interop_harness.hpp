@@ -87,7 +87,10 @@ struct LoopRun {
   struct Controller {
     std::string vendor;  // "fastdds" | "cyclone"
     std::string role = "active";
+    int id = 1;
+    std::vector<std::string> extra = {};
   };
+  std::vector<std::string> plant_extra;
   std::vector<Controller> controllers;
   // Non-empty: every Cyclone process runs under `strace -f` writing its socket sends here
   // (<prefix>-observer.txt, <prefix>-controllerN.txt).
@@ -133,14 +136,16 @@ struct LoopRun {
     for (int i = 0; i < n; ++i) {
       const auto index = static_cast<std::size_t>(i);
       if (controllers[index].vendor != "fastdds") continue;
-      controller_processes[index] = std::make_unique<Child>(
-          with({node("controller")}, {"--expect-command-readers", "3", "--kind", kind}), controller_log(index));
+      std::vector<std::string> args{"--expect-command-readers", "3", "--kind", kind, "--id",
+                                    std::to_string(controllers[index].id)};
+      args.insert(args.end(), controllers[index].extra.begin(), controllers[index].extra.end());
+      controller_processes[index] = std::make_unique<Child>(with({node("controller")}, args), controller_log(index));
       started(controller_log(index));
     }
-    plant = std::make_unique<Child>(
-        with({node("plant")}, {"--clock", clock, "--duration", duration, "--expect-state-readers",
-                               std::to_string(n + 3), "--expect-metrics-readers", "2"}),
-        plant_log());
+    std::vector<std::string> plant_args{"--clock", clock, "--duration", duration, "--expect-state-readers",
+                                        std::to_string(n + 3), "--expect-metrics-readers", "2"};
+    plant_args.insert(plant_args.end(), plant_extra.begin(), plant_extra.end());
+    plant = std::make_unique<Child>(with({node("plant")}, plant_args), plant_log());
     started(plant_log());
     auto traced = [&](const std::string& name, std::vector<std::string> argv) {
       if (strace_prefix.empty()) return argv;
@@ -154,12 +159,13 @@ struct LoopRun {
     for (int i = 0; i < n; ++i) {
       const auto index = static_cast<std::size_t>(i);
       if (controllers[index].vendor != "cyclone") continue;
-      controller_processes[index] = std::make_unique<Child>(
-          traced("controller" + std::to_string(i),
-                 with({cyclone("controller")}, {"--expect-command-readers", "3", "--kind", kind, "--role", controllers[index].role,
-                                                "--summary", dir + "/controller" + std::to_string(i) +
-                                                                 "-summary.json"})),
-          controller_log(index));
+      std::vector<std::string> args{"--expect-command-readers", "3", "--kind", kind, "--id",
+                                    std::to_string(controllers[index].id), "--role", controllers[index].role,
+                                    "--summary", dir + "/controller" + std::to_string(i) + "-summary.json"};
+      args.insert(args.end(), controllers[index].extra.begin(), controllers[index].extra.end());
+      controller_processes[index] =
+          std::make_unique<Child>(traced("controller" + std::to_string(i), with({cyclone("controller")}, args)),
+                                  controller_log(index));
     }
   }
   std::string start_error;  // empty when every Fast DDS node created its participant

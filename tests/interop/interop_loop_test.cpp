@@ -196,6 +196,61 @@ void run_swap(const std::string& kind) {
 
 TEST(InteropRealtime, CycloneStandbyPromotedBySwapCarriesTheLoop) { run_swap("fadsc"); }
 
+// Issue 4's hot swap by plant arbitration (the swap branch's design, docs/interop.md): every
+// controller answers every state under its own id, the plant applies the active id's answers and
+// switches when a settled standby asks for promotion. Fast DDS controller id 1 active, Cyclone
+// controller id 2 following; the Cyclone controller asks after 800 answered states, then the
+// Fast DDS controller is stopped (as deploy/launch does after a swap).
+TEST(InteropRealtime, CycloneControllerTakesOverThroughPlantArbitration) {
+#ifndef SCARA_HAVE_ARBITRATION
+  GTEST_SKIP() << "issue 4's plant arbitration (PromotionRequest/ArbitrationStatus in idl/scara_msgs.idl) is not "
+                  "in this checkout; the Cyclone side (--promote-after) builds where it is";
+#else
+  LoopRun run;
+  run.dir = fresh_dir("realtime-arbitration");
+  run.domain = 207;
+  run.clock = "realtime";
+  run.duration = "3";
+  run.controllers = {{"fastdds", "active", 1, {}}, {"cyclone", "active", 2, {"--promote-after", "800"}}};
+  run.plant_extra = {"--active-controller", "1", "--expect-command-writers", "2"};
+  run.start();
+  ASSERT_TRUE(run.start_error.empty()) << run.start_error << logs_of(run);
+  ASSERT_TRUE(wait_for_text(run.controller_log(1), "promotion requested", 60.0)) << logs_of(run);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(run.controller_processes.at(0)->stop(), 0) << logs_of(run);
+  const int plant_code = run.finish(120.0);
+  ASSERT_EQ(plant_code, 0) << logs_of(run);
+  ASSERT_EQ(run.monitor_code, 0) << logs_of(run);
+
+  const nlohmann::json report = read_json(run.dir + "/monitor/report.json");
+  const auto periods = report["periods"].get<std::int64_t>();
+  EXPECT_EQ(periods, 3000);
+  EXPECT_TRUE(report["complete"].get<bool>());
+  EXPECT_FALSE(report["diverged"].get<bool>());
+  const nlohmann::json summary = read_json(run.dir + "/controller1-summary.json");
+  EXPECT_TRUE(summary["promotion_requested"].get<bool>()) << summary.dump(2);
+  EXPECT_EQ(summary["last_written_state"].get<std::int64_t>(), periods - 1);
+
+  // The plant's arbitration as the observer saw it: 1 from period 0, then 2 by a swap (reason 1),
+  // from a period after the Cyclone controller's request; never a failover.
+  const nlohmann::json o = read_json(run.dir + "/observer.json");
+  EXPECT_TRUE(o["every_topic_seen"].get<bool>()) << o.dump(2);
+  EXPECT_EQ(o["gaps"].get<std::uint64_t>(), 0U) << o["problems"].dump(2);
+  EXPECT_EQ(o["implausible"].get<std::uint64_t>(), 0U) << o["problems"].dump(2);
+  const auto& arbitration = o["arbitration"];
+  ASSERT_EQ(arbitration.size(), 2U) << o.dump(2);
+  EXPECT_EQ(arbitration[0]["active_controller_id"], 1);
+  EXPECT_EQ(arbitration[0]["reason"], 0);
+  EXPECT_EQ(arbitration[1]["active_controller_id"], 2);
+  EXPECT_EQ(arbitration[1]["previous_controller_id"], 1);
+  EXPECT_EQ(arbitration[1]["reason"], 1);
+  EXPECT_GT(arbitration[1]["since_period"].get<std::int64_t>(),
+            summary["promotion_requested_after_state"].get<std::int64_t>());
+  ASSERT_EQ(o["promotion_requests"].size(), 1U);
+  EXPECT_EQ(o["promotion_requests"][0]["controller_id"], 2);
+#endif
+}
+
 // Every socket send or connect of the Cyclone processes (discovery and data, to the Fast DDS
 // nodes and to each other) goes to 127.0.0.1: never multicast, never another interface.
 TEST(InteropLoopback, CycloneProcessesSendOnlyToLoopback) {

@@ -25,6 +25,18 @@ add_library(scara_cyclone_support cyclone_dds.cpp ${SCARA_DDS_COMMON_DIR}/src/co
                                   ${SCARA_DDS_COMMON_DIR}/src/clock.cpp ${SCARA_DDS_COMMON_DIR}/src/signals.cpp)
 target_include_directories(scara_cyclone_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${SCARA_DDS_COMMON_DIR}/include)
 target_link_libraries(scara_cyclone_support PUBLIC scara_msgs_cyclone PRIVATE yaml-cpp tinyxml2::tinyxml2)
+# Issue 4's hot swap by plant arbitration (PromotionRequest/ArbitrationStatus topics) is on its way
+# to the dds branch; the Cyclone side takes part where the IDL has it (SCARA_HAVE_ARBITRATION).
+file(READ ${PROJECT_SOURCE_DIR}/idl/scara_msgs.idl SCARA_IDL_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/scara_msgs.idl)
+string(FIND "${SCARA_IDL_TEXT}" "struct PromotionRequest" SCARA_PROMOTION_AT)
+string(FIND "${SCARA_IDL_TEXT}" "struct ArbitrationStatus" SCARA_ARBITRATION_AT)
+if(NOT SCARA_PROMOTION_AT EQUAL -1 AND NOT SCARA_ARBITRATION_AT EQUAL -1)
+  target_compile_definitions(scara_cyclone_support PUBLIC SCARA_HAVE_ARBITRATION=1)
+  set(SCARA_HAVE_ARBITRATION ON CACHE INTERNAL "IDL has the hot-swap topics")
+else()
+  set(SCARA_HAVE_ARBITRATION OFF CACHE INTERNAL "IDL has the hot-swap topics")
+endif()
 scara_set_warnings(scara_cyclone_support)
 
 add_library(scara_cyclone_controller_node cyclone_controller.cpp conversions.cpp)

@@ -59,6 +59,10 @@ int main(int argc, char** argv) {
                  "EXCLUSIVE ownership: strength after promotion (default: the starting strength + 1000)")
       ->check(CLI::Range(0, 2147483647));
   app.add_option("--summary", summary_path, "write what this controller did as JSON here at exit");
+  std::uint64_t promote_after = 0;
+  app.add_option("--promote-after", promote_after,
+                 "hot swap by plant arbitration: once this many states are answered, ask the plant to make this "
+                 "controller (--id) active (0: never)");
   std::vector<std::string> overrides;
   app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
   CLI11_PARSE(app, argc, argv);
@@ -76,6 +80,11 @@ int main(int argc, char** argv) {
     scara::Scenario scenario = scara::load_scenario_file(scenario_path, parse_overrides(overrides));
     if (disturbance == "off") scara::disable_disturbance(scenario);
     options.domain = scara::dds::resolve_domain(domain, config);
+    if (promote_after > 0 && !scara::cyclone_controller::promotion_requests_supported()) {
+      throw std::invalid_argument(
+          "--promote-after: needs the hot-swap topics of issue 4 (PromotionRequest in idl/scara_msgs.idl), "
+          "which this checkout does not have");
+    }
     options.role = role == "standby" ? scara::cyclone_controller::Role::kStandby
                                      : scara::cyclone_controller::Role::kActive;
     if (strength >= 0) options.ownership_strength = strength;
@@ -94,8 +103,15 @@ int main(int argc, char** argv) {
         }
       } else {
         spdlog::info("scara_cyclone_controller: ready ({})", role);
+        bool promotion_requested = false;
         while (!scara::dds::stop_requested()) {
           if (g_promote.exchange(false)) spdlog::info("scara_cyclone_controller: promoted: {}", node.promote());
+          if (promote_after > 0 && !promotion_requested && node.commands_sent() >= promote_after) {
+            node.request_promotion();
+            promotion_requested = true;
+            spdlog::info("scara_cyclone_controller: settled after {} answered states; promotion requested (id {})",
+                         node.commands_sent(), options.controller_id);
+          }
           std::this_thread::sleep_for(std::chrono::milliseconds(2));
         }
         spdlog::info("scara_cyclone_controller: stopping after {} commands", node.commands_sent());

@@ -47,6 +47,33 @@ CycloneControllerNode::CycloneControllerNode(const Scenario& scenario, const dds
   reference_reader_ = participant_->reader(reference, reference_qos, &reference_available, this, "reference");
   command_writer_ = participant_->writer(command, command_qos_, "command");
   status_writer_ = participant_->writer(status, status_qos, "controller status");
+#ifdef SCARA_HAVE_ARBITRATION
+  const dds_entity_t promotion = participant_->topic(config_.promotion, &scara_msg_PromotionRequest_desc);
+  promotion_writer_ = participant_->writer(promotion, profiles.writer(config_.promotion.writer_profile), "promotion");
+#endif
+}
+
+bool promotion_requests_supported() noexcept {
+#ifdef SCARA_HAVE_ARBITRATION
+  return true;
+#else
+  return false;
+#endif
+}
+
+void CycloneControllerNode::request_promotion() {
+#ifdef SCARA_HAVE_ARBITRATION
+  std::lock_guard<std::mutex> lock(mutex_);
+  scara_msg_PromotionRequest request{};
+  request.seq = ++promotion_seq_;
+  request.sim_time_s = last_answered_ < 0 ? 0.0 : static_cast<double>(last_answered_) * period_s_;
+  request.send_time_ns = dds::monotonic_ns();
+  request.controller_id = options_.controller_id;
+  dds_write(promotion_writer_, &request);
+  promotion_requested_after_ = last_answered_;
+#else
+  throw cyclone::CycloneError("promotion request: this build's idl/scara_msgs.idl has no PromotionRequest (issue 4)");
+#endif
 }
 
 CycloneControllerNode::~CycloneControllerNode() {
@@ -210,6 +237,8 @@ nlohmann::json CycloneControllerNode::summary() const {
                       {"last_written_state", last_written_},
                       {"adaptive_weight_norm", controller_->adaptive_weight_norm()}};
   if (promoted_) s["promoted_after_state"] = promoted_after_state_;
+  s["promotion_requested"] = promotion_requested_after_ >= 0;
+  if (promotion_requested_after_ >= 0) s["promotion_requested_after_state"] = promotion_requested_after_;
   return s;
 }
 

@@ -8,7 +8,12 @@
 // is computed and written inside the state listener (Cyclone's receive thread), guarded by one
 // mutex shared with the reference listener.
 //
-// Roles (issue 4's hot swap, the Cyclone side; docs/interop.md):
+// Hot swap by plant arbitration (issue 4 as built on the swap branch; docs/interop.md): every
+// controller answers every state with its own --id and the plant applies the active id's answers;
+// request_promotion() (--promote-after N) asks the plant to make this controller active.
+//
+// Roles for ownership-based arbitration (the Cyclone side of the EXCLUSIVE-ownership plan of
+// docs/dds.md):
 //   active   answers every state (like the Fast DDS controller);
 //   standby  consumes every state and reference and runs update() on each, so its filters and
 //            adaptive weights are those of the active controller at all times (a warm standby).
@@ -51,6 +56,9 @@ struct Options {
   std::optional<int> promoted_strength;   // EXCLUSIVE ownership: the strength after promote()
 };
 
+// Whether this build can ask the plant for promotion (issue 4's arbitration topics in the IDL).
+bool promotion_requests_supported() noexcept;
+
 class CycloneControllerNode {
  public:
   CycloneControllerNode(const Scenario& scenario, const dds::DdsConfig& config, const cyclone::QosProfiles& profiles,
@@ -66,6 +74,10 @@ class CycloneControllerNode {
   std::string promote();
   void publish_status();
   std::uint64_t commands_sent() const;
+  // Issue 4's hot swap by plant arbitration: publishes one PromotionRequest naming this
+  // controller's id (the plant makes it active at the next period it can). Throws CycloneError
+  // where promotion_requests_supported() is false.
+  void request_promotion();
   bool exclusive_ownership() const noexcept { return command_qos_.exclusive; }
   // What this controller did, for --summary (tests read it).
   nlohmann::json summary() const;
@@ -113,6 +125,9 @@ class CycloneControllerNode {
   dds_entity_t reference_reader_ = 0;
   dds_entity_t command_writer_ = 0;
   dds_entity_t status_writer_ = 0;
+  dds_entity_t promotion_writer_ = 0;     // 0 where the IDL has no PromotionRequest
+  std::uint64_t promotion_seq_ = 0;
+  std::int64_t promotion_requested_after_ = -1;
 };
 
 }  // namespace scara::cyclone_controller

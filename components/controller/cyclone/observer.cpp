@@ -6,7 +6,16 @@
 namespace scara::cyclone_observer {
 
 namespace {
-constexpr const char* kTopics[] = {"state", "reference", "command", "controller_status", "metrics", "monitor_status"};
+// Topics every run has (every_topic_seen requires a sample of each).
+constexpr const char* kTopics[] = {"state", "reference", "command", "controller_status", "metrics", "monitor_status"
+#ifdef SCARA_HAVE_ARBITRATION
+                                   , "arbitration"
+#endif
+};
+#ifdef SCARA_HAVE_ARBITRATION
+// Topics only some runs have (a hot swap): reported, not required.
+constexpr const char* kOptionalTopics[] = {"promotion"};
+#endif
 }
 
 template <typename Sample>
@@ -40,6 +49,13 @@ Observer::Observer(const dds::DdsConfig& config, const cyclone::QosProfiles& pro
   p.reader(p.topic(config_.monitor_status, &scara_msg_MonitorStatus_desc),
            profiles.reader(config_.monitor_status.reader_profile), &available<scara_msg_MonitorStatus>, this,
            "monitor status");
+#ifdef SCARA_HAVE_ARBITRATION
+  p.reader(p.topic(config_.promotion, &scara_msg_PromotionRequest_desc), profiles.reader(config_.promotion.reader_profile),
+           &available<scara_msg_PromotionRequest>, this, "promotion");
+  p.reader(p.topic(config_.arbitration, &scara_msg_ArbitrationStatus_desc),
+           profiles.reader(config_.arbitration.reader_profile), &available<scara_msg_ArbitrationStatus>, this,
+           "arbitration");
+#endif
 }
 
 Observer::~Observer() { participant_.reset(); }
@@ -233,6 +249,38 @@ void Observer::on_sample(const scara_msg_MonitorStatus& s, dds_instance_handle_t
   sim_time_locked(stream, "monitor_status", s.seq, s.sim_time_s, s.rows_recorded);
 }
 
+#ifdef SCARA_HAVE_ARBITRATION
+void Observer::on_sample(const scara_msg_PromotionRequest& s, dds_instance_handle_t writer) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  StreamStats& stream = stream_locked("promotion", writer);
+  sequence_locked(stream, "promotion", s.seq);
+  send_time_locked(stream, "promotion", s.send_time_ns, s.seq);
+  if (!std::isfinite(s.sim_time_s)) problem_locked(stream, true, "promotion: sim_time_s not finite");
+  const auto& ids = config_.accepted_controller_ids;
+  if (std::find(ids.begin(), ids.end(), s.controller_id) == ids.end()) {
+    problem_locked(stream, false, "promotion seq " + std::to_string(s.seq) + ": controller_id " +
+                                      std::to_string(s.controller_id) + " is not among loop.accepted_controller_ids");
+  }
+  promotions_.push_back({{"controller_id", s.controller_id}, {"sim_time_s", s.sim_time_s}});
+}
+
+void Observer::on_sample(const scara_msg_ArbitrationStatus& s, dds_instance_handle_t writer) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  StreamStats& stream = stream_locked("arbitration", writer);
+  sequence_locked(stream, "arbitration", s.seq);
+  send_time_locked(stream, "arbitration", s.send_time_ns, s.seq);
+  sim_time_locked(stream, "arbitration", s.seq, s.sim_time_s, s.since_period);
+  if (s.reason < 0 || s.reason > 2) {
+    problem_locked(stream, false, "arbitration seq " + std::to_string(s.seq) + ": reason " + std::to_string(s.reason) +
+                                      " is none of 0 (initial), 1 (swap), 2 (failover)");
+  }
+  arbitration_.push_back({{"active_controller_id", s.active_controller_id},
+                          {"previous_controller_id", s.previous_controller_id},
+                          {"since_period", s.since_period},
+                          {"reason", s.reason}});
+}
+#endif
+
 bool Observer::final_seen() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return final_.has_value();
@@ -243,7 +291,7 @@ nlohmann::json Observer::summary() const {
   nlohmann::json topics = nlohmann::json::object();
   bool every_topic = true;
   std::uint64_t gaps = 0, out_of_order = 0, non_finite = 0, implausible = 0;
-  for (const char* topic : kTopics) {
+  auto report_topic = [&](const char* topic, bool required) {
     nlohmann::json writers = nlohmann::json::array();
     std::uint64_t samples = 0;
     const auto found = streams_.find(topic);
@@ -267,9 +315,13 @@ nlohmann::json Observer::summary() const {
         implausible += s.implausible;
       }
     }
-    if (samples == 0) every_topic = false;
+    if (samples == 0 && required) every_topic = false;
     topics[topic] = {{"samples", samples}, {"writers", writers}};
-  }
+  };
+  for (const char* topic : kTopics) report_topic(topic, true);
+#ifdef SCARA_HAVE_ARBITRATION
+  for (const char* topic : kOptionalTopics) report_topic(topic, false);
+#endif
   nlohmann::json out = {{"vendor", "cyclonedds"},       {"topics", topics},
                         {"every_topic_seen", every_topic}, {"gaps", gaps},
                         {"out_of_order", out_of_order}, {"non_finite", non_finite},
@@ -297,6 +349,10 @@ nlohmann::json Observer::summary() const {
                                      {"states_received", last_status_->states_received},
                                      {"commands_sent", last_status_->commands_sent}};
   }
+#ifdef SCARA_HAVE_ARBITRATION
+  out["arbitration"] = arbitration_;
+  out["promotion_requests"] = promotions_;
+#endif
   out["ok"] = every_topic && gaps == 0 && out_of_order == 0 && non_finite == 0 && implausible == 0 &&
               final_.has_value();
   return out;

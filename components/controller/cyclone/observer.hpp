@@ -1,7 +1,8 @@
 #pragma once
 // scara_cyclone_observer: a Cyclone DDS participant that reads every topic the Fast DDS loop
 // publishes (state, reference, command, controller status, metrics, monitor status) and checks
-// what arrives:
+// what arrives (and, where the IDL has issue 4's hot-swap topics, promotion requests and the
+// plant's arbitration status, listed in the summary):
 //   values     every double finite, magnitudes below --max-abs, sim_time_s = seq T (state,
 //              reference), state_seq T (command) or rows_recorded T (monitor status), send_time_ns positive and non-decreasing per
 //              writer, controller id among the accepted ones, status/metrics enums in range;
@@ -68,6 +69,12 @@ class Observer {
   void on_sample(const scara_msg_ControllerStatus& s, dds_instance_handle_t writer);
   void on_sample(const scara_msg_Metrics& s, dds_instance_handle_t writer);
   void on_sample(const scara_msg_MonitorStatus& s, dds_instance_handle_t writer);
+#ifdef SCARA_HAVE_ARBITRATION
+  void on_sample(const scara_msg_PromotionRequest& s, dds_instance_handle_t writer);
+  void on_sample(const scara_msg_ArbitrationStatus& s, dds_instance_handle_t writer);
+  nlohmann::json arbitration_ = nlohmann::json::array();  // every ArbitrationStatus, in arrival order
+  nlohmann::json promotions_ = nlohmann::json::array();   // every PromotionRequest
+#endif
 
   StreamStats& stream_locked(const std::string& topic, dds_instance_handle_t writer);
   void sequence_locked(StreamStats& stream, const std::string& topic, std::uint64_t seq);
