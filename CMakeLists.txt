@@ -15,6 +15,7 @@ endif()
 option(SCARA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SCARA_BUILD_DDS "Build the Fast DDS nodes and executables" ON)
 option(SCARA_BUILD_BENCH "Build the benchmarks in bench/ (needs Google Benchmark)" ON)
+option(SCARA_BUILD_CYCLONE "Build the Cyclone DDS interop executables where Cyclone DDS is found" ON)
 
 include(cmake/warnings.cmake)
 
@@ -45,6 +46,11 @@ endif()
 
 if(SCARA_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
+endif()
+
+# Cyclone DDS side (docs/interop.md): built only where the CycloneDDS package is found.
+if(SCARA_BUILD_CYCLONE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/components/controller/cyclone/CMakeLists.txt)
+  add_subdirectory(components/controller/cyclone)
 endif()
 
 if(SCARA_BUILD_TESTS)
