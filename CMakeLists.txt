@@ -44,13 +44,13 @@ if(SCARA_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
   endforeach()
 endif()
 
-if(SCARA_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
-  add_subdirectory(bench)
-endif()
-
 # Cyclone DDS side (docs/interop.md): built only where the CycloneDDS package is found.
 if(SCARA_BUILD_CYCLONE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/components/controller/cyclone/CMakeLists.txt)
   add_subdirectory(components/controller/cyclone)
+endif()
+
+if(SCARA_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)  # after the DDS sides: it measures them
 endif()
 
 if(SCARA_BUILD_TESTS)

@@ -27,3 +27,11 @@ if(TARGET scara::dds_common AND TARGET scara::msgs_fastdds)
   target_link_libraries(scara_bench_pingpong PRIVATE scara::dds_common scara::msgs_fastdds CLI11::CLI11)
   scara_set_warnings(scara_bench_pingpong)
 endif()
+
+# The same ping-pong on Cyclone DDS (the other vendor's floor), built where the Cyclone side is.
+if(TARGET scara_cyclone_support)
+  add_executable(scara_bench_cyclone_pingpong cyclone_pingpong.cpp)
+  target_include_directories(scara_bench_cyclone_pingpong PRIVATE ${PROJECT_SOURCE_DIR}/components/controller/cyclone)
+  target_link_libraries(scara_bench_cyclone_pingpong PRIVATE scara_cyclone_support CLI11::CLI11)
+  scara_set_warnings(scara_bench_cyclone_pingpong)
+endif()
