@@ -58,7 +58,8 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
       options_(std::move(options)),
       period_s_(scenario.control_period_s),
       timing_(timing_config(scenario_, config_, options_)) {
-  rows_.reserve(static_cast<std::size_t>(std::llround(scenario_.duration_s / period_s_)) + 16);
+  rows_.resize(kRowWindow);
+  row_period_.assign(kRowWindow, 0);
   if (options_.resume) {
     // A restarted monitor: the killed one's complete rows stay, count in the metrics, and recording
     // goes on after the last of them.
@@ -128,8 +129,18 @@ void MonitorNode::write_live_locked() {
 MonitorNode::~MonitorNode() { participant_.reset(); }
 
 MonitorNode::Row& MonitorNode::row_locked(std::uint64_t k) {
-  if (k >= rows_.size()) rows_.resize(static_cast<std::size_t>(k) + 1);
-  return rows_[static_cast<std::size_t>(k)];
+  if (k < next_row_) {  // a late sample for a period already written: nothing can use it
+    discarded_row_ = Row{};
+    return discarded_row_;
+  }
+  if (k >= next_row_ + kRowWindow) drain_locked(true, k + 1 - kRowWindow);  // make room: the oldest are lost
+  rows_seen_ = std::max(rows_seen_, k + 1);
+  const auto slot = static_cast<std::size_t>(k % kRowWindow);
+  if (row_period_[slot] != k + 1) {
+    rows_[slot] = Row{};
+    row_period_[slot] = k + 1;
+  }
+  return rows_[slot];
 }
 
 void MonitorNode::on_sample(const msg::JointState& sample) {
@@ -215,8 +226,8 @@ void MonitorNode::start_locked() {
 void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
   start_locked();
   if (!started_ && !force) return;
-  while (next_row_ < limit && next_row_ < rows_.size()) {
-    Row& row = rows_[static_cast<std::size_t>(next_row_)];
+  while (next_row_ < limit && next_row_ < rows_seen_) {
+    Row& row = row_locked(next_row_);
     // The applied answer: the active's; if it is not (yet) there, wait until newer commands show
     // the loop went on without it (a miss or a standby's answer), then take the first other one.
     const std::int32_t active = active_for_locked(next_row_);
@@ -324,7 +335,7 @@ nlohmann::json MonitorNode::run() {
   for (;;) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
     std::lock_guard<std::mutex> lock(mutex_);
-    drain_locked(false, final_ ? final_->periods : static_cast<std::uint64_t>(rows_.size()));
+    drain_locked(false, final_ ? final_->periods : rows_seen_);
     publish_progress_locked(false);
     if (const std::int64_t now = dds::monotonic_ns();
         now - last_status_ns_ >= static_cast<std::int64_t>(options_.status_every_s * 1e9)) {
@@ -348,7 +359,7 @@ nlohmann::json MonitorNode::run() {
     if (options_.watch && started_ && !final_ &&
         static_cast<double>(dds::monotonic_ns() - last_state_arrival_ns_) > options_.final_timeout_s * 1e9) {
       spdlog::warn("scara_monitor: no state for {} s: the deployment has gone; ending the watch", options_.final_timeout_s);
-      drain_locked(false, static_cast<std::uint64_t>(rows_.size()));
+      drain_locked(false, rows_seen_);
       periods = next_row_;
       break;
     }

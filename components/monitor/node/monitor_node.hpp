@@ -113,7 +113,14 @@ class MonitorNode {
   double period_s_;
 
   std::mutex mutex_;
+  // Rows not yet written to the trace, in a ring indexed by period: memory stays flat however long
+  // the run. The window (16 s at 1 kHz) is far beyond the writers' history, so a period that falls
+  // out of it could never have been completed anyway.
+  static constexpr std::uint64_t kRowWindow = 16384;
   std::vector<Row> rows_;
+  std::vector<std::uint64_t> row_period_;  // per slot: the period it holds + 1 (0: empty)
+  std::uint64_t rows_seen_ = 0;            // highest period any sample named + 1
+  Row discarded_row_;                      // where samples for already-written periods go
   std::uint64_t next_row_ = 0;
   std::int64_t newest_command_state_ = -1;
   JointVector held_torque_ = JointVector::Zero();
