@@ -137,8 +137,12 @@
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="command_reader">
+      <!-- 256, not 8: the topic is keyless and SHARED, so every writer's samples share one
+           KEEP_LAST history; a rogue flooding commands (tests/dds/rogue_commander) at several kHz
+           pushed the legitimate command out of a depth of 8 before the listener took it, and a
+           lockstep plant then waited for it forever (seen in CI as a watchdog stop at period 32). -->
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
