@@ -16,11 +16,6 @@
 #include "scara/dds/signals.hpp"
 
 namespace {
-std::vector<scara::ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
-  std::vector<scara::ScenarioOverride> parsed;
-  for (const auto& text : texts) parsed.push_back(scara::parse_override(text));
-  return parsed;
-}
 std::atomic<bool> g_promote{false};
 extern "C" void on_promote(int) { g_promote.store(true); }
 }  // namespace
@@ -77,7 +72,7 @@ int main(int argc, char** argv) {
     const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
     const scara::cyclone::QosProfiles profiles(qos_profiles.empty() ? scara::cyclone::default_profiles_path(dds_config)
                                                                     : qos_profiles);
-    scara::Scenario scenario = scara::load_scenario_file(scenario_path, parse_overrides(overrides));
+    scara::Scenario scenario = scara::load_scenario_file(scenario_path, scara::parse_overrides(overrides));
     if (disturbance == "off") scara::disable_disturbance(scenario);
     options.domain = scara::dds::resolve_domain(domain, config);
     if (promote_after > 0 && !scara::cyclone_controller::promotion_requests_supported()) {

@@ -15,14 +15,6 @@
 #include "scara/dds/signals.hpp"
 #include "scara/scenario/scenario.hpp"
 
-namespace {
-std::vector<scara::ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
-  std::vector<scara::ScenarioOverride> parsed;
-  for (const auto& text : texts) parsed.push_back(scara::parse_override(text));
-  return parsed;
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"SCARA observer on Cyclone DDS: checks every topic of the loop"};
   std::string dds_config = "deploy/dds/topics.yaml";
@@ -56,7 +48,7 @@ int main(int argc, char** argv) {
     const scara::cyclone::QosProfiles profiles(qos_profiles.empty() ? scara::cyclone::default_profiles_path(dds_config)
                                                                     : qos_profiles);
     if (!scenario_path.empty()) {
-      options.period_s = scara::load_scenario_file(scenario_path, parse_overrides(overrides)).control_period_s;
+      options.period_s = scara::load_scenario_file(scenario_path, scara::parse_overrides(overrides)).control_period_s;
     }
     options.domain = scara::dds::resolve_domain(domain, config);
     nlohmann::json summary;

@@ -92,8 +92,12 @@ std::uint64_t ControllerNode::commands_sent() const {
 
 void ControllerNode::publish_status() {
   std::lock_guard<std::mutex> lock(mutex_);
+  write_status_locked(last_answered_ < 0 ? 0.0 : static_cast<double>(last_answered_) * period_s_);
+}
+
+void ControllerNode::write_status_locked(double sim_time_s) {
   status_msg_.seq(status_seq_++);
-  status_msg_.sim_time_s(last_answered_ < 0 ? 0.0 : static_cast<double>(last_answered_) * period_s_);
+  status_msg_.sim_time_s(sim_time_s);
   status_msg_.send_time_ns(dds::monotonic_ns());
   status_msg_.controller_id(options_.controller_id);
   status_msg_.kind(options_.kind == "dsc" ? 1 : 2);
@@ -146,16 +150,7 @@ void ControllerNode::answer_locked(const msg::JointState& state, const JointRefe
   ++commands_sent_;
   if (parked_ && static_cast<std::int64_t>(parked_state_.seq()) <= k) parked_ = false;
   if (options_.status_every > 0 && commands_sent_ % static_cast<std::uint64_t>(options_.status_every) == 0) {
-    status_msg_.seq(status_seq_++);
-    status_msg_.sim_time_s(t);
-    status_msg_.send_time_ns(dds::monotonic_ns());
-    status_msg_.controller_id(options_.controller_id);
-    status_msg_.kind(options_.kind == "dsc" ? 1 : 2);
-    status_msg_.states_received(states_received_);
-    status_msg_.commands_sent(commands_sent_);
-    status_msg_.reference_waits(reference_waits_);
-    status_msg_.adaptive_weight_norm(controller_->adaptive_weight_norm());
-    status_writer_->write(&status_msg_);
+    write_status_locked(t);
   }
 }
 

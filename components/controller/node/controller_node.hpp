@@ -60,6 +60,7 @@ class ControllerNode {
   void on_state(const msg::JointState& state);          // state listener thread
   void on_reference(const msg::JointReference& reference);  // reference listener thread
   void answer_locked(const msg::JointState& state, const JointReference& reference);
+  void write_status_locked(double sim_time_s);  // fills and writes ControllerStatus; mutex_ held
 
   Scenario scenario_;
   dds::DdsConfig config_;

@@ -10,14 +10,6 @@
 #include "controller_node.hpp"
 #include "scara/dds/signals.hpp"
 
-namespace {
-std::vector<scara::ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
-  std::vector<scara::ScenarioOverride> parsed;
-  for (const auto& text : texts) parsed.push_back(scara::parse_override(text));
-  return parsed;
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"SCARA controller node: answers every joint state with a torque command"};
   std::string scenario_path;
@@ -47,7 +39,7 @@ int main(int argc, char** argv) {
   scara::dds::install_stop_signals();
   try {
     const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
-    scara::Scenario scenario = scara::load_scenario_file(scenario_path, parse_overrides(overrides));
+    scara::Scenario scenario = scara::load_scenario_file(scenario_path, scara::parse_overrides(overrides));
     if (disturbance == "off") scara::disable_disturbance(scenario);
     options.domain = scara::dds::resolve_domain(domain, config);
     scara::controller_node::ControllerNode node(scenario, config, options);

@@ -61,10 +61,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    std::vector<scara::ScenarioOverride> parsed;
-    for (const auto& text : overrides) parsed.push_back(scara::parse_override(text));
-    scara::Scenario scenario =
-        scara::load_scenario_file(scara::resolve_scenario_path(scenario_name, scenario_dir), parsed);
+    scara::Scenario scenario = scara::load_scenario_file(scara::resolve_scenario_path(scenario_name, scenario_dir),
+                                                         scara::parse_overrides(overrides));
     if (disturbance == "off") scara::disable_disturbance(scenario);
     if (duration_s <= 0.0) duration_s = scenario.duration_s;
 

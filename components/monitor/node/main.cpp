@@ -9,14 +9,6 @@
 #include "monitor_node.hpp"
 #include "scara/dds/signals.hpp"
 
-namespace {
-std::vector<scara::ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
-  std::vector<scara::ScenarioOverride> parsed;
-  for (const auto& text : texts) parsed.push_back(scara::parse_override(text));
-  return parsed;
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"SCARA monitor node: tracking metrics, trace and report of the distributed loop"};
   std::string scenario_path;
@@ -58,7 +50,7 @@ int main(int argc, char** argv) {
   scara::dds::install_stop_signals();
   try {
     const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
-    scara::Scenario scenario = scara::load_scenario_file(scenario_path, parse_overrides(overrides));
+    scara::Scenario scenario = scara::load_scenario_file(scenario_path, scara::parse_overrides(overrides));
     if (duration_s > 0.0) scenario.duration_s = duration_s;
     options.domain = scara::dds::resolve_domain(domain, config);
     options.run.scenario = scenario.name;

@@ -49,11 +49,6 @@ void write_status(const std::string& path, const scara::plant_node::LiveFigures&
   }
 }
 
-std::vector<scara::ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
-  std::vector<scara::ScenarioOverride> parsed;
-  for (const auto& text : texts) parsed.push_back(scara::parse_override(text));
-  return parsed;
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -116,7 +111,7 @@ int main(int argc, char** argv) {
   scara::dds::install_stop_signals();
   try {
     const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
-    scara::Scenario scenario = scara::load_scenario_file(scenario_path, parse_overrides(overrides));
+    scara::Scenario scenario = scara::load_scenario_file(scenario_path, scara::parse_overrides(overrides));
     if (disturbance == "off") scara::disable_disturbance(scenario);
     options.clock = clock == "realtime" ? scara::plant_node::ClockMode::kRealtime
                                         : scara::plant_node::ClockMode::kLockstep;

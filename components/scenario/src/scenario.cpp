@@ -257,6 +257,12 @@ ScenarioOverride parse_override(const std::string& text) {
   return {text.substr(0, equals), text.substr(equals + 1)};
 }
 
+std::vector<ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
+  std::vector<ScenarioOverride> parsed;
+  for (const auto& text : texts) parsed.push_back(parse_override(text));
+  return parsed;
+}
+
 namespace {
 
 void apply_override(const std::string& path, YAML::Node root, const ScenarioOverride& override_) {

@@ -8,14 +8,6 @@
 #include "scara/dds/signals.hpp"
 #include "trajgen_node.hpp"
 
-namespace {
-std::vector<scara::ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
-  std::vector<scara::ScenarioOverride> parsed;
-  for (const auto& text : texts) parsed.push_back(scara::parse_override(text));
-  return parsed;
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"SCARA trajectory generator node: publishes the joint reference"};
   std::string scenario_path;
@@ -37,7 +29,7 @@ int main(int argc, char** argv) {
   scara::dds::install_stop_signals();
   try {
     const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
-    const scara::Scenario scenario = scara::load_scenario_file(scenario_path, parse_overrides(overrides));
+    const scara::Scenario scenario = scara::load_scenario_file(scenario_path, scara::parse_overrides(overrides));
     options.domain = scara::dds::resolve_domain(domain, config);
     scara::trajgen_node::TrajgenNode node(scenario, config, options);
     spdlog::info("scara_trajgen: trajectory {} on domain {}, lookahead {}, waiting for readers", options.trajectory,

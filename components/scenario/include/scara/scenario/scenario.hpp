@@ -42,6 +42,8 @@ struct ScenarioOverride {
 };
 // Parses "key=value"; throws ScenarioError naming the text if there is no '='.
 ScenarioOverride parse_override(const std::string& text);
+// Every "--set" value of a command line, parsed; throws ScenarioError at the first bad one.
+std::vector<ScenarioOverride> parse_overrides(const std::vector<std::string>& texts);
 
 // Reads and validates a scenario file, after applying the overrides. Throws ScenarioError.
 Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioOverride>& overrides = {});
