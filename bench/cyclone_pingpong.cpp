@@ -76,7 +76,10 @@ int main(int argc, char** argv) {
   std::string config_path = "deploy/dds/topics.yaml";
   int domain = -1;
   long periods = 10000;
+  std::string clock = "lockstep";
   app.add_option("--role", role, "ping or pong")->required()->check(CLI::IsMember({"ping", "pong"}));
+  app.add_option("--clock", clock, "select the readers' profiles as the loop does on this clock")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--dds-config", config_path, "topics/QoS/domain config")->check(CLI::ExistingFile);
   app.add_option("--domain", domain, "DDS domain id")->required()->check(CLI::Range(0, 232));
   app.add_option("--periods", periods, "ping: round trips to measure at 1 kHz")->check(CLI::PositiveNumber);
@@ -89,16 +92,17 @@ int main(int argc, char** argv) {
     scara::cyclone::Participant participant(scara::dds::resolve_domain(domain, config), "cyclone-pingpong-" + role);
     const dds_entity_t state = participant.topic(config.state, &scara_msg_JointState_desc);
     const dds_entity_t command = participant.topic(config.command, &scara_msg_TorqueCommand_desc);
+    const bool realtime = clock == "realtime";
     if (role == "pong") {
       Pong pong;
       pong.writer = participant.writer(command, profiles.writer(config.command.writer_profile), "command writer");
-      participant.reader(state, profiles.reader(config.state.reader_profile), pong_on_state, &pong, "state reader");
+      participant.reader(state, profiles.reader(config.state.reader_profile_for(realtime)), pong_on_state, &pong, "state reader");
       scara::dds::wait_for_stop();
       return 0;
     }
     Ping ping;
     const dds_entity_t writer = participant.writer(state, profiles.writer(config.state.writer_profile), "state writer");
-    participant.reader(command, profiles.reader(config.command.reader_profile), ping_on_command, &ping,
+    participant.reader(command, profiles.reader(config.command.reader_profile_for(realtime)), ping_on_command, &ping,
                        "command reader");
     const std::int64_t give_up = scara::dds::monotonic_ns() + 20'000'000'000LL;
     while (scara::cyclone::matched_readers(writer) < 1 && scara::dds::monotonic_ns() < give_up) {

@@ -3,7 +3,10 @@
 // XML profiles), on a domain of its own:
 //   ping: at 1 kHz on an absolute CLOCK_MONOTONIC schedule, writes JointState k and waits for the
 //         TorqueCommand answering k (futex, 1 ms deadline);
-//   pong: answers each JointState from its reader's listener, as scara_controller does.
+//   pong: answers each JointState from its reader's listener, as scara_controller does;
+//   record: (optional third process) reads both topics with the monitor's reliable deep reader
+//         profile, as scara_monitor does, so the ping-pong can carry the loop's extra reader.
+// --clock realtime|lockstep picks the readers' profiles as the loop's nodes do on that clock.
 // The round trip is stamped in ping's reader listener (as the plant stamps the loop latency),
 // so the two figures measure the same thing. Prints one JSON object with the percentiles.
 
@@ -49,6 +52,22 @@ class PongListener : public fdds::DataReaderListener {
   scara::msg::TorqueCommand command_;
 };
 
+// The monitor's side: takes every sample of a topic and counts it.
+template <typename Sample>
+class RecordListener : public fdds::DataReaderListener {
+ public:
+  std::atomic<std::uint64_t> taken{0};
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) taken.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+
+ private:
+  Sample sample_;
+};
+
 class PingListener : public fdds::DataReaderListener {
  public:
   std::atomic<std::uint64_t> answered{~0ULL};
@@ -83,9 +102,15 @@ int main(int argc, char** argv) {
   std::string config_path = "deploy/dds/topics.yaml";
   int domain = -1;
   long periods = 10000;
-  app.add_option("--role", role, "ping or pong")->required()->check(CLI::IsMember({"ping", "pong"}));
+  std::string clock = "lockstep";
+  app.add_option("--role", role, "ping, pong or record")->required()->check(CLI::IsMember({"ping", "pong", "record"}));
+  app.add_option("--clock", clock, "select the readers' profiles as the loop does on this clock")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--dds-config", config_path, "topics/QoS/domain config")->check(CLI::ExistingFile);
   app.add_option("--domain", domain, "DDS domain id")->required()->check(CLI::Range(0, 232));
+  int expect_readers = 1;
+  app.add_option("--expect-readers", expect_readers, "ping: state readers to wait for (2 with a record process)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--periods", periods, "ping: round trips to measure at 1 kHz")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   scara::dds::install_stop_signals();
@@ -94,18 +119,29 @@ int main(int argc, char** argv) {
     scara::dds::Participant participant(config, scara::dds::resolve_domain(domain, config), "pingpong-" + role);
     fdds::Topic* state = participant.topic(config.state, fdds::TypeSupport(new scara::msg::JointStatePubSubType()));
     fdds::Topic* command = participant.topic(config.command, fdds::TypeSupport(new scara::msg::TorqueCommandPubSubType()));
+    const bool realtime = clock == "realtime";
+    if (role == "record") {
+      RecordListener<scara::msg::JointState> states;
+      RecordListener<scara::msg::TorqueCommand> commands;
+      participant.reader(state, config.monitor_reader_profile, &states);
+      participant.reader(command, config.monitor_reader_profile, &commands);
+      scara::dds::wait_for_stop();
+      std::printf("{\"states\": %llu, \"commands\": %llu}\n", static_cast<unsigned long long>(states.taken.load()),
+                  static_cast<unsigned long long>(commands.taken.load()));
+      return 0;
+    }
     if (role == "pong") {
       fdds::DataWriter* writer = nullptr;
       PongListener listener(writer);
       writer = participant.writer(command, config.command.writer_profile);
-      participant.reader(state, config.state.reader_profile, &listener);
+      participant.reader(state, config.state.reader_profile_for(realtime), &listener);
       scara::dds::wait_for_stop();
       return 0;
     }
     PingListener listener;
     fdds::DataWriter* writer = participant.writer(state, config.state.writer_profile);
-    participant.reader(command, config.command.reader_profile, &listener);
-    if (!scara::dds::wait_until([&] { return scara::dds::matched_readers(writer) >= 1; }, 20.0)) {
+    participant.reader(command, config.command.reader_profile_for(realtime), &listener);
+    if (!scara::dds::wait_until([&] { return scara::dds::matched_readers(writer) >= expect_readers; }, 20.0)) {
       std::fprintf(stderr, "scara_bench_pingpong: no pong matched on domain %d within 20 s\n", domain);
       return 4;
     }

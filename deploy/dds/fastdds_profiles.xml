@@ -112,6 +112,39 @@
     </data_reader>
 
     <!--
+      Realtime clock only (topics.yaml realtime_reader_profile): the two readers on the loop's
+      critical path, the controller's state reader and the plant's command reader, are BEST_EFFORT.
+      Their writers stay RELIABLE, so the monitor's reliable readers still get every sample; only
+      these two readers drop the reliability protocol. Measured (bench/run, docs/benchmarks.md):
+      a reliable reader adds ~35 us to every state -> command round trip on this machine, a third
+      of the loop latency. Nothing is lost that the realtime loop could use: a state or command
+      that arrives late or not at all is a deadline miss either way, counted by the plant and
+      placed in time by the monitor. VOLATILE: a best-effort reader gets no history. Lockstep keeps
+      the reliable reader_profile, where a lost sample would stall the loop.
+    -->
+    <data_reader profile_name="state_reader_realtime">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+    </data_reader>
+    <data_reader profile_name="command_reader_realtime">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>SHARED</kind></ownership>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+    </data_reader>
+
+    <!--
       Commands. SHARED ownership today: the plant itself filters by controller id and sequence.
       Hot swap / failover later: switch both ends to <ownership><kind>EXCLUSIVE</kind></ownership>
       and give each controller writer an <ownershipStrength>; the strongest live writer wins and

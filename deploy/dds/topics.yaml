@@ -12,10 +12,12 @@ topics:
     name: scara/joint_state
     writer_profile: state_writer
     reader_profile: state_reader
+    realtime_reader_profile: state_reader_realtime     # realtime clock: BEST_EFFORT on the critical path
   command:                         # controller -> scara_plant, monitor
     name: scara/torque_command
     writer_profile: command_writer
     reader_profile: command_reader
+    realtime_reader_profile: command_reader_realtime   # realtime clock: BEST_EFFORT on the critical path
   controller_status:               # controller -> monitor
     name: scara/controller_status
     writer_profile: status_writer

@@ -35,6 +35,8 @@ Options beyond deploy/launch's common ones (given after them, they arrive here i
                                 created there by deploy/security/setup when it has none); every
                                 controller uses the controller's
   --security-dir DIR            the output folder of deploy/security/setup
+  --placement FILE|none         CPU affinity and SCHED_FIFO per process and clock (default
+                                deploy/placement.yaml; none: leave scheduling to the OS)
 """
 import argparse
 import glob
@@ -45,6 +47,8 @@ import signal
 import subprocess
 import sys
 import time
+
+import placement
 
 KINDS = ["dsc", "fadsc"]
 
@@ -65,6 +69,7 @@ def parse_rest(rest):
     parser.add_argument("--status-interval", type=float, default=1.0)
     parser.add_argument("--secure", action="store_true")
     parser.add_argument("--security-dir", default=None)
+    parser.add_argument("--placement", default=None, metavar="FILE|none")
     options = parser.parse_args(rest)
     if options.domain is not None and not 0 <= options.domain <= 232:
         parser.error(f"--domain: must be in 0..232, got {options.domain}")
@@ -159,11 +164,12 @@ def describe_exit(code):
 class Proc:
     """One child in its own process group (pgid == pid)."""
 
-    def __init__(self, name, command, log_path, cwd, env, kind=None, controller_id=None):
+    def __init__(self, name, command, log_path, cwd, env, kind=None, controller_id=None, preexec=None):
         self.name, self.kind, self.id, self.log_path = name, kind, controller_id, log_path
         self.log = open(log_path, "w", encoding="utf-8")
         self.popen = subprocess.Popen(command, cwd=cwd, env=env, stdout=self.log, stderr=subprocess.STDOUT,
-                                      stdin=subprocess.DEVNULL, start_new_session=True)
+                                      stdin=subprocess.DEVNULL, start_new_session=True,
+                                      preexec_fn=preexec)
         self.pid = self.popen.pid
         self.code = None
         self.expected = False  # we asked it to stop
@@ -242,7 +248,7 @@ def main(args, rest, repo):
 
     def controller_command(kind, controller_id, promote_after=0):
         command = [binary(build_dir, "controller"), *common, *discovery, "--kind", kind, "--id", str(controller_id),
-                   "--disturbance", args.disturbance, *overrides]
+                   "--clock", options.clock, "--disturbance", args.disturbance, *overrides]
         if promote_after > 0:
             command += ["--promote-after", str(promote_after)]
         return command
@@ -250,7 +256,8 @@ def main(args, rest, repo):
     monitor_cmd = [binary(build_dir, "monitor"), *common, "--out", out, "--controller", args.controller,
                    "--trajectory", str(args.trajectory), "--clock", options.clock,
                    "--disturbance", args.disturbance, *overrides]
-    trajgen_cmd = [binary(build_dir, "trajgen"), *common, *discovery, "--trajectory", str(args.trajectory), *overrides]
+    trajgen_cmd = [binary(build_dir, "trajgen"), *common, *discovery, "--trajectory", str(args.trajectory),
+                   "--clock", options.clock, *overrides]
     plant_cmd = [binary(build_dir, "plant"), *common, *discovery, "--clock", options.clock,
                  "--disturbance", args.disturbance, "--status-file", plant_status,
                  "--expect-state-readers", str(2 + len(initial)),
@@ -274,6 +281,16 @@ def main(args, rest, repo):
     if options.secure:
         node_env = secure_environments(env, options.security_dir or os.path.join(build_dir, "security"), repo)
 
+    placement_file = (None if options.placement == "none"
+                      else os.path.abspath(options.placement or os.path.join(repo, "deploy", "placement.yaml")))
+    roles = placement.resolve(placement_file, options.clock)
+    if roles is not None:
+        print(f"deploy/launch: placement ({os.path.relpath(placement_file, repo)}, {options.clock}): "
+              f"{placement.describe(roles)}", flush=True)
+
+    if roles is not None and options.clock == "realtime" and roles["plant_wake_early_us"] > 0:
+        plant_cmd += ["--wake-early-us", str(roles["plant_wake_early_us"])]
+
     procs = {}            # name -> Proc, every child ever started
     controllers = []      # Procs of controllers, in start order
     failures = []         # (label, code) of children that ended on their own and badly
@@ -289,10 +306,11 @@ def main(args, rest, repo):
                              "running": c.poll() is None} for c in controllers],
         })
 
-    def start(name, command, kind=None, controller_id=None):
+    def start(name, command, kind=None, controller_id=None, standby=False):
         log = os.path.join(out, name + ".log")
         role = "controller" if controller_id is not None else name
-        proc = Proc(name, command, log, repo, node_env[role], kind, controller_id)
+        proc = Proc(name, command, log, repo, node_env[role], kind, controller_id,
+                    placement.preexec(roles, "standby" if standby else role))
         procs[name] = proc
         if controller_id is not None:
             controllers.append(proc)
@@ -326,7 +344,7 @@ def main(args, rest, repo):
         start("trajgen", trajgen_cmd)
         for index, kind in enumerate(initial):
             start("controller" if index == 0 else f"controller-{ids[index]}", controller_command(kind, ids[index]),
-                  kind, ids[index])
+                  kind, ids[index], standby=index > 0)
         plant = start("plant", plant_cmd)
         print(f"deploy/launch: domain {domain}, clock {options.clock}, {duration} s; "
               f"active controller id {ids[0]} ({args.controller})"

@@ -81,7 +81,8 @@ bool ControllerNode::start() {
       [&] { return dds::matched_readers(command_writer_) >= options_.expect_command_readers; },
       options_.discovery_timeout_s);
   if (!matched) return false;
-  state_reader_ = participant_->reader(state_topic_, config_.state.reader_profile, state_listener_.get());
+  state_reader_ = participant_->reader(state_topic_, config_.state.reader_profile_for(options_.realtime),
+                                      state_listener_.get());
   return true;
 }
 

@@ -35,6 +35,7 @@ struct Options {
   int expect_command_readers = 2;  // plant, monitor
   double discovery_timeout_s = 20.0;
   int status_every = 500;          // periods between ControllerStatus samples
+  bool realtime = false;           // the loop runs on the realtime clock: the state reader uses its realtime profile
 };
 
 class ControllerNode {

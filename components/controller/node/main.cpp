@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--discovery-timeout", options.discovery_timeout_s, "seconds to wait for the plant and monitor")
       ->check(CLI::PositiveNumber);
+  std::string clock = "lockstep";
+  app.add_option("--clock", clock, "the loop's clock (lockstep or realtime): selects the state reader's QoS profile")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
   std::uint64_t promote_after = 0;
   app.add_option("--promote-after", promote_after,
                  "hot swap: once this many states are answered, ask the plant to make this controller active "
@@ -42,6 +45,7 @@ int main(int argc, char** argv) {
     scara::Scenario scenario = scara::load_scenario_file(scenario_path, scara::parse_overrides(overrides));
     if (disturbance == "off") scara::disable_disturbance(scenario);
     options.domain = scara::dds::resolve_domain(domain, config);
+    options.realtime = clock == "realtime";
     scara::controller_node::ControllerNode node(scenario, config, options);
     spdlog::info("scara_controller: {} id {} on domain {}, waiting for the plant and monitor", options.kind,
                  options.controller_id, options.domain);

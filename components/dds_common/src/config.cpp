@@ -43,6 +43,11 @@ TopicConfig topic(const YAML::Node& topics, const std::string& key, const std::s
   result.name = text(node, "name", path, "topics." + key + ".name");
   result.writer_profile = text(node, "writer_profile", path, "topics." + key + ".writer_profile");
   result.reader_profile = text(node, "reader_profile", path, "topics." + key + ".reader_profile");
+  // Optional: the reader profile used when the loop runs on the realtime clock (docs/dds.md).
+  result.realtime_reader_profile = node["realtime_reader_profile"]
+                                       ? text(node, "realtime_reader_profile", path,
+                                              "topics." + key + ".realtime_reader_profile")
+                                       : result.reader_profile;
   return result;
 }
 

@@ -100,6 +100,10 @@ int main(int argc, char** argv) {
                  "a standby serves a period only after this many answers (default: the config's)")
       ->check(CLI::Range(1, 1000000));
   std::string status_file;
+  double wake_early_us = 0.0;
+  app.add_option("--wake-early-us", wake_early_us,
+                 "realtime: sleep until this many microseconds before each release, then spin to it (0: sleep only)")
+      ->check(CLI::Range(0.0, 500.0));
   app.add_option("--status-file", status_file, "write the live status (JSON) here every 200 ms and at the end");
   app.add_option("--rt-priority", fifo_priority, "SCHED_FIFO priority of the loop (0: none)")->check(CLI::Range(0, 99));
   app.add_option("--cpu", cpu, "pin the loop thread to this CPU (-1: none)");
@@ -117,6 +121,7 @@ int main(int argc, char** argv) {
                                         : scara::plant_node::ClockMode::kLockstep;
     options.duration_s = duration_s > 0.0 ? duration_s : scenario.duration_s;
     options.domain = scara::dds::resolve_domain(domain, config);
+    options.wake_early_s = wake_early_us * 1e-6;
 
     scara::plant_node::PlantNode node(scenario, config, options);
     spdlog::info("scara_plant: domain {}, clock {}, {} s, waiting for peers", options.domain, clock, options.duration_s);

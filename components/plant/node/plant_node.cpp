@@ -89,6 +89,9 @@ LatencySummary summarize_latency(std::vector<std::int64_t>& samples) {
 PlantNode::PlantNode(const Scenario& scenario, const dds::DdsConfig& config, Options options)
     : scenario_(scenario), config_(config), options_(std::move(options)), plant_(scenario.plant) {
   if (options_.duration_s <= 0.0) throw std::invalid_argument("--duration: must be > 0");
+  if (!(options_.wake_early_s >= 0.0 && options_.wake_early_s < 0.5 * scenario_.control_period_s)) {
+    throw std::invalid_argument("--wake-early-us: must be in [0, half the control period)");
+  }
   if (!(options_.deadline_fraction > 0.0 && options_.deadline_fraction < 1.0)) {
     throw std::invalid_argument("--deadline-fraction: must be in (0, 1)");
   }
@@ -112,7 +115,8 @@ PlantNode::PlantNode(const Scenario& scenario, const dds::DdsConfig& config, Opt
   Topic* command = participant_->topic(config_.command, TypeSupport(new msg::TorqueCommandPubSubType()));
   Topic* metrics = participant_->topic(config_.metrics, TypeSupport(new msg::MetricsPubSubType()));
   Topic* monitor = participant_->topic(config_.monitor_status, TypeSupport(new msg::MonitorStatusPubSubType()));
-  command_reader_ = participant_->reader(command, config_.command.reader_profile, listener_.get());
+  command_reader_ = participant_->reader(
+      command, config_.command.reader_profile_for(options_.clock == ClockMode::kRealtime), listener_.get());
   monitor_reader_ = participant_->reader(monitor, config_.monitor_status.reader_profile, monitor_listener_.get());
   state_writer_ = participant_->writer(state, config_.state.writer_profile);
   metrics_writer_ = participant_->writer(metrics, config_.metrics.writer_profile);
@@ -264,6 +268,7 @@ RunFigures PlantNode::run() {
   const auto grace_ns = static_cast<std::int64_t>(options_.standby_grace_s * 1e9);
   const auto failover_after = static_cast<std::uint64_t>(options_.failover_after_periods);
   const bool realtime = options_.clock == ClockMode::kRealtime;
+  const auto wake_early_ns = static_cast<std::int64_t>(std::llround(options_.wake_early_s * 1e9));
   constexpr std::int64_t kSwapWindow = 10;  // a swap's missed_periods counts misses in [period, period + 10)
 
   plant_.reset(scenario_.initial_state);
@@ -285,7 +290,7 @@ RunFigures PlantNode::run() {
 
   for (std::int64_t k = 0; k < periods_; ++k) {
     const std::int64_t release_ns = t0 + k * period_ns;
-    if (realtime) dds::sleep_until_ns(release_ns);
+    if (realtime) dds::sleep_then_spin_until_ns(release_ns, wake_early_ns);
     const std::int64_t wake_late_ns = realtime ? dds::monotonic_ns() - release_ns : 0;  // clock jitter
     if (dds::stop_requested()) {
       figures.interrupted = true;

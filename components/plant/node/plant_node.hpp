@@ -61,6 +61,7 @@ struct Options {
   double failover_timeout_s = 0.01;     // lockstep: how long the active may be silent before a standby serves
   double standby_grace_s = 0.005;       // lockstep: after the active answered, how long to wait for live standbys
   int standby_eligible_after = 0;       // a standby serves only after this many answers (0: the config's)
+  double wake_early_s = 0.0;            // realtime: sleep until this long before each release, then spin
 };
 
 enum class EventKind { kSwap = 1, kFailover = 2 };

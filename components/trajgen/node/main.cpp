@@ -22,6 +22,9 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--discovery-timeout", options.discovery_timeout_s, "seconds to wait for controller and monitor")
       ->check(CLI::PositiveNumber);
+  std::string clock = "lockstep";
+  app.add_option("--clock", clock, "the loop's clock (lockstep or realtime): selects the state reader's QoS profile")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
   std::vector<std::string> overrides;
   app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
   CLI11_PARSE(app, argc, argv);
@@ -31,6 +34,7 @@ int main(int argc, char** argv) {
     const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
     const scara::Scenario scenario = scara::load_scenario_file(scenario_path, scara::parse_overrides(overrides));
     options.domain = scara::dds::resolve_domain(domain, config);
+    options.realtime = clock == "realtime";
     scara::trajgen_node::TrajgenNode node(scenario, config, options);
     spdlog::info("scara_trajgen: trajectory {} on domain {}, lookahead {}, waiting for readers", options.trajectory,
                  options.domain, config.reference_lookahead);

@@ -47,7 +47,7 @@ bool TrajgenNode::start() {
       options_.discovery_timeout_s);
   if (!matched) return false;
   publish_through(lookahead_ - 1);
-  state_reader_ = participant_->reader(state_topic_, config_.state.reader_profile, listener_.get());
+  state_reader_ = participant_->reader(state_topic_, config_.state.reader_profile_for(options_.realtime), listener_.get());
   return true;
 }
 

@@ -24,6 +24,7 @@ struct Options {
   int domain = 0;
   int expect_reference_readers = 2;  // controller, monitor
   double discovery_timeout_s = 20.0;
+  bool realtime = false;  // realtime clock: the state reader (only a clock here) uses its realtime profile
 };
 
 class TrajgenNode {

@@ -18,6 +18,12 @@ struct TopicConfig {
   std::string name;
   std::string writer_profile;
   std::string reader_profile;
+  // The reader profile on the realtime clock; reader_profile unless the config names another.
+  // The loop's critical path (state -> controller, command -> plant) reads BEST_EFFORT there:
+  // a lost sample is a counted deadline miss anyway, and a reliable reader costs ~35 us per
+  // round trip (docs/benchmarks.md). Lockstep keeps reader_profile: a lost sample would stall it.
+  std::string realtime_reader_profile;
+  const std::string& reader_profile_for(bool realtime) const { return realtime ? realtime_reader_profile : reader_profile; }
 };
 
 struct DdsConfig {

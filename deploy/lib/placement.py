@@ -1,0 +1,159 @@
+"""CPU placement and scheduling of the deployment's processes (deploy/placement.yaml).
+
+Each process is started with its CPU affinity and scheduling policy already set (in the child,
+between fork and exec), so every thread it creates later, Fast DDS's receive and event threads
+included, inherits both. Nothing is changed on a process that is already running.
+
+Why (measured, docs/benchmarks.md "What costs the time"): on this 2-CPU virtual machine a thread
+woken on the *other* CPU costs tens of microseconds when that CPU sleeps, while a thread woken on
+the *same* CPU runs as soon as the waker blocks. The loop's critical path is a strict hand-off
+(plant writes state -> controller answers -> plant applies), so plant and controller share one
+CPU under SCHED_FIFO, and the processes off the critical path (monitor, trajgen, standbys) get
+the other one.
+
+File format (strict; anything else is an error naming the file, the line and the rule):
+
+    <clock>:                              # lockstep or realtime
+      <role>: {cpus: [N, ...], fifo_priority: P}
+      plant: {cpus: [N], fifo_priority: P, wake_early_us: U}   # optional U: sleep until U us
+                                                              # before each release, then spin
+
+roles: plant, controller (the active one, and controllers swapped in), standby (--standby
+reserves), trajgen, monitor. fifo_priority 0 keeps SCHED_OTHER; 1..99 is SCHED_FIFO.
+"""
+import os
+import re
+import sys
+
+ROLES = ("plant", "controller", "standby", "trajgen", "monitor")
+CLOCKS = ("lockstep", "realtime")
+
+_CLOCK_LINE = re.compile(r"^([a-z_]+):\s*(#.*)?$")
+_ROLE_LINE = re.compile(r"^\s+([a-z_]+):\s*\{\s*cpus:\s*\[([^\]]*)\]\s*,\s*fifo_priority:\s*(-?\d+)\s*"
+                        r"(?:,\s*wake_early_us:\s*(-?\d+)\s*)?\}\s*(#.*)?$")
+
+
+class PlacementError(Exception):
+    pass
+
+
+def load(path):
+    """{clock: {role: (cpus tuple, fifo_priority)}}; raises PlacementError naming file, line and rule."""
+    try:
+        with open(path, encoding="utf-8") as handle:
+            lines = handle.read().splitlines()
+    except OSError as error:
+        raise PlacementError(f"{path}: cannot be read ({error.strerror})")
+    result = {}
+    clock = None
+    for number, line in enumerate(lines, 1):
+        where = f"{path}:{number}"
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        match = _CLOCK_LINE.match(line)
+        if match:
+            clock = match.group(1)
+            if clock not in CLOCKS:
+                raise PlacementError(f"{where}: '{clock}': must be one of {', '.join(CLOCKS)}")
+            if clock in result:
+                raise PlacementError(f"{where}: '{clock}' appears twice")
+            result[clock] = {}
+            continue
+        match = _ROLE_LINE.match(line)
+        if not match:
+            raise PlacementError(f"{where}: expected '  <role>: {{cpus: [N, ...], fifo_priority: P}}' "
+                                 f"under a clock, got '{line.strip()}'")
+        if clock is None:
+            raise PlacementError(f"{where}: a role before any clock ({' or '.join(CLOCKS)}:)")
+        role, cpus_text, priority_text, early_text = match.group(1), match.group(2), match.group(3), match.group(4)
+        key = f"{clock}.{role}"
+        if role not in ROLES:
+            raise PlacementError(f"{where}: {key}: unknown role; must be one of {', '.join(ROLES)}")
+        if role in result[clock]:
+            raise PlacementError(f"{where}: {key} appears twice")
+        cpus = []
+        for item in [x.strip() for x in cpus_text.split(",") if x.strip()]:
+            if not re.fullmatch(r"\d+", item):
+                raise PlacementError(f"{where}: {key}.cpus: '{item}' is not a CPU number (0, 1, ...)")
+            cpus.append(int(item))
+        if not cpus:
+            raise PlacementError(f"{where}: {key}.cpus: must name at least one CPU")
+        priority = int(priority_text)
+        if not 0 <= priority <= 99:
+            raise PlacementError(f"{where}: {key}.fifo_priority: must be in 0..99, got {priority}")
+        early = 0
+        if early_text is not None:
+            if role != "plant":
+                raise PlacementError(f"{where}: {key}.wake_early_us: only the plant has a release to wake for")
+            early = int(early_text)
+            if not 0 <= early <= 400:
+                raise PlacementError(f"{where}: {key}.wake_early_us: must be in 0..400, got {early}")
+        result[clock][role] = (tuple(cpus), priority)
+        if role == "plant":
+            result[clock]["plant_wake_early_us"] = early
+    for clock, roles in result.items():
+        roles.setdefault("plant_wake_early_us", 0)
+        missing = [r for r in ROLES if r not in roles]
+        if missing:
+            raise PlacementError(f"{path}: {clock}: no placement for {', '.join(missing)}")
+    return result
+
+
+def fifo_permitted():
+    """Whether this process may use SCHED_FIFO (tried in a throw-away child)."""
+    pid = os.fork()
+    if pid == 0:
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(1))
+            os._exit(0)
+        except OSError:
+            os._exit(1)
+    _, status = os.waitpid(pid, 0)
+    return os.waitstatus_to_exitcode(status) == 0
+
+
+def resolve(path, clock):
+    """The placement to apply for `clock`, or None; says on stderr what it decided and why."""
+    if path is None:
+        return None
+    try:
+        table = load(path)
+    except PlacementError as error:
+        sys.exit(f"deploy/launch: --placement: {error}")
+    if clock not in table:
+        return None
+    roles = table[clock]
+    available = os.sched_getaffinity(0)
+    wanted = {cpu for role in ROLES for cpu in roles[role][0]}
+    if not wanted <= available:
+        print(f"deploy/launch: placement {path} ({clock}) names CPUs {sorted(wanted - available)} that this "
+              f"process may not use (allowed: {sorted(available)}); running without placement",
+              file=sys.stderr, flush=True)
+        return None
+    if any(roles[role][1] > 0 for role in ROLES) and not fifo_permitted():
+        print(f"deploy/launch: placement {path} ({clock}): SCHED_FIFO not permitted here (needs root or "
+              f"CAP_SYS_NICE / RLIMIT_RTPRIO); CPUs are applied, scheduling stays SCHED_OTHER",
+              file=sys.stderr, flush=True)
+        roles = {role: (value if role not in ROLES else (value[0], 0)) for role, value in roles.items()}
+    return roles
+
+
+def describe(roles):
+    text = ", ".join(f"{role} CPU {'+'.join(map(str, roles[role][0]))}"
+                     + (f" FIFO {roles[role][1]}" if roles[role][1] else "") for role in ROLES)
+    early = roles.get("plant_wake_early_us", 0)
+    return text + (f"; plant wakes {early} us early and spins to each release" if early else "")
+
+
+def preexec(roles, role):
+    """A preexec_fn for subprocess.Popen: sets affinity and policy in the child before exec."""
+    if roles is None:
+        return None
+    cpus, priority = roles[role]
+
+    def apply():
+        os.sched_setaffinity(0, cpus)
+        if priority > 0:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+
+    return apply

@@ -1,0 +1,33 @@
+# Where deploy/launch runs each process and with which scheduling (deploy/lib/placement.py reads
+# it; deploy/launch --placement FILE|none). Applied in the child before exec, so every thread a
+# process creates (Fast DDS's receive threads included) inherits it.
+#
+# Realtime: plant and active controller share CPU 1 under SCHED_FIFO. The loop's critical path
+# is a strict hand-off (state -> controller -> command -> plant); a thread woken on the same CPU
+# runs as soon as the waker blocks, while waking a thread on the other, sleeping vCPU costs tens
+# of microseconds here (measured: bench/run, docs/benchmarks.md "What costs the time"). The
+# processes off the critical path (monitor, trajgen, standby reserves) run on the same CPU at a
+# lower priority: they only get it when the loop waits, and every sample they receive is a local
+# wake-up too. Measured: a reliable reader on the *other* CPU (as the monitor is) adds 20-40 us to
+# a ping-pong round trip, because the writer pays a cross-CPU wake-up for it inside write().
+# A machine without CPU 1, or without the right to use SCHED_FIFO, runs unplaced (the launcher
+# says so).
+#
+# Lockstep: plant and controller share CPU 1 under SCHED_FIFO, monitor and trajgen get CPU 0.
+# A lockstep loop has no idle time, so here the monitor (which records every period and holds the
+# plant back through its flow-control window) needs a CPU of its own, while the hand-off between
+# plant and controller stays on one CPU. Measured (bench/run): 9x real time against 5x unplaced
+# and 6.5-7x with the realtime split or without FIFO. RT throttling (sched_rt_runtime_us) still
+# leaves the rest of CPU 1 to other work.
+realtime:
+  plant:      {cpus: [1], fifo_priority: 50, wake_early_us: 100}
+  controller: {cpus: [1], fifo_priority: 50}
+  standby:    {cpus: [1], fifo_priority: 40}
+  trajgen:    {cpus: [1], fifo_priority: 0}
+  monitor:    {cpus: [1], fifo_priority: 0}
+lockstep:
+  plant:      {cpus: [1], fifo_priority: 50}
+  controller: {cpus: [1], fifo_priority: 50}
+  standby:    {cpus: [0], fifo_priority: 0}
+  trajgen:    {cpus: [0], fifo_priority: 0}
+  monitor:    {cpus: [0], fifo_priority: 0}
