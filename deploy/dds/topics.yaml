@@ -44,3 +44,5 @@ loop:
   standby_eligible_after: 200       # a standby serves or takes over only after this many answers (settled filters)
   failover_after_periods: 5        # the plant promotes a standby after this many periods the active left unanswered
                                    # (a standby already serves from the first one: no period is lost meanwhile)
+  command_torque_bound: 1.0e4      # a command with any |torque| above this is rejected (out_of_range), not
+                                   # saturated: no drive of this arm produces it (docs/fault-campaign.md)

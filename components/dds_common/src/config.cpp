@@ -1,5 +1,9 @@
 #include "scara/dds/config.hpp"
 
+#include <cmath>
+#include <initializer_list>
+#include <set>
+
 #include <yaml-cpp/yaml.h>
 
 namespace scara::dds {
@@ -9,10 +13,38 @@ namespace {
   throw ConfigError("DDS config '" + path + "': key '" + key + "': " + rule);
 }
 
+// `full` minus its last component: the section a key lives in ("" at the top level).
+std::string section_of(const std::string& full) {
+  const auto dot = full.rfind('.');
+  return dot == std::string::npos ? std::string() : full.substr(0, dot);
+}
+
 YAML::Node child(const YAML::Node& node, const std::string& key, const std::string& path, const std::string& full) {
+  // A section that is not a mapping (e.g. `loop: 3`) is named here; yaml-cpp would throw an
+  // anonymous "bad subscript" from node[key].
+  if (!node.IsMap()) {
+    const std::string section = section_of(full);
+    fail(path, section.empty() ? std::string("(top level)") : section, "must be a mapping");
+  }
   const YAML::Node value = node[key];
-  if (!value) fail(path, full, "is required");
+  if (!value || value.IsNull()) fail(path, full, "is required");
   return value;
+}
+
+// Strict like the scenario loader: a key this file does not know is an error (a typo would
+// otherwise silently leave the default in force). `section` is the dotted path of `node`.
+void expect_keys(const YAML::Node& node, const std::string& section, std::initializer_list<const char*> allowed,
+                 const std::string& path) {
+  if (!node.IsMap()) fail(path, section.empty() ? std::string("(top level)") : section, "must be a mapping");
+  const std::set<std::string> names(allowed.begin(), allowed.end());
+  for (const auto& entry : node) {
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string("?");
+    if (names.count(key) == 0) {
+      std::string list;
+      for (const auto& name : names) list += (list.empty() ? "" : ", ") + name;
+      fail(path, section.empty() ? key : section + "." + key, "unknown key (known here: " + list + ")");
+    }
+  }
 }
 
 std::string text(const YAML::Node& node, const std::string& key, const std::string& path, const std::string& full) {
@@ -25,6 +57,7 @@ int integer(const YAML::Node& node, const std::string& key, const std::string& p
             int minimum, int maximum) {
   const YAML::Node value = child(node, key, path, full);
   int result = 0;
+  if (!value.IsScalar()) fail(path, full, "must be an integer");
   try {
     result = value.as<int>();
   } catch (const YAML::Exception&) {
@@ -37,8 +70,23 @@ int integer(const YAML::Node& node, const std::string& key, const std::string& p
   return result;
 }
 
+double positive_number(const YAML::Node& node, const std::string& key, const std::string& path,
+                       const std::string& full) {
+  const YAML::Node value = child(node, key, path, full);
+  double result = 0.0;
+  if (!value.IsScalar()) fail(path, full, "must be a finite number > 0");
+  try {
+    result = value.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(path, full, "must be a finite number > 0, got '" + value.Scalar() + "'");
+  }
+  if (!std::isfinite(result) || !(result > 0.0)) fail(path, full, "must be a finite number > 0, got " + value.Scalar());
+  return result;
+}
+
 TopicConfig topic(const YAML::Node& topics, const std::string& key, const std::string& path) {
   const YAML::Node node = child(topics, key, path, "topics." + key);
+  expect_keys(node, "topics." + key, {"name", "writer_profile", "reader_profile"}, path);
   TopicConfig result;
   result.name = text(node, "name", path, "topics." + key + ".name");
   result.writer_profile = text(node, "writer_profile", path, "topics." + key + ".writer_profile");
@@ -59,9 +107,14 @@ DdsConfig load_dds_config(const std::string& path) {
   }
   DdsConfig config;
   config.source_path = path;
+  expect_keys(root, "", {"domain_id", "participant_profile", "topics", "monitor_reader_profile", "loop"}, path);
   config.domain_id = integer(root, "domain_id", path, "domain_id", 0, 232);
   config.participant_profile = text(root, "participant_profile", path, "participant_profile");
   const YAML::Node topics = child(root, "topics", path, "topics");
+  expect_keys(topics, "topics",
+              {"reference", "state", "command", "controller_status", "metrics", "monitor_status", "promotion",
+               "arbitration"},
+              path);
   config.reference = topic(topics, "reference", path);
   config.state = topic(topics, "state", path);
   config.command = topic(topics, "command", path);
@@ -72,6 +125,10 @@ DdsConfig load_dds_config(const std::string& path) {
   config.arbitration = topic(topics, "arbitration", path);
   config.monitor_reader_profile = text(root, "monitor_reader_profile", path, "monitor_reader_profile");
   const YAML::Node loop = child(root, "loop", path, "loop");
+  expect_keys(loop, "loop",
+              {"reference_lookahead", "lockstep_monitor_window", "accepted_controller_ids", "standby_eligible_after",
+               "failover_after_periods", "command_torque_bound"},
+              path);
   config.reference_lookahead = integer(loop, "reference_lookahead", path, "loop.reference_lookahead", 1, 60);
   config.lockstep_monitor_window =
       integer(loop, "lockstep_monitor_window", path, "loop.lockstep_monitor_window", 1, 100000);
@@ -80,16 +137,26 @@ DdsConfig load_dds_config(const std::string& path) {
     fail(path, "loop.accepted_controller_ids", "must be a non-empty list of integers");
   }
   for (std::size_t i = 0; i < ids.size(); ++i) {
+    const std::string item = "loop.accepted_controller_ids[" + std::to_string(i) + "]";
+    std::int32_t id = 0;
+    if (!ids[i].IsScalar()) fail(path, item, "must be an integer in 1..2147483647");
     try {
-      config.accepted_controller_ids.push_back(ids[i].as<std::int32_t>());
+      id = ids[i].as<std::int32_t>();
     } catch (const YAML::Exception&) {
-      fail(path, "loop.accepted_controller_ids", "must be a non-empty list of integers");
+      fail(path, item, "must be an integer in 1..2147483647, got '" + ids[i].Scalar() + "'");
     }
+    // Ids are positive: -1 means "no controller" in the plant's and the monitor's bookkeeping.
+    if (id < 1) fail(path, item, "must be an integer in 1..2147483647, got " + std::to_string(id));
+    for (const std::int32_t seen : config.accepted_controller_ids) {
+      if (seen == id) fail(path, item, "duplicate id " + std::to_string(id));
+    }
+    config.accepted_controller_ids.push_back(id);
   }
   config.failover_after_periods =
       integer(loop, "failover_after_periods", path, "loop.failover_after_periods", 1, 1000);
   config.standby_eligible_after =
       integer(loop, "standby_eligible_after", path, "loop.standby_eligible_after", 1, 1000000);
+  config.command_torque_bound = positive_number(loop, "command_torque_bound", path, "loop.command_torque_bound");
   return config;
 }
 

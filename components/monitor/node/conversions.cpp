@@ -36,6 +36,13 @@ bool torque_is_finite(const msg::TorqueCommand& command) noexcept {
   return true;
 }
 
+bool torque_is_within(const msg::TorqueCommand& command, double bound) noexcept {
+  for (int j = 0; j < kJointCount; ++j) {
+    if (!(std::abs(command.torque()[j]) <= bound)) return false;
+  }
+  return true;
+}
+
 PlantFigures from_msg(const msg::Metrics& m) noexcept {
   PlantFigures f;
   f.clock_mode = m.clock_mode();
@@ -48,6 +55,7 @@ PlantFigures from_msg(const msg::Metrics& m) noexcept {
   f.rejected_stale = m.rejected_stale();
   f.rejected_unknown_controller = m.rejected_unknown_controller();
   f.rejected_late = m.rejected_late();
+  f.rejected_out_of_range = m.rejected_out_of_range();
   f.diverged = m.diverged();
   f.diverged_at_s = m.diverged_at_s();
   f.safe_stop = m.safe_stop();

@@ -37,6 +37,13 @@ bool torque_is_finite(const msg::TorqueCommand& command) noexcept {
   return true;
 }
 
+bool torque_is_within(const msg::TorqueCommand& command, double bound) noexcept {
+  for (int j = 0; j < kJointCount; ++j) {
+    if (!(std::abs(command.torque()[j]) <= bound)) return false;
+  }
+  return true;
+}
+
 void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& out) noexcept {
   out.seq(figures.periods);
   out.sim_time_s(figures.sim_time_s);
@@ -52,6 +59,7 @@ void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& 
   out.rejected_stale(figures.rejected.stale);
   out.rejected_unknown_controller(figures.rejected.unknown_controller);
   out.rejected_late(figures.rejected.late);
+  out.rejected_out_of_range(figures.rejected.out_of_range);
   out.diverged(figures.diverged);
   out.diverged_at_s(figures.diverged_at_s);
   out.safe_stop(figures.safe_stop);

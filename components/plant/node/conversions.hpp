@@ -17,6 +17,8 @@ void set_timing(std::int64_t previous_latency_ns, std::uint64_t misses_before, s
                 msg::JointState& out) noexcept;
 JointVector torque_of(const msg::TorqueCommand& command) noexcept;
 bool torque_is_finite(const msg::TorqueCommand& command) noexcept;
+// Every |torque| <= bound (loop.command_torque_bound); false for a NaN too.
+bool torque_is_within(const msg::TorqueCommand& command, double bound) noexcept;
 void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& out) noexcept;
 
 }  // namespace scara::plant_node

@@ -170,9 +170,9 @@ int main(int argc, char** argv) {
                                                   : std::string());
     }
     spdlog::info("scara_plant: {} periods, {} deadline misses, rejected: {} non-finite, {} stale/duplicate, "
-                 "{} unknown controller, {} late; latency p50 {:.1f} us p99 {:.1f} us max {:.1f} us",
+                 "{} unknown controller, {} late, {} out of range; latency p50 {:.1f} us p99 {:.1f} us max {:.1f} us",
                  f.periods, f.deadline_misses, f.rejected.non_finite, f.rejected.stale, f.rejected.unknown_controller,
-                 f.rejected.late, static_cast<double>(f.latency.p50_ns) / 1e3,
+                 f.rejected.late, f.rejected.out_of_range, static_cast<double>(f.latency.p50_ns) / 1e3,
                  static_cast<double>(f.latency.p99_ns) / 1e3, static_cast<double>(f.latency.max_ns) / 1e3);
     if (f.diverged) {
       spdlog::error("scara_plant: state diverged at t = {:.3f} s: stopped safely, no further torque applied",

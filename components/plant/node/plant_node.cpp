@@ -169,6 +169,10 @@ void PlantNode::on_command(const msg::TorqueCommand& command) noexcept {
     rejected_non_finite_.fetch_add(1, std::memory_order_relaxed);
     return;
   }
+  if (!torque_is_within(command, config_.command_torque_bound)) {
+    rejected_out_of_range_.fetch_add(1, std::memory_order_relaxed);  // never registered, never applied
+    return;
+  }
   int index = candidate_index(command.controller_id());
   if (index < 0) {
     const int count = candidate_count_.load(std::memory_order_relaxed);
@@ -495,6 +499,7 @@ RunFigures PlantNode::run() {
   figures.rejected.stale = rejected_stale_.load();
   figures.rejected.unknown_controller = rejected_unknown_.load();
   figures.rejected.late = rejected_late_.load();
+  figures.rejected.out_of_range = rejected_out_of_range_.load();
   std::vector<std::int64_t> latencies;
   latencies.reserve(static_cast<std::size_t>(figures.periods));
   for (std::uint64_t k = 0; k < figures.periods; ++k) {

@@ -81,6 +81,7 @@ struct RejectCounts {
   std::uint64_t non_finite = 0;
   std::uint64_t stale = 0;
   std::uint64_t unknown_controller = 0;
+  std::uint64_t out_of_range = 0;  // finite, but some |torque| > loop.command_torque_bound
   std::uint64_t late = 0;
 };
 
@@ -197,7 +198,8 @@ class PlantNode {
   std::atomic<std::int32_t> live_active_{-1};
   std::vector<std::int64_t> state_send_ns_;   // per period, preallocated
   std::vector<std::int64_t> latency_ns_;      // per period, -1 = no accepted command
-  std::atomic<std::uint64_t> rejected_non_finite_{0}, rejected_stale_{0}, rejected_unknown_{0}, rejected_late_{0};
+  std::atomic<std::uint64_t> rejected_non_finite_{0}, rejected_stale_{0}, rejected_unknown_{0}, rejected_late_{0},
+      rejected_out_of_range_{0};
 
   msg::JointState state_msg_;
   msg::Metrics metrics_msg_;

@@ -111,7 +111,13 @@ class Reader {
   std::vector<std::string> strings(const std::string& key) const {
     if (!has(key) || !node_[key].IsSequence()) fail(key, "must be a list of names");
     std::vector<std::string> values;
-    for (const auto& item : node_[key]) values.push_back(item.as<std::string>());
+    std::size_t i = 0;
+    for (const auto& item : node_[key]) {
+      // A map or list item would otherwise escape as yaml-cpp's anonymous "bad conversion".
+      if (!item.IsScalar()) fail(key + "[" + std::to_string(i) + "]", "must be a name");
+      values.push_back(item.as<std::string>());
+      ++i;
+    }
     return values;
   }
 
