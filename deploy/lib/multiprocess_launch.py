@@ -152,6 +152,27 @@ def write_json(path, value):
     os.replace(tmp, path)
 
 
+WRITE_WARNED = set()
+
+
+def try_write_json(path, value):
+    """write_json that reports a failure (disk full mid-run, ...) once per file instead of raising:
+    the supervision and the clean-up of the children must go on."""
+    try:
+        write_json(path, value)
+        WRITE_WARNED.discard(path)
+        return True
+    except OSError as error:
+        try:
+            os.remove(path + ".tmp")
+        except OSError:
+            pass
+        if path not in WRITE_WARNED:
+            WRITE_WARNED.add(path)
+            print(f"deploy/launch: cannot write {path}: {error.strerror}", file=sys.stderr, flush=True)
+        return False
+
+
 def describe_exit(code):
     return f"killed by signal {-code} ({signal.Signals(-code).name})" if code < 0 else f"exit status {code}"
 
@@ -215,11 +236,27 @@ def main(args, rest, repo):
     options = parse_rest(rest)
     build_dir = os.path.abspath(args.build_dir)
     out = os.path.abspath(args.out or os.path.join(repo, "runs", f"dds-{options.clock}-{args.controller}-{args.trajectory}"))
-    os.makedirs(out, exist_ok=True)
     requests_dir = os.path.join(out, "swap-requests")
-    os.makedirs(requests_dir, exist_ok=True)
-    for stale in glob.glob(os.path.join(requests_dir, "*")) + glob.glob(os.path.join(out, "live_*.json")):
-        os.remove(stale)
+    # The output folder must take files before any process starts (read-only, full, not a folder):
+    # refuse with the folder and the errno text rather than a traceback or a run without outputs.
+    try:
+        os.makedirs(requests_dir, exist_ok=True)
+        probe = os.path.join(out, f".write-probe-{os.getpid()}")
+        with open(probe, "w", encoding="utf-8") as handle:
+            handle.write("probe\n" * 512)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.remove(probe)
+        for stale in glob.glob(os.path.join(requests_dir, "*")) + glob.glob(os.path.join(out, "live_*.json")):
+            os.remove(stale)
+    except OSError as error:
+        try:
+            os.remove(probe)
+        except (OSError, NameError):
+            pass
+        print(f"deploy/launch: --out {out}: cannot write there ({error.strerror}: "
+              f"{error.filename or out}); no process started", file=sys.stderr, flush=True)
+        return 2
     topics = os.path.join(repo, "deploy", "dds", "topics.yaml")
     profiles = os.path.join(repo, "deploy", "dds", "fastdds_profiles.xml")
     domain = options.domain if options.domain is not None else default_domain(topics)
@@ -281,7 +318,7 @@ def main(args, rest, repo):
     interrupted = []
 
     def write_pids():
-        write_json(os.path.join(out, "pids.json"), {
+        try_write_json(os.path.join(out, "pids.json"), {
             "launcher": os.getpid(), "domain": domain, "clock": options.clock,
             **{name: p.pid for name, p in procs.items() if p.id is None},
             "controller": controllers[0].pid if controllers else None,
@@ -321,6 +358,7 @@ def main(args, rest, repo):
     codes = {}
     swap_queue = [{"at": t, "to": kind, "source": "--swap-at", "settle": options.settle} for t, kind in options.swaps]
     current_swap = None
+    plant_lost = False  # the plant ended without its final report: nobody waits for it
     try:
         start("monitor", monitor_cmd)
         start("trajgen", trajgen_cmd)
@@ -357,6 +395,13 @@ def main(args, rest, repo):
                     write_pids()
             if plant.poll() is not None:
                 codes["plant"] = plant.poll()
+                # Without its final figures (killed, or ended before publishing them) the monitor
+                # would wait for them for ever: say so at once and stop everybody now.
+                if codes["plant"] < 0 or not (read_json(plant_status) or {}).get("final"):
+                    plant_lost = True
+                    print(f"deploy/launch: {plant.label()} ended unexpectedly: {describe_exit(codes['plant'])} at sim "
+                          f"time {sim:.3f} s, without its final report; stopping every process; see {plant.log_path}",
+                          file=sys.stderr, flush=True)
                 break
             if time.monotonic() > deadline:
                 print("deploy/launch: scara_plant did not finish in time; stopping it", file=sys.stderr, flush=True)
@@ -431,7 +476,8 @@ def main(args, rest, repo):
                           f"err={'%.3e' % error if error is not None else '-'} rad", flush=True)
         # The monitor ends by itself after the plant's final figures (or its own straggler timeout).
         try:
-            codes["monitor"] = procs["monitor"].popen.wait(timeout=15.0 if codes.get("plant") is not None else 0.1)
+            codes["monitor"] = procs["monitor"].popen.wait(
+                timeout=15.0 if codes.get("plant") is not None and not plant_lost else 0.1)
         except subprocess.TimeoutExpired:
             pass
     except KeyboardInterrupt:
@@ -447,7 +493,7 @@ def main(args, rest, repo):
                 [p for n, p in procs.items() if n not in ("plant", "monitor")] + \
                 ([procs["monitor"]] if "monitor" in procs else [])
         for proc in order:
-            if proc.name == "monitor" and proc.poll() is None:
+            if proc.name == "monitor" and proc.poll() is None and not plant_lost:
                 try:
                     proc.popen.wait(timeout=6.0)  # it ends by itself once it has the plant's final figures
                 except subprocess.TimeoutExpired:
@@ -527,4 +573,5 @@ def merge_report(out, plant_status, controllers, swaps_done, failures, interrupt
         "failed": [{"process": label, "exit": code} for label, code in failures],
         "interrupted_by_signal": interrupted[-1] if interrupted else None,
     }
-    write_json(path, report)
+    if not try_write_json(path, report):
+        print(f"deploy/launch: the report above is not in {path} (see the monitor's log)", file=sys.stderr, flush=True)

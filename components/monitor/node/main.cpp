@@ -43,6 +43,8 @@ int main(int argc, char** argv) {
   double duration_s = 0.0;
   app.add_option("--duration", duration_s, "simulated seconds of the run (for the live view; default: the scenario's)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--fallback-out", options.fallback_dir,
+                 "folder for report.json when --out cannot take it (disk full); default: none");
   std::vector<std::string> overrides;
   app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
   CLI11_PARSE(app, argc, argv);
@@ -63,6 +65,7 @@ int main(int argc, char** argv) {
     spdlog::info("scara_monitor: {} periods, {} lost samples, {} deadline misses, complete {}",
                  report["periods"].get<long long>(), report["lost_samples"].get<long long>(),
                  report["deadline_misses"].get<long long>(), report["complete"].get<bool>());
+    if (node.output_failed()) return 6;  // an output file could not be written (logged, and in the report)
     if (options.watch) return 0;  // a watcher's view is partial by design; its report says which part
     return report["complete"].get<bool>() ? 0 : 1;
   } catch (const std::exception& error) {

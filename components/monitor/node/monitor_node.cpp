@@ -6,7 +6,9 @@
 #include <ctime>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <thread>
+#include <utility>
 
 #include <spdlog/spdlog.h>
 
@@ -22,6 +24,8 @@ namespace scara::monitor_node {
 using namespace eprosima::fastdds::dds;
 
 namespace {
+constexpr int kTraceRowsPerFlush = 100;
+
 TimingMonitor::Config timing_config(const Scenario& scenario, const dds::DdsConfig& config, const Options& options) {
   TimingMonitor::Config c;
   c.period_ns = static_cast<std::int64_t>(std::llround(scenario.control_period_s * 1e9));
@@ -70,7 +74,8 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
       ++resumed_rows_;
     }
   }
-  trace_ = std::make_unique<TraceWriter>(options_.out_dir + "/trace.csv", 100, options_.resume);
+  trace_ = std::make_unique<TraceWriter>(options_.out_dir + "/trace.csv", kTraceRowsPerFlush, options_.resume);
+  pending_periods_.reserve(kTraceRowsPerFlush + 1);
   state_listener_ = std::make_unique<Listener<msg::JointState>>(*this);
   reference_listener_ = std::make_unique<Listener<msg::JointReference>>(*this);
   command_listener_ = std::make_unique<Listener<msg::TorqueCommand>>(*this);
@@ -174,6 +179,7 @@ void MonitorNode::on_sample(const msg::TorqueCommand& sample) {
   const auto& ids = config_.accepted_controller_ids;
   if (std::find(ids.begin(), ids.end(), sample.controller_id()) == ids.end()) return;
   if (!torque_is_finite(sample)) return;
+  if (!torque_is_within(sample, config_.command_torque_bound)) return;  // the plant rejects it too
   std::lock_guard<std::mutex> lock(mutex_);
   ++commands_seen_;
   timing_.on_command(sample.controller_id(), compute_time_of(sample));
@@ -246,12 +252,11 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
     if (!row.has_state && missing_state_++ == 0) first_missing_state_ = static_cast<std::int64_t>(next_row_);
     if (!row.has_reference) ++missing_reference_;
     if (row.has_state && row.has_reference) {
-      const double t = static_cast<double>(next_row_) * period_s_;
       metrics_.add(row.position - row.desired, period_s_);
       current_error_ = (row.position - row.desired).cwiseAbs();
       ++rows_written_;
       last_error_ = (row.position - row.desired).cwiseAbs().maxCoeff();
-      trace_->write(t, row.position, row.desired, held_torque_);
+      write_trace_row_locked(next_row_, row);
     }
     ++next_row_;
   }
@@ -261,6 +266,35 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
       ++missing_reference_;
     }
   }
+}
+
+void MonitorNode::write_trace_row_locked(std::uint64_t period, const Row& row) {
+  if (trace_->failed()) {
+    ++trace_rows_not_written_;
+    return;
+  }
+  if (trace_->rows_pending() == 0) pending_periods_.clear();
+  pending_periods_.push_back(period);
+  try {
+    trace_->write(static_cast<double>(period) * period_s_, row.position, row.desired, held_torque_);
+  } catch (const std::exception& error) {
+    // The rows of this flush block that did not reach the file whole: the first of them is where
+    // the trace ends. The file was cut back to its last complete row.
+    const std::int64_t on_disk_in_block =
+        static_cast<std::int64_t>(pending_periods_.size()) - (trace_->rows() - trace_->rows_on_disk());
+    const auto first = static_cast<std::size_t>(std::max<std::int64_t>(0, on_disk_in_block));
+    trace_first_missing_period_ = static_cast<std::int64_t>(pending_periods_[std::min(first, pending_periods_.size() - 1)]);
+    trace_rows_not_written_ += pending_periods_.size() - first;
+    trace_error_ = error.what();
+    output_failed_ = true;
+    spdlog::error("scara_monitor: {} (from period {}, t = {:.3f} s, on): trace.csv ends at period {} after {} rows; "
+                  "the monitor goes on recording the metrics and the report, and will exit non-zero",
+                  trace_error_, trace_first_missing_period_,
+                  static_cast<double>(trace_first_missing_period_) * period_s_, trace_first_missing_period_ - 1,
+                  resumed_rows_ + static_cast<std::uint64_t>(trace_->rows_on_disk()));
+    return;
+  }
+  if (trace_->rows_pending() == 0) pending_periods_.clear();
 }
 
 void MonitorNode::publish_progress_locked(bool always) {
@@ -310,8 +344,10 @@ void MonitorNode::write_status_locked(const char* state, bool log) {
   const nlohmann::json status = status_locked(state);
   try {
     write_file_atomically(options_.out_dir + "/status.json", status.dump() + "\n");
+    status_warned_ = false;
   } catch (const std::exception& error) {
-    spdlog::warn("scara_monitor: {}", error.what());
+    if (!status_warned_) spdlog::warn("scara_monitor: {} (the live view is stale until it can be written)", error.what());
+    status_warned_ = true;  // once per failure spell, not every second
   }
   if (!log) return;
   if (rows_written_ == 0) {
@@ -369,13 +405,36 @@ nlohmann::json MonitorNode::run() {
     }
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  trace_->flush();
+  if (!trace_->failed()) {
+    try {
+      trace_->flush();
+    } catch (const std::exception& error) {
+      const std::int64_t lost = trace_->rows() - trace_->rows_on_disk();
+      const auto first = static_cast<std::size_t>(
+          std::max<std::int64_t>(0, static_cast<std::int64_t>(pending_periods_.size()) - lost));
+      trace_first_missing_period_ = first < pending_periods_.size() ? static_cast<std::int64_t>(pending_periods_[first])
+                                                                    : static_cast<std::int64_t>(next_row_);
+      trace_rows_not_written_ += static_cast<std::uint64_t>(lost);
+      trace_error_ = error.what();
+      output_failed_ = true;
+      spdlog::error("scara_monitor: {} (from period {} on, at the final flush)", trace_error_,
+                    trace_first_missing_period_);
+    }
+  }
   if (final_) timing_.finish(final_->periods, final_->deadline_misses);
+  if (!final_ && !options_.watch) {
+    spdlog::error("scara_monitor: stopped before the plant's final report arrived (plant killed or gone?): "
+                  "report.json has the {} periods this monitor recorded; the plant's figures (deadline_misses, "
+                  "rejected_commands, loop_latency_us) are missing and left at 0", next_row_);
+  }
 
   nlohmann::json report = make_report(options_.run, metrics_, static_cast<std::int64_t>(periods));
   const PlantFigures f = final_.value_or(PlantFigures{});
   // Complete: this monitor (with the rows it resumed) saw every period from 0 on.
-  report["complete"] = complete && recording_from_ == resume_next_;
+  // ... and none of them was lost (a gap the straggler timeout gave up on is not "complete").
+  report["complete"] = complete && recording_from_ == resume_next_ && !trace_->failed() &&
+                       missing_state_ + missing_reference_ == 0;
+  report["plant_final_report"] = final_.has_value();
   report["diverged"] = f.diverged;
   if (f.diverged) report["diverged_at_s"] = f.diverged_at_s;
   report["safe_stop"] = f.safe_stop;
@@ -391,7 +450,8 @@ nlohmann::json MonitorNode::run() {
   report["rejected_commands"] = {{"non_finite", f.rejected_non_finite},
                                  {"stale_or_duplicate", f.rejected_stale},
                                  {"unknown_controller", f.rejected_unknown_controller},
-                                 {"late", f.rejected_late}};
+                                 {"late", f.rejected_late},
+                                 {"out_of_range", f.rejected_out_of_range}};
   const auto us = [](std::int64_t ns) { return static_cast<double>(ns) / 1e3; };
   report["loop_latency_us"] = {{"p50", us(f.latency_ns[0])},  {"p90", us(f.latency_ns[1])},
                                {"p99", us(f.latency_ns[2])},  {"p999", us(f.latency_ns[3])},
@@ -404,7 +464,12 @@ nlohmann::json MonitorNode::run() {
   }
   const nlohmann::json timing = timing_report(timing_);
   for (const auto& [key, value] : timing.items()) report[key] = value;
-  const std::uint64_t recorded = resumed_rows_ + rows_written_;
+  const std::uint64_t recorded = resumed_rows_ + static_cast<std::uint64_t>(trace_->rows_on_disk());
+  report["trace"] = {{"complete", !trace_->failed()},
+                     {"rows", recorded},
+                     {"error", trace_->failed() ? nlohmann::json(trace_error_) : nlohmann::json(nullptr)},
+                     {"first_missing_period", trace_first_missing_period_},
+                     {"rows_not_written", trace_rows_not_written_}};
   report["coverage"] = {{"mode", options_.watch ? "watch" : (options_.resume ? "resume" : "run")},
                         {"joined_at_period", first_state_seq_},
                         {"first_period", recording_from_},
@@ -419,13 +484,27 @@ nlohmann::json MonitorNode::run() {
                                                     : nlohmann::json(nullptr)},
                             {"state_gaps", timing_.states().missing()},
                             {"reference_gaps", timing_.references().missing()}};
-  try {
-    write_histogram_csv(options_.out_dir + "/latency_histogram.csv", timing_.latency());
-    write_misses_csv(options_.out_dir + "/deadline_misses.csv", timing_.timeline());
-  } catch (const std::exception& error) {
-    spdlog::error("scara_monitor: {}", error.what());
+  for (const auto& [name, write] :
+       {std::pair<const char*, std::function<void(const std::string&)>>{
+            "latency_histogram.csv", [&](const std::string& p) { write_histogram_csv(p, timing_.latency()); }},
+        std::pair<const char*, std::function<void(const std::string&)>>{
+            "deadline_misses.csv", [&](const std::string& p) { write_misses_csv(p, timing_.timeline()); }}}) {
+    try {
+      write(options_.out_dir + "/" + name);
+    } catch (const std::exception& error) {
+      output_failed_ = true;
+      spdlog::error("scara_monitor: {}", error.what());
+    }
   }
-  write_report(options_.out_dir + "/report.json", report);
+  try {
+    write_report(options_.out_dir + "/report.json", report);
+  } catch (const std::exception& error) {
+    output_failed_ = true;
+    if (options_.fallback_dir.empty()) throw;
+    spdlog::error("scara_monitor: {}; writing it to {} instead", error.what(), options_.fallback_dir);
+    write_report(options_.fallback_dir + "/report.json", report);  // throws naming that path
+    spdlog::info("scara_monitor: wrote {}/report.json", options_.fallback_dir);
+  }
   write_status_locked("done", false);
   return report;
 }

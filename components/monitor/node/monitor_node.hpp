@@ -44,6 +44,7 @@ struct PlantFigures {
   std::int64_t last_miss_period = -1;
   std::uint64_t answered_after_longest_gap = 0;
   std::uint64_t rejected_non_finite = 0, rejected_stale = 0, rejected_unknown_controller = 0, rejected_late = 0;
+  std::uint64_t rejected_out_of_range = 0;
   bool diverged = false;
   double diverged_at_s = 0.0;
   bool safe_stop = false;
@@ -60,6 +61,7 @@ struct Options {
   bool watch = false;            // attach to a running deployment: no MonitorStatus (no flow control)
   bool resume = false;           // keep the rows of an existing trace.csv (a killed monitor's) and append
   double status_every_s = 1.0;   // status.json and the status line
+  std::string fallback_dir;      // where report.json goes when --out cannot take it (disk full); "" none
 };
 
 class MonitorNode {
@@ -70,8 +72,13 @@ class MonitorNode {
   MonitorNode& operator=(const MonitorNode&) = delete;
 
   // Runs until the plant's final Metrics (or a stop request); writes trace.csv and report.json.
-  // Returns the report.
+  // Returns the report. A trace that could not be written (disk full, ...) does not stop the
+  // monitor: it logs the file, the error and the first period missing from the trace once, goes on
+  // recording the metrics (so the lockstep plant is never stalled by it), and says so in the
+  // report ("trace" section, "complete": false). report.json that cannot be written into --out goes
+  // to Options::fallback_dir when given. output_failed() tells main to exit non-zero.
   nlohmann::json run();
+  bool output_failed() const noexcept { return output_failed_; }
 
  private:
   template <typename Sample>
@@ -143,6 +150,16 @@ class MonitorNode {
   std::vector<std::pair<std::uint64_t, std::int32_t>> arbitration_;  // (since_period, active id), in order
   double last_error_ = 0.0;  // max_j |q_j - q_dj| of the newest recorded row
   std::int64_t last_live_ns_ = 0;
+  // Trace write failure (disk full, read-only, ...): the first error, and which periods never
+  // reached the file. pending_periods_ holds the periods of the rows handed to the writer but not
+  // yet on disk (at most one flush block, preallocated).
+  std::vector<std::uint64_t> pending_periods_;
+  std::string trace_error_;
+  std::int64_t trace_first_missing_period_ = -1;
+  std::uint64_t trace_rows_not_written_ = 0;
+  bool output_failed_ = false;
+  bool status_warned_ = false;
+  void write_trace_row_locked(std::uint64_t period, const Row& row);
 
   std::unique_ptr<Listener<msg::JointState>> state_listener_;
   std::unique_ptr<Listener<msg::JointReference>> reference_listener_;

@@ -28,21 +28,42 @@ nlohmann::json make_report(const RunDescription& run, const TrackingMetrics& met
           {"periods", periods},          {"joints", joints}};
 }
 
-void write_report(const std::string& path, const nlohmann::json& report) {
+namespace {
+// Writes `text` to `temporary` with write(2) and renames it to `path`. On any error the temporary
+// file is removed (no partial file is left behind) and the message names the file and the errno
+// text (e.g. "No space left on device", "Read-only file system").
+void write_then_rename(const std::string& what, const std::string& path, const std::string& text) {
   const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    if (!out) {
-      throw std::runtime_error("cannot write report '" + temporary + "': " + std::strerror(errno));
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + what + "'" + temporary + "': " + std::strerror(errno));
+  std::size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const std::string reason = std::strerror(errno);
+      ::close(fd);
+      ::unlink(temporary.c_str());
+      throw std::runtime_error("cannot write " + what + "'" + temporary + "': " + reason);
     }
-    // 17 significant digits so that a report read back reproduces every double exactly.
-    out << report.dump(2) << '\n';
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write report '" + temporary + "': write failed (disk full?)");
+    written += static_cast<std::size_t>(n);
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) throw std::runtime_error("cannot move report into place at '" + path + "': " + error.message());
+  if (::close(fd) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(temporary.c_str());
+    throw std::runtime_error("cannot write " + what + "'" + temporary + "': " + reason);
+  }
+  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(temporary.c_str());
+    throw std::runtime_error("cannot move " + what + "'" + temporary + "' to '" + path + "': " + reason);
+  }
+}
+}  // namespace
+
+void write_report(const std::string& path, const nlohmann::json& report) {
+  // 17 significant digits so that a report read back reproduces every double exactly.
+  write_then_rename("report ", path, report.dump(2) + "\n");
 }
 
 namespace {
@@ -75,10 +96,12 @@ TraceWriter::TraceWriter(const std::string& path, int rows_per_flush, bool appen
         ::lseek(descriptor_, 0, SEEK_END) < 0) {
       throw std::runtime_error("cannot cut the partial row of trace '" + path + "': " + std::strerror(errno));
     }
+    offset_ = complete_offset_ = static_cast<off_t>(keep);
     return;
   }
   descriptor_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (descriptor_ < 0) throw std::runtime_error("cannot open trace '" + path + "': " + std::strerror(errno));
+  header_lines_ = 1;
   buffer_ = kTraceHeader;
   flush();
 }
@@ -117,19 +140,7 @@ std::vector<TraceRow> read_trace(const std::string& path) {
   return rows;
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::trunc | std::ios::binary);
-    if (!out) throw std::runtime_error("cannot write '" + temporary + "': " + std::strerror(errno));
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write '" + temporary + "': write failed (disk full?)");
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) throw std::runtime_error("cannot move '" + temporary + "' to '" + path + "': " + error.message());
-}
+void write_file_atomically(const std::string& path, const std::string& text) { write_then_rename("", path, text); }
 
 nlohmann::json percentiles_us(const LatencyHistogram& h) {
   const auto us = [](std::int64_t ns) { return static_cast<double>(ns) / 1e3; };
@@ -222,6 +233,7 @@ TraceWriter::~TraceWriter() {
 }
 
 void TraceWriter::write(double time_s, const JointVector& q, const JointVector& qd, const JointVector& tau) {
+  if (failed_) return;
   char row[512];
   int length = std::snprintf(row, sizeof row, "%.17g", time_s);
   const auto append = [&](const JointVector& values) {
@@ -239,16 +251,30 @@ void TraceWriter::write(double time_s, const JointVector& q, const JointVector& 
 }
 
 void TraceWriter::flush() {
+  if (failed_) return;
   std::size_t written = 0;
   while (written < buffer_.size()) {
     const ssize_t result = ::write(descriptor_, buffer_.data() + written, buffer_.size() - written);
     if (result < 0) {
       if (errno == EINTR) continue;
       const std::string reason = std::strerror(errno);
-      buffer_.erase(0, written);  // keep what was not written, for a retry
+      // Cut a partial row the short write may have left, so the file ends with a whole row.
+      if (offset_ != complete_offset_ && ::ftruncate(descriptor_, complete_offset_) == 0) offset_ = complete_offset_;
+      failed_ = true;
+      buffer_.clear();
+      pending_rows_ = 0;
       throw std::runtime_error("cannot write trace '" + path_ + "': " + reason);
     }
+    const char* chunk = buffer_.data() + written;
+    for (ssize_t i = 0; i < result; ++i) {
+      if (chunk[i] == '\n') {
+        ++newlines_on_disk_;
+        complete_offset_ = offset_ + static_cast<off_t>(i) + 1;
+      }
+    }
+    offset_ += static_cast<off_t>(result);
     written += static_cast<std::size_t>(result);
+    rows_on_disk_ = newlines_on_disk_ - header_lines_;
   }
   buffer_.clear();
   pending_rows_ = 0;

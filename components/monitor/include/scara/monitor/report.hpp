@@ -4,6 +4,8 @@
 //   {"scenario", "controller", "trajectory", "clock", "duration_s", "periods",
 //    "joints": [{"mape", "iae", "iae_mean"} × 4], ...}
 
+#include <sys/types.h>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -71,8 +73,16 @@ class TraceWriter {
 
   void write(double time_s, const JointVector& position, const JointVector& desired_position,
              const JointVector& torque);
-  void flush();  // throws std::runtime_error naming the path (disk full, ...)
+  // Throws std::runtime_error naming the path and the errno text (disk full, ...). On a failed
+  // write the file is cut back to its last complete row (so no partial row stays behind), the
+  // writer is failed() and every later write/flush is a no-op: the caller decides what to report.
+  void flush();
   std::int64_t rows() const noexcept { return rows_; }
+  // Rows this writer put on disk whole (the resumed rows of an append are not counted).
+  std::int64_t rows_on_disk() const noexcept { return rows_on_disk_; }
+  // Rows handed to write() but not (yet) on disk.
+  std::int64_t rows_pending() const noexcept { return rows_ - rows_on_disk_; }
+  bool failed() const noexcept { return failed_; }
 
  private:
   std::string path_;
@@ -80,6 +90,12 @@ class TraceWriter {
   int rows_per_flush_;
   int pending_rows_ = 0;
   std::int64_t rows_ = 0;
+  std::int64_t rows_on_disk_ = 0;
+  std::int64_t newlines_on_disk_ = 0;   // including the header's
+  std::int64_t header_lines_ = 0;       // 1 when this writer wrote the header
+  off_t complete_offset_ = 0;           // file offset just after the last complete line
+  off_t offset_ = 0;
+  bool failed_ = false;
   std::string buffer_;
 };
 
