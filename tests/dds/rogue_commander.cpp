@@ -2,6 +2,9 @@
 //   a non-finite torque from an accepted controller id, a finite torque from an unknown id, and a
 //   large finite torque for the previous (old) state from an accepted id.
 // The plant must reject and count all three kinds and apply none of them.
+// --flood N repeats the set N times per state; --out-of-range X adds, per repetition, a finite
+// torque X (far above loop.command_torque_bound) for the open state from the accepted id and from
+// the unknown id, and a +inf torque: the fault campaign (tests/fault) floods with these.
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -26,8 +29,9 @@ namespace {
 
 class Rogue : public DataReaderListener {
  public:
-  Rogue(const scara::dds::DdsConfig& config, int domain, std::int32_t valid_id, std::int32_t unknown_id)
-      : valid_id_(valid_id), unknown_id_(unknown_id) {
+  Rogue(const scara::dds::DdsConfig& config, int domain, std::int32_t valid_id, std::int32_t unknown_id, int flood = 1,
+        double out_of_range = 0.0)
+      : valid_id_(valid_id), unknown_id_(unknown_id), flood_(flood), out_of_range_(out_of_range) {
     participant_ = std::make_unique<scara::dds::Participant>(config, domain, "scara_rogue_commander");
     Topic* state = participant_->topic(config.state, TypeSupport(new scara::msg::JointStatePubSubType()));
     Topic* command = participant_->topic(config.command, TypeSupport(new scara::msg::TorqueCommandPubSubType()));
@@ -41,9 +45,16 @@ class Rogue : public DataReaderListener {
     while (reader->take_next_sample(&state_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       const std::uint64_t k = state_.seq();
-      send(valid_id_, k, std::numeric_limits<double>::quiet_NaN());
-      send(unknown_id_, k, 1000.0);
-      if (k > 0) send(valid_id_, k - 1, 1000.0);
+      for (int i = 0; i < flood_; ++i) {
+        if (out_of_range_ != 0.0) send(valid_id_, k, out_of_range_);  // first: ahead of the real answer
+        send(valid_id_, k, std::numeric_limits<double>::quiet_NaN());
+        send(unknown_id_, k, 1000.0);
+        if (k > 0) send(valid_id_, k - 1, 1000.0);
+        if (out_of_range_ != 0.0) {
+          send(unknown_id_, k, -out_of_range_);
+          send(valid_id_, k, std::numeric_limits<double>::infinity());
+        }
+      }
       ++answered_;
     }
   }
@@ -74,6 +85,8 @@ class Rogue : public DataReaderListener {
   }
 
   std::int32_t valid_id_, unknown_id_;
+  int flood_;
+  double out_of_range_;
   std::unique_ptr<scara::dds::Participant> participant_;
   DataWriter* writer_ = nullptr;
   DataReader* reader_ = nullptr;
@@ -93,11 +106,15 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain)->check(CLI::Range(0, 232));
   app.add_option("--valid-id", valid_id, "an id the plant accepts (used with bad torques / old sequences)");
   app.add_option("--unknown-id", unknown_id, "an id the plant does not accept");
+  int flood = 1;
+  double out_of_range = 0.0;
+  app.add_option("--flood", flood, "send the set of bad commands this many times per state")->check(CLI::Range(1, 1000));
+  app.add_option("--out-of-range", out_of_range, "also send this finite torque (0: off) for the open state");
   CLI11_PARSE(app, argc, argv);
   scara::dds::install_stop_signals();
   try {
     const auto config = scara::dds::load_dds_config(dds_config);
-    Rogue rogue(config, scara::dds::resolve_domain(domain, config), valid_id, unknown_id);
+    Rogue rogue(config, scara::dds::resolve_domain(domain, config), valid_id, unknown_id, flood, out_of_range);
     spdlog::info("scara_rogue_commander: ready");
     scara::dds::wait_for_stop();
     spdlog::info("scara_rogue_commander: answered {} states with bad commands", rogue.answered());

@@ -1,0 +1,27 @@
+# The fault campaign (label fault, docs/fault-campaign.md): processes killed and stopped during
+# realtime runs, a rogue flooding the command topic, configuration files fuzzed key by key, an
+# output folder read-only or full. DDS domains 150..179 only; every DDS test is RUN_SERIAL (a
+# realtime loop must not share the 2 cores with another test). Processes are stopped by their own
+# pid / process group, and each test checks that no process group of its run is left.
+if(NOT TARGET scara_plant)
+  return()
+endif()
+
+function(scara_fault_test name timeout)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main ${ARGN})
+  target_compile_definitions(${name} PRIVATE SCARA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             SCARA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  scara_set_warnings(${name})
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES TIMEOUT ${timeout} LABELS fault RUN_SERIAL TRUE DISCOVERY_TIMEOUT 30)
+  add_dependencies(${name} scara_plant scara_controller scara_trajgen scara_monitor scara_inproc
+                   scara_rogue_commander)
+endfunction()
+
+# SIGKILL / SIGSTOP of every process (domains 150..161) and the rogue flood (162).
+scara_fault_test(fault_campaign_test 180)
+# topics.yaml and the scenario fuzzed key by key (domain 170 for the plant's accepted variants).
+scara_fault_test(fault_config_fuzz_test 600 yaml-cpp)
+# Output folder read-only / full (domains 165..169), in a private mount namespace (root).
+scara_fault_test(fault_output_test 180)
