@@ -13,12 +13,13 @@
 # A machine without CPU 1, or without the right to use SCHED_FIFO, runs unplaced (the launcher
 # says so).
 #
-# Lockstep: plant and controller share CPU 1 under SCHED_FIFO, monitor and trajgen get CPU 0.
-# A lockstep loop has no idle time, so here the monitor (which records every period and holds the
+# Lockstep: plant and controller share CPU 1, monitor and trajgen get CPU 0, all SCHED_OTHER.
+# A lockstep loop has no idle time, so the monitor (which records every period and holds the
 # plant back through its flow-control window) needs a CPU of its own, while the hand-off between
-# plant and controller stays on one CPU. Measured (bench/run): 9x real time against 5x unplaced
-# and 6.5-7x with the realtime split or without FIFO. RT throttling (sched_rt_runtime_us) still
-# leaves the rest of CPU 1 to other work.
+# plant and controller stays on one CPU. No SCHED_FIFO here: a loop that never sleeps would hold
+# its CPU at FIFO priority, and two FIFO processes of equal priority on one CPU cannot preempt
+# each other: any busy-wait in either (seen once under strace with DDS Security) would starve the
+# other for good. Measured (bench/run): ~7x real time against ~5x unplaced.
 realtime:
   plant:      {cpus: [1], fifo_priority: 50, wake_early_us: 100}
   controller: {cpus: [1], fifo_priority: 50}
@@ -26,8 +27,8 @@ realtime:
   trajgen:    {cpus: [1], fifo_priority: 0}
   monitor:    {cpus: [1], fifo_priority: 0}
 lockstep:
-  plant:      {cpus: [1], fifo_priority: 50}
-  controller: {cpus: [1], fifo_priority: 50}
+  plant:      {cpus: [1], fifo_priority: 0}
+  controller: {cpus: [1], fifo_priority: 0}
   standby:    {cpus: [0], fifo_priority: 0}
   trajgen:    {cpus: [0], fifo_priority: 0}
   monitor:    {cpus: [0], fifo_priority: 0}

@@ -35,6 +35,7 @@ Options beyond deploy/launch's common ones (given after them, they arrive here i
                                 created there by deploy/security/setup when it has none); every
                                 controller uses the controller's
   --security-dir DIR            the output folder of deploy/security/setup
+  --dds-config FILE             topics/QoS/domain config for every node (default deploy/dds/topics.yaml)
   --placement FILE|none         CPU affinity and SCHED_FIFO per process and clock (default
                                 deploy/placement.yaml; none: leave scheduling to the OS)
 """
@@ -70,6 +71,7 @@ def parse_rest(rest):
     parser.add_argument("--secure", action="store_true")
     parser.add_argument("--security-dir", default=None)
     parser.add_argument("--placement", default=None, metavar="FILE|none")
+    parser.add_argument("--dds-config", default=None, metavar="FILE")
     options = parser.parse_args(rest)
     if options.domain is not None and not 0 <= options.domain <= 232:
         parser.error(f"--domain: must be in 0..232, got {options.domain}")
@@ -263,7 +265,9 @@ def main(args, rest, repo):
         print(f"deploy/launch: --out {out}: cannot write there ({error.strerror}: "
               f"{error.filename or out}); no process started", file=sys.stderr, flush=True)
         return 2
-    topics = os.path.join(repo, "deploy", "dds", "topics.yaml")
+    topics = os.path.abspath(options.dds_config) if options.dds_config else os.path.join(repo, "deploy", "dds", "topics.yaml")
+    if not os.path.isfile(topics):
+        sys.exit(f"deploy/launch: --dds-config: no such file {topics}")
     profiles = os.path.join(repo, "deploy", "dds", "fastdds_profiles.xml")
     domain = options.domain if options.domain is not None else default_domain(topics)
     scenario = resolve_scenario(args.scenario, repo)

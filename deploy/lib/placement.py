@@ -21,8 +21,10 @@ File format (strict; anything else is an error naming the file, the line and the
 roles: plant, controller (the active one, and controllers swapped in), standby (--standby
 reserves), trajgen, monitor. fifo_priority 0 keeps SCHED_OTHER; 1..99 is SCHED_FIFO.
 """
+import ctypes
 import os
 import re
+import signal
 import sys
 
 ROLES = ("plant", "controller", "standby", "trajgen", "monitor")
@@ -145,13 +147,24 @@ def describe(roles):
     return text + (f"; plant wakes {early} us early and spins to each release" if early else "")
 
 
+_PR_SET_PDEATHSIG = 1
+
+
+def die_with_parent():
+    """In a child before exec: the kernel sends it SIGTERM when the process that started it dies,
+    even by SIGKILL, so no node outlives a killed launcher (a SCHED_FIFO orphan would hold its CPU)."""
+    ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
+
+
 def preexec(roles, role):
-    """A preexec_fn for subprocess.Popen: sets affinity and policy in the child before exec."""
+    """A preexec_fn for subprocess.Popen: ties the child's life to the launcher's and sets its
+    affinity and policy before exec."""
     if roles is None:
-        return None
+        return die_with_parent
     cpus, priority = roles[role]
 
     def apply():
+        die_with_parent()
         os.sched_setaffinity(0, cpus)
         if priority > 0:
             os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))

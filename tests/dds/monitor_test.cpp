@@ -6,6 +6,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -191,10 +192,12 @@ TEST(DdsMonitor, DistributedRunProducesTheTimingFilesAndFigures) {
   const auto plant_samples = r["loop_latency_us"]["samples"].get<std::int64_t>();
   EXPECT_GE(total, plant_samples - 1 - plant_samples / 100);
   EXPECT_LE(total, plant_samples);
-  // The histogram's percentiles are the plant's exact ones to within one 1 µs bin.
-  for (const char* q : {"p50", "p99"}) {
-    EXPECT_NEAR(r["monitor_latency_us"][q].get<double>(), r["loop_latency_us"][q].get<double>(), 1.0 + 1e-9) << q;
-  }
+  // The histogram's percentiles are the plant's exact ones to within one 1 µs bin. The monitor
+  // lacks the last period's sample (no state carries it), which shifts ranks by one: in a sparse
+  // tail (p99 of 2000 samples) neighbouring samples can be a few µs apart, so p99 also gets 3 %.
+  EXPECT_NEAR(r["monitor_latency_us"]["p50"].get<double>(), r["loop_latency_us"]["p50"].get<double>(), 1.0 + 1e-9);
+  const double plant_p99 = r["loop_latency_us"]["p99"].get<double>();
+  EXPECT_NEAR(r["monitor_latency_us"]["p99"].get<double>(), plant_p99, std::max(1.0 + 1e-9, 0.03 * plant_p99));
   for (const auto& line : csv_rows(dir + "/deadline_misses.csv")) EXPECT_EQ(field_count(line), 3) << line;
   EXPECT_GT(r["controller_compute_us"]["1"]["samples"].get<std::int64_t>(), 1000);
   EXPECT_GT(r["controller_compute_us"]["1"]["p50"].get<double>(), 0.0);

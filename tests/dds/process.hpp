@@ -2,6 +2,7 @@
 // Test helpers: run a command in its own process group, wait with a timeout, stop it by its own
 // process group (never by name), read JSON and files.
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -29,6 +30,8 @@ class Child {
     pid_ = ::fork();
     if (pid_ == 0) {
       ::setpgid(0, 0);
+      // Dies with the test process, even when ctest kills it on a timeout: nothing outlives a test.
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
       if (with_profiles) {
         ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", kProfiles.c_str(), 1);
       } else {

@@ -269,6 +269,9 @@ TEST(FaultConfigFuzz, ScenarioEveryKeyVariantIsRefusedNamingFileAndKey) {
 const std::set<std::string> kAcceptedTopics = {
     "domain_id zero",                        // domain 0 is a valid DDS domain
     "loop.accepted_controller_ids removed",  // seven accepted ids instead of eight
+    // optional: without it the topic's reader_profile is used on the realtime clock too
+    "topics.command.realtime_reader_profile removed",
+    "topics.state.realtime_reader_profile removed",
 };
 
 TEST(FaultConfigFuzz, TopicsEveryKeyVariantIsRefusedNamingFileAndKey) {

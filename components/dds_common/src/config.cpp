@@ -86,7 +86,7 @@ double positive_number(const YAML::Node& node, const std::string& key, const std
 
 TopicConfig topic(const YAML::Node& topics, const std::string& key, const std::string& path) {
   const YAML::Node node = child(topics, key, path, "topics." + key);
-  expect_keys(node, "topics." + key, {"name", "writer_profile", "reader_profile"}, path);
+  expect_keys(node, "topics." + key, {"name", "writer_profile", "reader_profile", "realtime_reader_profile"}, path);
   TopicConfig result;
   result.name = text(node, "name", path, "topics." + key + ".name");
   result.writer_profile = text(node, "writer_profile", path, "topics." + key + ".writer_profile");
