@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "cyclone_dds.hpp"
 #include "scara/dds/clock.hpp"
 #include "scara/dds/config.hpp"
+#include "scara/dds/realtime.hpp"
 #include "scara/dds/signals.hpp"
 #include "scara_msgs.h"
 
@@ -82,6 +84,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--dds-config", config_path, "topics/QoS/domain config")->check(CLI::ExistingFile);
   app.add_option("--domain", domain, "DDS domain id")->required()->check(CLI::Range(0, 232));
+  bool keep_cpu_awake = false;
+  app.add_flag("--keep-cpu-awake", keep_cpu_awake, "ping: keep its CPU from going idle, as scara_plant --keep-cpu-awake");
   app.add_option("--periods", periods, "ping: round trips to measure at 1 kHz")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   scara::dds::install_stop_signals();
@@ -112,6 +116,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "scara_bench_cyclone_pingpong: no pong matched on domain %d within 20 s\n", domain);
       return 4;
     }
+    std::unique_ptr<scara::dds::KeepCpuAwake> awake;
+    if (keep_cpu_awake) awake = std::make_unique<scara::dds::KeepCpuAwake>();
     scara_msg_JointState sample{};
     std::vector<std::int64_t> round_trips;
     round_trips.reserve(static_cast<std::size_t>(periods));

@@ -14,6 +14,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@
 
 #include "scara/dds/clock.hpp"
 #include "scara/dds/config.hpp"
+#include "scara/dds/realtime.hpp"
 #include "scara/dds/participant.hpp"
 #include "scara/dds/signals.hpp"
 #include "scara_msgsPubSubTypes.h"
@@ -111,6 +113,8 @@ int main(int argc, char** argv) {
   int expect_readers = 1;
   app.add_option("--expect-readers", expect_readers, "ping: state readers to wait for (2 with a record process)")
       ->check(CLI::PositiveNumber);
+  bool keep_cpu_awake = false;
+  app.add_flag("--keep-cpu-awake", keep_cpu_awake, "ping: keep its CPU from going idle, as scara_plant --keep-cpu-awake");
   app.add_option("--periods", periods, "ping: round trips to measure at 1 kHz")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   scara::dds::install_stop_signals();
@@ -145,6 +149,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "scara_bench_pingpong: no pong matched on domain %d within 20 s\n", domain);
       return 4;
     }
+    std::unique_ptr<scara::dds::KeepCpuAwake> awake;
+    if (keep_cpu_awake) awake = std::make_unique<scara::dds::KeepCpuAwake>();
     scara::msg::JointState sample;
     std::vector<std::int64_t> round_trips;
     round_trips.reserve(static_cast<std::size_t>(periods));

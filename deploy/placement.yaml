@@ -10,6 +10,13 @@
 # lower priority: they only get it when the loop waits, and every sample they receive is a local
 # wake-up too. Measured: a reliable reader on the *other* CPU (as the monitor is) adds 20-40 us to
 # a ping-pong round trip, because the writer pays a cross-CPU wake-up for it inside write().
+# keep_awake (off by default): for the run, a SCHED_IDLE thread of the plant spins on CPU 1 so
+# that the vCPU never halts; a halted vCPU takes tens of microseconds, sometimes milliseconds, to
+# run a woken thread. Measured (bench/run, "What costs the time"): loop p50 ~30 us instead of
+# ~50 us, p99 ~50-100 us instead of ~130-190 us, fewer misses. Off because (1) it burns CPU 1's
+# idle time for the whole run, and (2) with it on, the monitor's state reader matched the plant
+# ~80 ms after the loop had started in every run tried, so the first ~80 periods were missing
+# from its trace (counted, not hidden: monitor_lost.before_join); the cause is not understood.
 # A machine without CPU 1, or without the right to use SCHED_FIFO, runs unplaced (the launcher
 # says so).
 #
@@ -21,7 +28,7 @@
 # each other: any busy-wait in either (seen once under strace with DDS Security) would starve the
 # other for good. Measured (bench/run): ~7x real time against ~5x unplaced.
 realtime:
-  plant:      {cpus: [1], fifo_priority: 50, wake_early_us: 100}
+  plant:      {cpus: [1], fifo_priority: 50, wake_early_us: 100, keep_awake: false}
   controller: {cpus: [1], fifo_priority: 50}
   standby:    {cpus: [1], fifo_priority: 40}
   trajgen:    {cpus: [1], fifo_priority: 0}

@@ -331,6 +331,8 @@ def main(args, rest, repo):
 
     if roles is not None and options.clock == "realtime" and roles["plant_wake_early_us"] > 0:
         plant_cmd += ["--wake-early-us", str(roles["plant_wake_early_us"])]
+    if roles is not None and options.clock == "realtime" and roles["plant_keep_awake"]:
+        plant_cmd += ["--keep-cpu-awake"]
 
     procs = {}            # name -> Proc, every child ever started
     controllers = []      # Procs of controllers, in start order

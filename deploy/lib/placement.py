@@ -15,8 +15,9 @@ File format (strict; anything else is an error naming the file, the line and the
 
     <clock>:                              # lockstep or realtime
       <role>: {cpus: [N, ...], fifo_priority: P}
-      plant: {cpus: [N], fifo_priority: P, wake_early_us: U}   # optional U: sleep until U us
-                                                              # before each release, then spin
+      plant: {cpus: [N], fifo_priority: P, wake_early_us: U, keep_awake: B}
+          # optional U: sleep until U us before each release, then spin; optional B (true|false):
+          # a SCHED_IDLE thread keeps the plant's CPU from going idle during the run
 
 roles: plant, controller (the active one, and controllers swapped in), standby (--standby
 reserves), trajgen, monitor. fifo_priority 0 keeps SCHED_OTHER; 1..99 is SCHED_FIFO.
@@ -32,7 +33,7 @@ CLOCKS = ("lockstep", "realtime")
 
 _CLOCK_LINE = re.compile(r"^([a-z_]+):\s*(#.*)?$")
 _ROLE_LINE = re.compile(r"^\s+([a-z_]+):\s*\{\s*cpus:\s*\[([^\]]*)\]\s*,\s*fifo_priority:\s*(-?\d+)\s*"
-                        r"(?:,\s*wake_early_us:\s*(-?\d+)\s*)?\}\s*(#.*)?$")
+                        r"(?:,\s*wake_early_us:\s*(-?\d+)\s*)?(?:,\s*keep_awake:\s*(\w+)\s*)?\}\s*(#.*)?$")
 
 
 class PlacementError(Exception):
@@ -67,7 +68,8 @@ def load(path):
                                  f"under a clock, got '{line.strip()}'")
         if clock is None:
             raise PlacementError(f"{where}: a role before any clock ({' or '.join(CLOCKS)}:)")
-        role, cpus_text, priority_text, early_text = match.group(1), match.group(2), match.group(3), match.group(4)
+        role, cpus_text, priority_text, early_text, awake_text = (match.group(1), match.group(2), match.group(3),
+                                                                  match.group(4), match.group(5))
         key = f"{clock}.{role}"
         if role not in ROLES:
             raise PlacementError(f"{where}: {key}: unknown role; must be one of {', '.join(ROLES)}")
@@ -91,10 +93,19 @@ def load(path):
             if not 0 <= early <= 400:
                 raise PlacementError(f"{where}: {key}.wake_early_us: must be in 0..400, got {early}")
         result[clock][role] = (tuple(cpus), priority)
+        awake = False
+        if awake_text is not None:
+            if role != "plant":
+                raise PlacementError(f"{where}: {key}.keep_awake: only the plant keeps its CPU awake")
+            if awake_text not in ("true", "false"):
+                raise PlacementError(f"{where}: {key}.keep_awake: must be true or false, got '{awake_text}'")
+            awake = awake_text == "true"
         if role == "plant":
             result[clock]["plant_wake_early_us"] = early
+            result[clock]["plant_keep_awake"] = awake
     for clock, roles in result.items():
         roles.setdefault("plant_wake_early_us", 0)
+        roles.setdefault("plant_keep_awake", False)
         missing = [r for r in ROLES if r not in roles]
         if missing:
             raise PlacementError(f"{path}: {clock}: no placement for {', '.join(missing)}")
@@ -144,7 +155,8 @@ def describe(roles):
     text = ", ".join(f"{role} CPU {'+'.join(map(str, roles[role][0]))}"
                      + (f" FIFO {roles[role][1]}" if roles[role][1] else "") for role in ROLES)
     early = roles.get("plant_wake_early_us", 0)
-    return text + (f"; plant wakes {early} us early and spins to each release" if early else "")
+    return (text + (f"; plant wakes {early} us early and spins to each release" if early else "")
+            + ("; the plant keeps its CPU awake (SCHED_IDLE spinner)" if roles.get("plant_keep_awake") else ""))
 
 
 _PR_SET_PDEATHSIG = 1

@@ -36,4 +36,35 @@ std::vector<std::string> apply_realtime_hygiene(const RealtimeOptions& options) 
   return outcome;
 }
 
+KeepCpuAwake::KeepCpuAwake() {
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  const bool pinned = pthread_getaffinity_np(pthread_self(), sizeof(cpus), &cpus) == 0;
+  std::atomic<int> result{-1};
+  thread_ = std::thread([this, &result, cpus, pinned] {
+    sched_param parameter{};
+    int error = pthread_setschedparam(pthread_self(), SCHED_IDLE, &parameter);
+    if (error == 0 && pinned) error = pthread_setaffinity_np(pthread_self(), sizeof(cpus), &cpus);
+    result.store(error);
+    while (!stop_.load(std::memory_order_relaxed)) {
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    }
+  });
+  while (result.load() < 0) std::this_thread::yield();
+  const int error = result.load();
+  outcome_ = error == 0 ? std::string("keep-awake: a SCHED_IDLE thread spins on this thread's CPUs")
+                        : std::string("keep-awake: not applied (") + std::strerror(error) + ")";
+  if (error != 0) {
+    stop_.store(true);
+    thread_.join();
+  }
+}
+
+KeepCpuAwake::~KeepCpuAwake() {
+  stop_.store(true);
+  if (thread_.joinable()) thread_.join();
+}
+
 }  // namespace scara::dds

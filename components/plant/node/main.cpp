@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -104,6 +105,10 @@ int main(int argc, char** argv) {
   app.add_option("--wake-early-us", wake_early_us,
                  "realtime: sleep until this many microseconds before each release, then spin to it (0: sleep only)")
       ->check(CLI::Range(0.0, 500.0));
+  bool keep_cpu_awake = false;
+  app.add_flag("--keep-cpu-awake", keep_cpu_awake,
+               "realtime: a SCHED_IDLE thread spins on the plant's CPU for the run so that it never goes idle "
+               "(scara::dds::KeepCpuAwake)");
   app.add_option("--status-file", status_file, "write the live status (JSON) here every 200 ms and at the end");
   app.add_option("--rt-priority", fifo_priority, "SCHED_FIFO priority of the loop (0: none)")->check(CLI::Range(0, 99));
   app.add_option("--cpu", cpu, "pin the loop thread to this CPU (-1: none)");
@@ -123,6 +128,11 @@ int main(int argc, char** argv) {
     options.domain = scara::dds::resolve_domain(domain, config);
     options.wake_early_s = wake_early_us * 1e-6;
 
+    std::unique_ptr<scara::dds::KeepCpuAwake> awake;
+    if (clock == "realtime" && keep_cpu_awake) {
+      awake = std::make_unique<scara::dds::KeepCpuAwake>();
+      spdlog::info("scara_plant: {}", awake->outcome());
+    }
     scara::plant_node::PlantNode node(scenario, config, options);
     spdlog::info("scara_plant: domain {}, clock {}, {} s, waiting for peers", options.domain, clock, options.duration_s);
     if (!node.wait_for_peers()) {

@@ -3,7 +3,9 @@
 // Each step is tried and its outcome returned as text so that the node logs what it got (an
 // unprivileged process gets "not permitted", which is fine for simulation).
 
+#include <atomic>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace scara::dds {
@@ -15,5 +17,26 @@ struct RealtimeOptions {
 };
 
 std::vector<std::string> apply_realtime_hygiene(const RealtimeOptions& options);
+
+// Keeps the calling thread's CPU from going idle while it lives: a SCHED_IDLE thread pinned to
+// the same CPUs spins (with pause) and yields the CPU to any other runnable thread at once
+// (SCHED_IDLE runs only when nothing else wants the CPU, and every SCHED_FIFO or SCHED_OTHER
+// wake-up preempts it). Why: a virtual CPU that halts when idle takes tens of microseconds, and
+// sometimes milliseconds, to run a thread woken on it (measured: docs/benchmarks.md); a busy one
+// runs it right away. The cost is the CPU's idle time, burnt. RAII: the destructor stops it.
+class KeepCpuAwake {
+ public:
+  KeepCpuAwake();
+  ~KeepCpuAwake();
+  KeepCpuAwake(const KeepCpuAwake&) = delete;
+  KeepCpuAwake& operator=(const KeepCpuAwake&) = delete;
+  // What was applied, for the node's log.
+  const std::string& outcome() const { return outcome_; }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+  std::string outcome_;
+};
 
 }  // namespace scara::dds
