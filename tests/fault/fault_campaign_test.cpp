@@ -158,9 +158,14 @@ TEST(FaultCampaign, SigkillPlantLauncherStopsEveryoneAndMonitorReportsTheFinalRe
 TEST(FaultCampaign, SigstopPlantShowsLateStatesAndRecoversWithTheFullTrace) {
   const Outcome o = inject("stop_plant", 151, Victim::kPlant, SIGSTOP);
   ASSERT_TRUE(o.report.is_object()) << o.log;
-  if (o.code != 0) {
-    EXPECT_TRUE(o.report["diverged"].get<bool>()) << o.log;
-  }
+  // After SIGCONT the plant re-anchors its schedule instead of running the ~200 overdue periods
+  // back to back (which the controllers could not answer: the held torques made the arm diverge).
+  // The stop is one slip of about 200 periods; further small slips can come from the machine's load.
+  EXPECT_EQ(o.code, 0) << o.log;
+  EXPECT_FALSE(o.report["diverged"].get<bool>()) << o.log;
+  EXPECT_GE(o.report["release_slips"]["count"].get<std::int64_t>(), 1);
+  EXPECT_GE(o.report["release_slips"]["slipped_periods"].get<std::int64_t>(), 150);
+  EXPECT_LT(o.report["deadline_misses"].get<std::int64_t>(), 150) << "the stop must not come back as a burst of misses";
   expect_full_trace(o);
   EXPECT_TRUE(o.report["complete"].get<bool>());
   // Located in time: one late state arrival carries the stop (~200 ms), the plant woke that late.

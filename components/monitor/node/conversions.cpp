@@ -56,6 +56,8 @@ PlantFigures from_msg(const msg::Metrics& m) noexcept {
   f.rejected_unknown_controller = m.rejected_unknown_controller();
   f.rejected_late = m.rejected_late();
   f.rejected_out_of_range = m.rejected_out_of_range();
+  f.release_slips = m.release_slips();
+  f.slipped_periods = m.slipped_periods();
   f.diverged = m.diverged();
   f.diverged_at_s = m.diverged_at_s();
   f.safe_stop = m.safe_stop();

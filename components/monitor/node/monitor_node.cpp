@@ -447,6 +447,7 @@ nlohmann::json MonitorNode::run() {
   report["lost_samples"] = missing_state_ + missing_reference_;
   report["lost_samples_detail"] = {{"state", missing_state_}, {"reference", missing_reference_},
                                    {"first_missing_state", first_missing_state_}};
+  report["release_slips"] = {{"count", f.release_slips}, {"slipped_periods", f.slipped_periods}};
   report["rejected_commands"] = {{"non_finite", f.rejected_non_finite},
                                  {"stale_or_duplicate", f.rejected_stale},
                                  {"unknown_controller", f.rejected_unknown_controller},

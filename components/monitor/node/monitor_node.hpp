@@ -45,6 +45,7 @@ struct PlantFigures {
   std::uint64_t answered_after_longest_gap = 0;
   std::uint64_t rejected_non_finite = 0, rejected_stale = 0, rejected_unknown_controller = 0, rejected_late = 0;
   std::uint64_t rejected_out_of_range = 0;
+  std::uint64_t release_slips = 0, slipped_periods = 0;
   bool diverged = false;
   double diverged_at_s = 0.0;
   bool safe_stop = false;

@@ -60,6 +60,8 @@ void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& 
   out.rejected_unknown_controller(figures.rejected.unknown_controller);
   out.rejected_late(figures.rejected.late);
   out.rejected_out_of_range(figures.rejected.out_of_range);
+  out.release_slips(figures.release_slips);
+  out.slipped_periods(figures.slipped_periods);
   out.diverged(figures.diverged);
   out.diverged_at_s(figures.diverged_at_s);
   out.safe_stop(figures.safe_stop);

@@ -105,6 +105,10 @@ int main(int argc, char** argv) {
   app.add_option("--wake-early-us", wake_early_us,
                  "realtime: sleep until this many microseconds before each release, then spin to it (0: sleep only)")
       ->check(CLI::Range(0.0, 500.0));
+  app.add_option("--slip-after-periods", options.slip_after_periods,
+                 "realtime: when the plant wakes this many periods after its release, re-anchor the schedule "
+                 "instead of running the overdue periods back to back (0: never)")
+      ->check(CLI::Range(0, 1000000));
   bool keep_cpu_awake = false;
   app.add_flag("--keep-cpu-awake", keep_cpu_awake,
                "realtime: a SCHED_IDLE thread spins on the plant's CPU for the run so that it never goes idle "
@@ -189,6 +193,11 @@ int main(int argc, char** argv) {
                  f.periods, f.deadline_misses, f.rejected.non_finite, f.rejected.stale, f.rejected.unknown_controller,
                  f.rejected.late, f.rejected.out_of_range, static_cast<double>(f.latency.p50_ns) / 1e3,
                  static_cast<double>(f.latency.p99_ns) / 1e3, static_cast<double>(f.latency.max_ns) / 1e3);
+    if (f.release_slips > 0) {
+      spdlog::warn("scara_plant: the plant woke late {} time(s); its schedule slipped by {} periods in all "
+                   "(re-anchored, not run back to back)",
+                   f.release_slips, f.slipped_periods);
+    }
     if (f.diverged) {
       spdlog::error("scara_plant: state diverged at t = {:.3f} s: stopped safely, no further torque applied",
                     f.diverged_at_s);

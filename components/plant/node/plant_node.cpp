@@ -288,14 +288,23 @@ RunFigures PlantNode::run() {
   bool swap_pending = false;             // a swap event waiting for its window to end
   ArbitrationEvent swap_event;
   publish_arbitration(active, -1, 0, 0);
-  const std::int64_t t0 = dds::monotonic_ns() + 2 * period_ns;
+  std::int64_t t0 = dds::monotonic_ns() + 2 * period_ns;  // moves on only when the schedule slips
+  const std::int64_t slip_ns = static_cast<std::int64_t>(options_.slip_after_periods) * period_ns;
   const bool gate_on_monitor = options_.expect_metrics_readers > 0;
   const auto window = static_cast<std::uint64_t>(config_.lockstep_monitor_window);
 
   for (std::int64_t k = 0; k < periods_; ++k) {
-    const std::int64_t release_ns = t0 + k * period_ns;
+    std::int64_t release_ns = t0 + k * period_ns;
     if (realtime) dds::sleep_then_spin_until_ns(release_ns, wake_early_ns);
     const std::int64_t wake_late_ns = realtime ? dds::monotonic_ns() - release_ns : 0;  // clock jitter
+    if (realtime && options_.slip_after_periods > 0 && wake_late_ns > slip_ns) {
+      // The plant itself was late by more than slip_after_periods: re-anchor rather than burst.
+      const std::int64_t skipped = wake_late_ns / period_ns;
+      t0 += skipped * period_ns;
+      release_ns += skipped * period_ns;
+      ++figures.release_slips;
+      figures.slipped_periods += static_cast<std::uint64_t>(skipped);
+    }
     if (dds::stop_requested()) {
       figures.interrupted = true;
       break;

@@ -6,6 +6,11 @@
 //   lockstep: as long as it takes (a watchdog turns a silent controller into an error);
 //   realtime: until t0 + k T + deadline_fraction T on an absolute CLOCK_MONOTONIC schedule; a
 //             command that has not arrived by then is a deadline miss and the last command is held.
+//             A plant that itself wakes more than slip_after_periods periods after its release
+//             (it was stopped, or not scheduled) does not run the overdue periods back to back:
+//             the controllers could not answer such a burst in time and the held torques would
+//             make the arm diverge. It re-anchors its schedule instead (t0 moves on by whole
+//             periods; simulated time is unaffected, period k is still t = kT) and counts the slip.
 // Commands are checked in the reader's listener before they can be applied: unknown controller
 // id, non-finite torque, a state_seq other than the open period (old or duplicate) and arrivals
 // after the deadline are rejected and counted. Accepted torques are saturated by the core. A
@@ -62,6 +67,7 @@ struct Options {
   double standby_grace_s = 0.005;       // lockstep: after the active answered, how long to wait for live standbys
   int standby_eligible_after = 0;       // a standby serves only after this many answers (0: the config's)
   double wake_early_s = 0.0;            // realtime: sleep until this long before each release, then spin
+  int slip_after_periods = 2;           // realtime: re-anchor the schedule when woken this many periods late (0: never)
 };
 
 enum class EventKind { kSwap = 1, kFailover = 2 };
@@ -106,6 +112,8 @@ struct RunFigures {
   double diverged_at_s = 0.0;
   bool safe_stop = false;
   std::uint64_t plant_solver_fallbacks = 0;
+  std::uint64_t release_slips = 0;     // realtime re-anchorings of the schedule
+  std::uint64_t slipped_periods = 0;   // wall-clock periods they skipped
   bool interrupted = false;      // stopped by a signal before the last period
   bool controller_silent = false;  // lockstep watchdog fired
   LatencySummary latency;
