@@ -13,10 +13,10 @@
 # keep_awake (off by default): for the run, a SCHED_IDLE thread of the plant spins on CPU 1 so
 # that the vCPU never halts; a halted vCPU takes tens of microseconds, sometimes milliseconds, to
 # run a woken thread. Measured (bench/run, "What costs the time"): loop p50 ~30 us instead of
-# ~50 us, p99 ~50-100 us instead of ~130-190 us, fewer misses. Off because (1) it burns CPU 1's
-# idle time for the whole run, and (2) with it on, the monitor's state reader matched the plant
-# ~80 ms after the loop had started in every run tried, so the first ~80 periods were missing
-# from its trace (counted, not hidden: monitor_lost.before_join); the cause is not understood.
+# ~50 us, p99 ~50-100 us instead of ~130-190 us, fewer misses. Off because it burns CPU 1's idle
+# time for the whole run, which on a shared machine costs the other work more than the loop gains.
+# (Its first runs lost the monitor's first ~80 periods: the reference writer's data-sharing
+# history loss, see deploy/dds/fastdds_profiles.xml.)
 # A machine without CPU 1, or without the right to use SCHED_FIFO, runs unplaced (the launcher
 # says so).
 #

@@ -10,6 +10,15 @@
   127.0.0.1 (discovery and fallback). Discovery is unicast to 127.0.0.1 (initial peers), with no
   multicast locator at all. tests/dds/loopback_test.cpp proves it under strace.
 
+  Data-sharing delivery (Fast DDS turns it on by itself, AUTO, between local endpoints of these
+  plain, bounded types) is OFF on the reference writer only. With it on, a reader that matched a
+  moment after trajgen had written its lookahead batch (references 0..L-1, written before the
+  loop starts) did not get that history: the monitor lost references 0..31 and its trace started
+  ~80 periods late in realtime runs with keep_awake (deploy/placement.yaml) and with access-only
+  security. The reference topic is off the critical path (published L periods ahead), so OFF costs
+  nothing there; OFF on every endpoint doubled the loop's p50 (data sharing carries the state and
+  the command).
+
   Loop endpoints use historyMemoryPolicy PREALLOCATED: every wire type is @final and fixed-size,
   so the histories are allocated once at creation and write/take never allocate on the loop.
 
@@ -194,6 +203,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
       </topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>

@@ -97,7 +97,9 @@ EndpointQos parse_endpoint(const tinyxml2::XMLElement* element, bool writer, con
     }
   }
   if (const auto* q = element->FirstChildElement("qos")) {
-    std::set<std::string> known{"reliability", "durability", "ownership", "deadline"};
+    // data_sharing: Fast DDS's own local delivery path (shared history pools); no wire effect and
+    // nothing to translate: between vendors samples go over the transport anyway (docs/interop.md).
+    std::set<std::string> known{"reliability", "durability", "ownership", "deadline", "data_sharing"};
     if (writer) {
       known.insert("ownershipStrength");
       known.insert("publishMode");  // Fast DDS's sender-thread choice; no wire effect (docs/interop.md)
