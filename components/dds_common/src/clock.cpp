@@ -30,11 +30,7 @@ void sleep_until_ns(std::int64_t deadline_ns) noexcept {
 
 void sleep_then_spin_until_ns(std::int64_t deadline_ns, std::int64_t spin_ns) noexcept {
   if (spin_ns > 0) sleep_until_ns(deadline_ns - spin_ns);
-  while (monotonic_ns() < deadline_ns) {
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#endif
-  }
+  while (monotonic_ns() < deadline_ns) cpu_relax();
 }
 
 static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t));

@@ -6,6 +6,9 @@
 
 #include <cerrno>
 #include <cstring>
+#include <future>
+
+#include "scara/dds/clock.hpp"
 
 namespace scara::dds {
 
@@ -37,23 +40,15 @@ std::vector<std::string> apply_realtime_hygiene(const RealtimeOptions& options) 
 }
 
 KeepCpuAwake::KeepCpuAwake() {
-  cpu_set_t cpus;
-  CPU_ZERO(&cpus);
-  const bool pinned = pthread_getaffinity_np(pthread_self(), sizeof(cpus), &cpus) == 0;
-  std::atomic<int> result{-1};
-  thread_ = std::thread([this, &result, cpus, pinned] {
+  // The new thread inherits the creator's CPU affinity; it only drops its own policy to SCHED_IDLE.
+  std::promise<int> applied;
+  std::future<int> result = applied.get_future();
+  thread_ = std::thread([this, &applied] {
     sched_param parameter{};
-    int error = pthread_setschedparam(pthread_self(), SCHED_IDLE, &parameter);
-    if (error == 0 && pinned) error = pthread_setaffinity_np(pthread_self(), sizeof(cpus), &cpus);
-    result.store(error);
-    while (!stop_.load(std::memory_order_relaxed)) {
-#if defined(__x86_64__) || defined(__i386__)
-      __builtin_ia32_pause();
-#endif
-    }
+    applied.set_value(pthread_setschedparam(pthread_self(), SCHED_IDLE, &parameter));
+    while (!stop_.load(std::memory_order_relaxed)) cpu_relax();
   });
-  while (result.load() < 0) std::this_thread::yield();
-  const int error = result.load();
+  const int error = result.get();
   outcome_ = error == 0 ? std::string("keep-awake: a SCHED_IDLE thread spins on this thread's CPUs")
                         : std::string("keep-awake: not applied (") + std::strerror(error) + ")";
   if (error != 0) {

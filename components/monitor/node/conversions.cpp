@@ -29,20 +29,6 @@ std::int64_t compute_time_of(const msg::TorqueCommand& command) noexcept {
   return command.compute_time_ns() > 0 ? command.compute_time_ns() : -1;
 }
 
-bool torque_is_finite(const msg::TorqueCommand& command) noexcept {
-  for (int j = 0; j < kJointCount; ++j) {
-    if (!std::isfinite(command.torque()[j])) return false;
-  }
-  return true;
-}
-
-bool torque_is_within(const msg::TorqueCommand& command, double bound) noexcept {
-  for (int j = 0; j < kJointCount; ++j) {
-    if (!(std::abs(command.torque()[j]) <= bound)) return false;
-  }
-  return true;
-}
-
 PlantFigures from_msg(const msg::Metrics& m) noexcept {
   PlantFigures f;
   f.clock_mode = m.clock_mode();

@@ -12,9 +12,6 @@ JointVector position_of(const msg::JointState& state) noexcept;
 JointVector position_of(const msg::JointReference& reference) noexcept;
 JointVector torque_of(const msg::TorqueCommand& command) noexcept;
 std::int64_t compute_time_of(const msg::TorqueCommand& command) noexcept;  // update() time, ns (< 0: none)
-bool torque_is_finite(const msg::TorqueCommand& command) noexcept;
-// Every |torque| <= bound (loop.command_torque_bound); false for a NaN too.
-bool torque_is_within(const msg::TorqueCommand& command, double bound) noexcept;
 PlantFigures from_msg(const msg::Metrics& metrics) noexcept;
 
 }  // namespace scara::monitor_node

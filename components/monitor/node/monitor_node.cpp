@@ -6,7 +6,6 @@
 #include <ctime>
 #include <cstdio>
 #include <fstream>
-#include <functional>
 #include <thread>
 #include <utility>
 
@@ -15,6 +14,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "conversions.hpp"
+#include "scara/command_checks.hpp"
 #include "scara/dds/clock.hpp"
 #include "scara/dds/signals.hpp"
 #include "scara_msgsPubSubTypes.h"
@@ -178,8 +178,8 @@ void MonitorNode::on_sample(const msg::TorqueCommand& sample) {
   // with a non-finite torque never appears in the trace; the first valid answer per state wins.
   const auto& ids = config_.accepted_controller_ids;
   if (std::find(ids.begin(), ids.end(), sample.controller_id()) == ids.end()) return;
-  if (!torque_is_finite(sample)) return;
-  if (!torque_is_within(sample, config_.command_torque_bound)) return;  // the plant rejects it too
+  if (!msg::torque_is_finite(sample)) return;
+  if (!msg::torque_is_within(sample, config_.command_torque_bound)) return;  // the plant rejects it too
   std::lock_guard<std::mutex> lock(mutex_);
   ++commands_seen_;
   timing_.on_command(sample.controller_id(), compute_time_of(sample));
@@ -278,23 +278,27 @@ void MonitorNode::write_trace_row_locked(std::uint64_t period, const Row& row) {
   try {
     trace_->write(static_cast<double>(period) * period_s_, row.position, row.desired, held_torque_);
   } catch (const std::exception& error) {
-    // The rows of this flush block that did not reach the file whole: the first of them is where
-    // the trace ends. The file was cut back to its last complete row.
-    const std::int64_t on_disk_in_block =
-        static_cast<std::int64_t>(pending_periods_.size()) - (trace_->rows() - trace_->rows_on_disk());
-    const auto first = static_cast<std::size_t>(std::max<std::int64_t>(0, on_disk_in_block));
-    trace_first_missing_period_ = static_cast<std::int64_t>(pending_periods_[std::min(first, pending_periods_.size() - 1)]);
-    trace_rows_not_written_ += pending_periods_.size() - first;
-    trace_error_ = error.what();
-    output_failed_ = true;
-    spdlog::error("scara_monitor: {} (from period {}, t = {:.3f} s, on): trace.csv ends at period {} after {} rows; "
-                  "the monitor goes on recording the metrics and the report, and will exit non-zero",
-                  trace_error_, trace_first_missing_period_,
-                  static_cast<double>(trace_first_missing_period_) * period_s_, trace_first_missing_period_ - 1,
-                  resumed_rows_ + static_cast<std::uint64_t>(trace_->rows_on_disk()));
+    record_trace_failure_locked(error);
     return;
   }
   if (trace_->rows_pending() == 0) pending_periods_.clear();
+}
+
+void MonitorNode::record_trace_failure_locked(const std::exception& error) {
+  // The rows handed to the writer that did not reach the file whole (it was cut back to its last
+  // complete row) are the tail of pending_periods_: the first of them is where the trace ends.
+  const auto lost = static_cast<std::size_t>(trace_->rows_pending());
+  const std::size_t first = pending_periods_.size() > lost ? pending_periods_.size() - lost : 0;
+  trace_first_missing_period_ = first < pending_periods_.size() ? static_cast<std::int64_t>(pending_periods_[first])
+                                                                : static_cast<std::int64_t>(next_row_);
+  trace_rows_not_written_ += lost;
+  trace_error_ = error.what();
+  output_failed_ = true;
+  spdlog::error("scara_monitor: {} (from period {}, t = {:.3f} s, on): trace.csv ends at period {} after {} rows; "
+                "the monitor goes on recording the metrics and the report, and will exit non-zero",
+                trace_error_, trace_first_missing_period_,
+                static_cast<double>(trace_first_missing_period_) * period_s_, trace_first_missing_period_ - 1,
+                resumed_rows_ + static_cast<std::uint64_t>(trace_->rows_on_disk()));
 }
 
 void MonitorNode::publish_progress_locked(bool always) {
@@ -409,16 +413,7 @@ nlohmann::json MonitorNode::run() {
     try {
       trace_->flush();
     } catch (const std::exception& error) {
-      const std::int64_t lost = trace_->rows() - trace_->rows_on_disk();
-      const auto first = static_cast<std::size_t>(
-          std::max<std::int64_t>(0, static_cast<std::int64_t>(pending_periods_.size()) - lost));
-      trace_first_missing_period_ = first < pending_periods_.size() ? static_cast<std::int64_t>(pending_periods_[first])
-                                                                    : static_cast<std::int64_t>(next_row_);
-      trace_rows_not_written_ += static_cast<std::uint64_t>(lost);
-      trace_error_ = error.what();
-      output_failed_ = true;
-      spdlog::error("scara_monitor: {} (from period {} on, at the final flush)", trace_error_,
-                    trace_first_missing_period_);
+      record_trace_failure_locked(error);
     }
   }
   if (final_) timing_.finish(final_->periods, final_->deadline_misses);
@@ -485,17 +480,18 @@ nlohmann::json MonitorNode::run() {
                                                     : nlohmann::json(nullptr)},
                             {"state_gaps", timing_.states().missing()},
                             {"reference_gaps", timing_.references().missing()}};
-  for (const auto& [name, write] :
-       {std::pair<const char*, std::function<void(const std::string&)>>{
-            "latency_histogram.csv", [&](const std::string& p) { write_histogram_csv(p, timing_.latency()); }},
-        std::pair<const char*, std::function<void(const std::string&)>>{
-            "deadline_misses.csv", [&](const std::string& p) { write_misses_csv(p, timing_.timeline()); }}}) {
-    try {
-      write(options_.out_dir + "/" + name);
-    } catch (const std::exception& error) {
-      output_failed_ = true;
-      spdlog::error("scara_monitor: {}", error.what());
-    }
+  // Each CSV on its own: one that cannot be written does not keep the other or the report out.
+  try {
+    write_histogram_csv(options_.out_dir + "/latency_histogram.csv", timing_.latency());
+  } catch (const std::exception& error) {
+    output_failed_ = true;
+    spdlog::error("scara_monitor: {}", error.what());
+  }
+  try {
+    write_misses_csv(options_.out_dir + "/deadline_misses.csv", timing_.timeline());
+  } catch (const std::exception& error) {
+    output_failed_ = true;
+    spdlog::error("scara_monitor: {}", error.what());
   }
   try {
     write_report(options_.out_dir + "/report.json", report);

@@ -161,6 +161,7 @@ class MonitorNode {
   bool output_failed_ = false;
   bool status_warned_ = false;
   void write_trace_row_locked(std::uint64_t period, const Row& row);
+  void record_trace_failure_locked(const std::exception& error);  // once: the trace's first write error
 
   std::unique_ptr<Listener<msg::JointState>> state_listener_;
   std::unique_ptr<Listener<msg::JointReference>> reference_listener_;

@@ -30,20 +30,6 @@ JointVector torque_of(const msg::TorqueCommand& command) noexcept {
   return torque;
 }
 
-bool torque_is_finite(const msg::TorqueCommand& command) noexcept {
-  for (int j = 0; j < kJointCount; ++j) {
-    if (!std::isfinite(command.torque()[j])) return false;
-  }
-  return true;
-}
-
-bool torque_is_within(const msg::TorqueCommand& command, double bound) noexcept {
-  for (int j = 0; j < kJointCount; ++j) {
-    if (!(std::abs(command.torque()[j]) <= bound)) return false;
-  }
-  return true;
-}
-
 void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& out) noexcept {
   out.seq(figures.periods);
   out.sim_time_s(figures.sim_time_s);

@@ -16,9 +16,6 @@ void to_msg(const JointState& state, std::uint64_t period, double sim_time_s, st
 void set_timing(std::int64_t previous_latency_ns, std::uint64_t misses_before, std::int64_t wake_late_ns,
                 msg::JointState& out) noexcept;
 JointVector torque_of(const msg::TorqueCommand& command) noexcept;
-bool torque_is_finite(const msg::TorqueCommand& command) noexcept;
-// Every |torque| <= bound (loop.command_torque_bound); false for a NaN too.
-bool torque_is_within(const msg::TorqueCommand& command, double bound) noexcept;
 void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& out) noexcept;
 
 }  // namespace scara::plant_node

@@ -132,11 +132,6 @@ int main(int argc, char** argv) {
     options.domain = scara::dds::resolve_domain(domain, config);
     options.wake_early_s = wake_early_us * 1e-6;
 
-    std::unique_ptr<scara::dds::KeepCpuAwake> awake;
-    if (clock == "realtime" && keep_cpu_awake) {
-      awake = std::make_unique<scara::dds::KeepCpuAwake>();
-      spdlog::info("scara_plant: {}", awake->outcome());
-    }
     scara::plant_node::PlantNode node(scenario, config, options);
     spdlog::info("scara_plant: domain {}, clock {}, {} s, waiting for peers", options.domain, clock, options.duration_s);
     if (!node.wait_for_peers()) {
@@ -149,6 +144,12 @@ int main(int argc, char** argv) {
       for (const auto& line : scara::dds::apply_realtime_hygiene({lock_memory, fifo_priority, cpu})) {
         spdlog::info("scara_plant: {}", line);
       }
+    }
+    // For the run only, not during discovery.
+    std::unique_ptr<scara::dds::KeepCpuAwake> awake;
+    if (clock == "realtime" && keep_cpu_awake) {
+      awake = std::make_unique<scara::dds::KeepCpuAwake>();
+      spdlog::info("scara_plant: {}", awake->outcome());
     }
     spdlog::info("scara_plant: peers matched, starting the loop");
     const double period_s = scenario.control_period_s;

@@ -6,6 +6,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "conversions.hpp"
+#include "scara/command_checks.hpp"
 #include "scara/dds/clock.hpp"
 #include "scara/dds/signals.hpp"
 #include "scara/inproc/closed_loop.hpp"
@@ -169,11 +170,11 @@ void PlantNode::on_command(const msg::TorqueCommand& command) noexcept {
     rejected_unknown_.fetch_add(1, std::memory_order_relaxed);
     return;
   }
-  if (!torque_is_finite(command)) {
+  if (!msg::torque_is_finite(command)) {
     rejected_non_finite_.fetch_add(1, std::memory_order_relaxed);
     return;
   }
-  if (!torque_is_within(command, config_.command_torque_bound)) {
+  if (!msg::torque_is_within(command, config_.command_torque_bound)) {
     rejected_out_of_range_.fetch_add(1, std::memory_order_relaxed);  // never registered, never applied
     return;
   }

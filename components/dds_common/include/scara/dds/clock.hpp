@@ -8,6 +8,12 @@
 namespace scara::dds {
 
 std::int64_t monotonic_ns() noexcept;
+// One spin-wait step: tells the CPU this is a busy-wait (x86 pause), nothing elsewhere.
+inline void cpu_relax() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
 // clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME); returns early only on a signal.
 void sleep_until_ns(std::int64_t deadline_ns) noexcept;
 // Sleeps until deadline_ns - spin_ns, then spins on the clock until deadline_ns: a thread that

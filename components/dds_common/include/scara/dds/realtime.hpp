@@ -18,8 +18,8 @@ struct RealtimeOptions {
 
 std::vector<std::string> apply_realtime_hygiene(const RealtimeOptions& options);
 
-// Keeps the calling thread's CPU from going idle while it lives: a SCHED_IDLE thread pinned to
-// the same CPUs spins (with pause) and yields the CPU to any other runnable thread at once
+// Keeps the calling thread's CPU from going idle while it lives: a SCHED_IDLE thread on the same
+// CPUs (it inherits the creator's affinity) spins (with pause) and yields the CPU to any other runnable thread at once
 // (SCHED_IDLE runs only when nothing else wants the CPU, and every SCHED_FIFO or SCHED_OTHER
 // wake-up preempts it). Why: a virtual CPU that halts when idle takes tens of microseconds, and
 // sometimes milliseconds, to run a thread woken on it (measured: docs/benchmarks.md); a busy one
