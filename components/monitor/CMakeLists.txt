@@ -7,5 +7,5 @@ target_link_libraries(scara_monitor_core INTERFACE scara::common)
 # report.json / trace.csv writers (adds nlohmann_json).
 add_library(scara_monitor_report src/report.cpp)
 add_library(scara::monitor_report ALIAS scara_monitor_report)
-target_link_libraries(scara_monitor_report PUBLIC scara::monitor_core nlohmann_json::nlohmann_json)
+target_link_libraries(scara_monitor_report PUBLIC scara::monitor_core scara::loop_core nlohmann_json::nlohmann_json)
 scara_set_warnings(scara_monitor_report)

@@ -38,13 +38,14 @@ topics:
     name: scara/arbitration
     writer_profile: status_writer
     reader_profile: status_reader
+  decision:                        # scara_plant -> monitor (per period: whose answer was applied, and how)
+    name: scara/loop_decision
+    writer_profile: state_writer
+    reader_profile: state_reader
 monitor_reader_profile: monitor_reader   # the monitor's readers of the loop topics
 loop:
   reference_lookahead: 32          # trajgen keeps references k .. k+L-1 published ahead of state k
   lockstep_monitor_window: 128     # lockstep: the plant runs at most this many periods ahead of the monitor
   accepted_controller_ids: [1, 2, 3, 4, 5, 6, 7, 8]  # the plant arbitrates between these ids only (docs/deployment.md)
-  standby_eligible_after: 200       # a standby serves or takes over only after this many answers (settled filters)
-  failover_after_periods: 5        # the plant promotes a standby after this many periods the active left unanswered
-                                   # (a standby already serves from the first one: no period is lost meanwhile)
-  command_torque_bound: 1.0e4      # a command with any |torque| above this is rejected (out_of_range), not
-                                   # saturated: no drive of this arm produces it (docs/fault-campaign.md)
+  # failover, standby eligibility, the torque bound and the command-loss policy are the scenario's
+  # `loop:` section (deploy/scenarios/*.yaml): the same in every mode, in-process included.

@@ -25,6 +25,9 @@ Options beyond deploy/launch's common ones (given after them, they arrive here i
   --standby KIND                start a standby controller of KIND (dsc|fadsc) too (repeatable)
   --swap-at T:KIND              at sim time T s, hot-swap to a new controller of KIND (repeatable)
   --settle N                    a swapped-in standby answers N states before it asks for promotion (1000)
+  --fault SPEC                  inject a fault by period (repeatable): silent:ID@P+N, nan:ID@P+N,
+                                drop-state@P+N, drop-reference@P+N (docs/loop-decisions.md); every
+                                node gets the schedule, in lockstep the run equals --inproc's
   --failover-after N            the plant promotes a standby after N unanswered periods (config: 3)
   --deadline-fraction F         realtime: a command must arrive within F of the period (plant)
   --expect-command-writers N    the plant waits for N command writers (tests add a rogue)
@@ -61,6 +64,7 @@ def parse_rest(rest):
     parser.add_argument("--standby", action="append", default=[], choices=KINDS)
     parser.add_argument("--swap-at", action="append", default=[], metavar="T:KIND")
     parser.add_argument("--settle", type=int, default=1000)
+    parser.add_argument("--fault", action="append", default=[], metavar="SPEC")
     parser.add_argument("--failover-after", type=int, default=None)
     parser.add_argument("--deadline-fraction", type=float, default=None)
     parser.add_argument("--expect-command-writers", type=int, default=None)
@@ -286,10 +290,13 @@ def main(args, rest, repo):
     overrides = []
     for override in getattr(args, "set", None) or []:
         overrides += ["--set", override]  # every node loads the same scenario
+    faults = []
+    for spec in options.fault:
+        faults += ["--fault", spec]  # every node knows the schedule; each applies what concerns it
 
     def controller_command(kind, controller_id, promote_after=0):
         command = [binary(build_dir, "controller"), *common, *discovery, "--kind", kind, "--id", str(controller_id),
-                   "--clock", options.clock, "--disturbance", args.disturbance, *overrides]
+                   "--clock", options.clock, "--disturbance", args.disturbance, *overrides, *faults]
         if promote_after > 0:
             command += ["--promote-after", str(promote_after)]
         return command
@@ -305,7 +312,8 @@ def main(args, rest, repo):
                  "--expect-command-writers", str(options.expect_command_writers
                                                  if options.expect_command_writers is not None
                                                  else len(initial)),
-                 "--active-controller", str(ids[0]), *overrides]
+                 "--active-controller", str(ids[0]),
+                 "--launched-controllers", ",".join(str(i) for i in ids[:len(initial)]), *overrides, *faults]
     if args.duration is not None:
         plant_cmd += ["--duration", repr(args.duration)]
         monitor_cmd += ["--duration", repr(args.duration)]  # its live view's period count
@@ -555,7 +563,8 @@ def main(args, rest, repo):
             print(f"  {event['kind']} at t={event['t_s']:.3f} s (period {event['period']}): "
                   f"id {event['from']} ({event.get('from_kind')}) -> id {event['to']} ({event.get('to_kind')}), "
                   f"torque step {event['torque_step']:.4g}, missed periods {event['missed_periods']}"
-                  + (f", takeover {event['takeover_ms']:.3f} ms" if event["kind"] == "failover" else ""))
+                  + (f", takeover {event['takeover_ms']:.3f} ms"
+                     if event["kind"] == "failover" and event.get("takeover_ms") is not None else ""))
         print(f"  wrote {out}/report.json, {out}/trace.csv and one log per process")
     if failed or failures or interrupted:
         for name, code in failed.items():
@@ -566,8 +575,10 @@ def main(args, rest, repo):
 
 
 def merge_report(out, plant_status, controllers, swaps_done, failures, interrupted):
-    """Adds the plant's arbitration record and the processes' fates to report.json (written by the
-    monitor; a minimal one from the plant's status when the monitor wrote none)."""
+    """Adds the controllers' kinds and the processes' fates to report.json (written by the monitor,
+    whose "arbitration" is the plant's own record, carried by its final Metrics over DDS). Only when
+    that never arrived (plant or monitor killed) does the plant's status file stand in, and the
+    report says so ("arbitration"."source")."""
     path = os.path.join(out, "report.json")
     report = read_json(path)
     live = read_json(plant_status) or {}
@@ -577,20 +588,27 @@ def merge_report(out, plant_status, controllers, swaps_done, failures, interrupt
     kinds = {}
     for c in controllers:
         kinds[c.id] = c.kind
-    events = []
-    for event in live.get("events", []):
-        events.append({**event, "from_kind": kinds.get(event["from"]), "to_kind": kinds.get(event["to"])})
-    report["arbitration"] = {
-        "active_controller_final": live.get("active_controller"),
-        "active_kind_final": kinds.get(live.get("active_controller")),
-        "served_by_standby": live.get("served_by_standby"),
-        "promotion_requests": live.get("promotion_requests"),
-        "plant_status_final": bool(live.get("final")),
+    arbitration = report.get("arbitration")
+    if arbitration is None:
+        arbitration = {"final_active_id": live.get("active_controller"),
+                       "served_by_standby": live.get("served_by_standby"),
+                       "promotion_requests": live.get("promotion_requests"),
+                       "events": live.get("events", []),
+                       "source": "the plant's status file (its final Metrics never reached the monitor)"}
+    else:
+        arbitration["source"] = "the plant's final Metrics (DDS)"
+    events = [{**event, "from_kind": kinds.get(event["from"]), "to_kind": kinds.get(event["to"])}
+              for event in arbitration.get("events", [])]
+    arbitration.update({
         "events": events,
+        "active_controller_final": arbitration.get("final_active_id"),
+        "active_kind_final": kinds.get(arbitration.get("final_active_id")),
+        "plant_status_final": bool(live.get("final")),
         "swaps": [e for e in events if e["kind"] == "swap"],
         "failovers": [e for e in events if e["kind"] == "failover"],
         "launcher_swaps": swaps_done,
-    }
+    })
+    report["arbitration"] = arbitration
     report["processes"] = {
         "controllers": [{"id": c.id, "kind": c.kind, "pid": c.pid, "exit": c.code, "stopped_by_launcher": c.expected}
                         for c in controllers],

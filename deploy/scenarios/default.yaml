@@ -57,3 +57,10 @@ trajectories:
   triangle:                          # slope k = 0.4 (joints 1, 2, 4) and 0.16 (joint 3)
     slopes: [0.4, 0.4, 0.16, 0.4]
     period_s: 5.0                    # zero crossings every 2.5 s (docs/trajectories.md)
+loop:                                # the loop's decisions, the same in every mode (docs/loop-decisions.md)
+  command_loss:                      # a period with no accepted command: hold, ramp to zero, latch a stop
+    hold_periods: 20                 # H: ride through a gap as long as the host's own worst stalls (~20 ms)
+    ramp_periods: 50                 # R: then ramp the torque to zero over 50 ms, then stop (latched)
+  failover_after_periods: 5          # a standby that served this many periods in a row takes over
+  standby_eligible_after: 200        # a standby serves or takes over only after this many answers (settled filters)
+  command_torque_bound: 1.0e4        # any |torque| above this is rejected (out_of_range), not saturated

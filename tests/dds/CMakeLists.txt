@@ -40,3 +40,13 @@ scara_set_warnings(deployment_test)
 gtest_discover_tests(deployment_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                      PROPERTIES TIMEOUT 240 LABELS dds RUN_SERIAL TRUE DISCOVERY_TIMEOUT 30)
 add_dependencies(deployment_test scara_plant scara_controller scara_trajgen scara_monitor scara_inproc)
+
+# Faults injected by period: lockstep over DDS equals in-process to the last bit (domains 90..94).
+add_executable(lockstep_faults_test lockstep_faults_test.cpp)
+target_link_libraries(lockstep_faults_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(lockstep_faults_test PRIVATE SCARA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                        SCARA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+scara_set_warnings(lockstep_faults_test)
+gtest_discover_tests(lockstep_faults_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                     PROPERTIES TIMEOUT 300 LABELS dds RUN_SERIAL TRUE DISCOVERY_TIMEOUT 30)
+add_dependencies(lockstep_faults_test scara_plant scara_controller scara_trajgen scara_monitor scara_inproc)

@@ -1,5 +1,7 @@
 #include "controller_node.hpp"
 
+#include <limits>
+
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "conversions.hpp"
@@ -65,7 +67,7 @@ ControllerNode::ControllerNode(const Scenario& scenario, const dds::DdsConfig& c
 void ControllerNode::request_promotion() {
   std::lock_guard<std::mutex> lock(mutex_);
   promotion_msg_.seq(promotion_msg_.seq() + 1);
-  promotion_msg_.sim_time_s(last_answered_ < 0 ? 0.0 : static_cast<double>(last_answered_) * period_s_);
+  promotion_msg_.sim_time_s(pairing_.last_answered() < 0 ? 0.0 : static_cast<double>(pairing_.last_answered()) * period_s_);
   promotion_msg_.send_time_ns(dds::monotonic_ns());
   promotion_msg_.controller_id(options_.controller_id);
   promotion_writer_->write(&promotion_msg_);
@@ -93,7 +95,7 @@ std::uint64_t ControllerNode::commands_sent() const {
 
 void ControllerNode::publish_status() {
   std::lock_guard<std::mutex> lock(mutex_);
-  write_status_locked(last_answered_ < 0 ? 0.0 : static_cast<double>(last_answered_) * period_s_);
+  write_status_locked(pairing_.last_answered() < 0 ? 0.0 : static_cast<double>(pairing_.last_answered()) * period_s_);
 }
 
 void ControllerNode::write_status_locked(double sim_time_s) {
@@ -102,54 +104,44 @@ void ControllerNode::write_status_locked(double sim_time_s) {
   status_msg_.send_time_ns(dds::monotonic_ns());
   status_msg_.controller_id(options_.controller_id);
   status_msg_.kind(options_.kind == "dsc" ? 1 : 2);
-  status_msg_.states_received(states_received_);
+  status_msg_.states_received(pairing_.states_received());
   status_msg_.commands_sent(commands_sent_);
-  status_msg_.reference_waits(reference_waits_);
+  status_msg_.reference_waits(pairing_.reference_waits());
   status_msg_.adaptive_weight_norm(controller_->adaptive_weight_norm());
   status_writer_->write(&status_msg_);
 }
 
 void ControllerNode::on_state(const msg::JointState& state) {
   std::lock_guard<std::mutex> lock(mutex_);
-  ++states_received_;
   const auto k = static_cast<std::int64_t>(state.seq());
-  if (k <= last_answered_) return;  // old or duplicate
-  const RefSlot& slot = ring_[static_cast<std::size_t>(k) % kRing];
-  if (slot.seq == k) {
-    answer_locked(state, slot.reference);
-    return;
-  }
-  // Reference k not here yet: park the state (a newer state replaces an older parked one).
-  parked_ = true;
-  parked_state_ = state;
-  ++reference_waits_;
+  if (options_.faults.state_dropped(k)) return;  // injected: this state never reached us
+  if (const JointReference* reference = pairing_.on_state(k, state)) answer_locked(state, *reference);
 }
 
 void ControllerNode::on_reference(const msg::JointReference& reference) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto k = static_cast<std::int64_t>(reference.seq());
-  RefSlot& slot = ring_[static_cast<std::size_t>(k) % kRing];
-  slot.seq = k;
-  slot.reference = from_msg(reference);
-  if (parked_ && static_cast<std::int64_t>(parked_state_.seq()) == k) {
-    parked_ = false;
-    answer_locked(parked_state_, slot.reference);
+  if (options_.faults.reference_dropped(k)) return;  // injected: this reference never reached us
+  if (const msg::JointState* parked = pairing_.on_reference(k, from_msg(reference))) {
+    const msg::JointState state = *parked;
+    answer_locked(state, pairing_.reference(k));
   }
 }
 
 void ControllerNode::answer_locked(const msg::JointState& state, const JointReference& reference) {
   const auto k = static_cast<std::int64_t>(state.seq());
+  pairing_.answered(k);
+  const std::int32_t id = options_.controller_id;
+  if (options_.faults.silent(id, k)) return;  // injected: stalled, the control law does not run
   const double t = static_cast<double>(k) * period_s_;  // t_k = k T, as in the in-process loop
   const std::int64_t compute_start_ns = dds::monotonic_ns();
-  const JointVector torque = controller_->update(t, from_msg(state), reference);
+  JointVector torque = controller_->update(t, from_msg(state), reference);
   const std::int64_t compute_end_ns = dds::monotonic_ns();
-  to_msg(torque, state, commands_sent_, options_.controller_id, controller_->adaptive_weight_norm(),
-         compute_end_ns, command_msg_);
+  if (options_.faults.non_finite(id, k)) torque.setConstant(std::numeric_limits<double>::quiet_NaN());
+  to_msg(torque, state, commands_sent_, id, controller_->adaptive_weight_norm(), compute_end_ns, command_msg_);
   set_compute_time(compute_end_ns - compute_start_ns, command_msg_);  // the monitor's compute-time figures
   command_writer_->write(&command_msg_);
-  last_answered_ = k;
   ++commands_sent_;
-  if (parked_ && static_cast<std::int64_t>(parked_state_.seq()) <= k) parked_ = false;
   if (options_.status_every > 0 && commands_sent_ % static_cast<std::uint64_t>(options_.status_every) == 0) {
     write_status_locked(t);
   }

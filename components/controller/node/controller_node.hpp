@@ -4,10 +4,12 @@
 // loop: τ_k = update(t_k = k T, state_k, ref_k)).
 //
 // The command is computed and written inside the state reader's listener (no hand-off to another
-// thread: measured cheaper). References arrive ahead (trajgen keeps a lookahead) into a ring
-// indexed by k; if state k arrives before reference k, the state is parked and answered from the
-// reference listener when reference k lands. The two listeners can run on different transport
+// thread: measured cheaper). The pairing of state k with reference k is the StateReferencePairing
+// core (shared with the Cyclone controller). The two listeners can run on different transport
 // threads, so the pairing is guarded by one mutex that is uncontended in practice.
+// Injected faults (--fault, scara/loop/fault_schedule.hpp): this node drops the states and the
+// references the schedule drops, does not run for periods its id is silent, and sends non-finite
+// torques for periods its id is nan: the same effect as in the in-process loop.
 //
 // Active or standby is the plant's decision, not the controller's (docs/deployment.md): every
 // controller answers every state exactly the same way; the plant applies the active's answer. A
@@ -20,9 +22,11 @@
 #include <mutex>
 #include <string>
 
+#include "scara/controller/state_reference_pairing.hpp"
 #include "scara/controller/tracking_controller.hpp"
 #include "scara/dds/config.hpp"
 #include "scara/dds/participant.hpp"
+#include "scara/loop/fault_schedule.hpp"
 #include "scara/scenario/scenario.hpp"
 #include "scara_msgs.h"
 
@@ -36,6 +40,7 @@ struct Options {
   double discovery_timeout_s = 20.0;
   int status_every = 500;          // periods between ControllerStatus samples
   bool realtime = false;           // the loop runs on the realtime clock: the state reader uses its realtime profile
+  loop::FaultSchedule faults;      // injected faults (the ones that concern this controller are applied)
 };
 
 class ControllerNode {
@@ -56,11 +61,10 @@ class ControllerNode {
  private:
   class StateListener;
   class ReferenceListener;
-  static constexpr std::size_t kRing = 256;
 
   void on_state(const msg::JointState& state);          // state listener thread
   void on_reference(const msg::JointReference& reference);  // reference listener thread
-  void answer_locked(const msg::JointState& state, const JointReference& reference);
+  void answer_locked(const msg::JointState& state, const JointReference& reference);  // mutex_ held
   void write_status_locked(double sim_time_s);  // fills and writes ControllerStatus; mutex_ held
 
   Scenario scenario_;
@@ -70,15 +74,8 @@ class ControllerNode {
   double period_s_;
 
   mutable std::mutex mutex_;  // guards everything below
-  struct RefSlot {
-    std::int64_t seq = -1;
-    JointReference reference;
-  };
-  std::array<RefSlot, kRing> ring_{};
-  bool parked_ = false;
-  msg::JointState parked_state_;
-  std::int64_t last_answered_ = -1;
-  std::uint64_t states_received_ = 0, commands_sent_ = 0, reference_waits_ = 0, status_seq_ = 0;
+  StateReferencePairing<msg::JointState> pairing_;
+  std::uint64_t commands_sent_ = 0, status_seq_ = 0;
   msg::TorqueCommand command_msg_;
   msg::ControllerStatus status_msg_;
 

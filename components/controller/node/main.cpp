@@ -35,6 +35,10 @@ int main(int argc, char** argv) {
   app.add_option("--promote-after", promote_after,
                  "hot swap: once this many states are answered, ask the plant to make this controller active "
                  "(0: never; a standby or the initial active)");
+  std::vector<std::string> fault_specs;
+  app.add_option("--fault", fault_specs,
+                 "injected faults (silent:ID@P+N, nan:ID@P+N, drop-state@P+N, drop-reference@P+N); this controller "
+                 "applies the ones that concern it");
   std::vector<std::string> overrides;
   app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
   CLI11_PARSE(app, argc, argv);
@@ -46,6 +50,7 @@ int main(int argc, char** argv) {
     if (disturbance == "off") scara::disable_disturbance(scenario);
     options.domain = scara::dds::resolve_domain(domain, config);
     options.realtime = clock == "realtime";
+    options.faults = scara::loop::FaultSchedule::parse(fault_specs);
     scara::controller_node::ControllerNode node(scenario, config, options);
     spdlog::info("scara_controller: {} id {} on domain {}, waiting for the plant and monitor", options.kind,
                  options.controller_id, options.domain);

@@ -118,7 +118,7 @@ DdsConfig load_dds_config(const std::string& path) {
   const YAML::Node topics = child(root, "topics", path, "topics");
   expect_keys(topics, "topics",
               {"reference", "state", "command", "controller_status", "metrics", "monitor_status", "promotion",
-               "arbitration"},
+               "arbitration", "decision"},
               path);
   config.reference = topic(topics, "reference", path);
   config.state = topic(topics, "state", path);
@@ -128,11 +128,11 @@ DdsConfig load_dds_config(const std::string& path) {
   config.monitor_status = topic(topics, "monitor_status", path);
   config.promotion = topic(topics, "promotion", path);
   config.arbitration = topic(topics, "arbitration", path);
+  config.decision = topic(topics, "decision", path);
   config.monitor_reader_profile = text(root, "monitor_reader_profile", path, "monitor_reader_profile");
   const YAML::Node loop = child(root, "loop", path, "loop");
   expect_keys(loop, "loop",
-              {"reference_lookahead", "lockstep_monitor_window", "accepted_controller_ids", "standby_eligible_after",
-               "failover_after_periods", "command_torque_bound"},
+              {"reference_lookahead", "lockstep_monitor_window", "accepted_controller_ids"},
               path);
   config.reference_lookahead = integer(loop, "reference_lookahead", path, "loop.reference_lookahead", 1, 60);
   config.lockstep_monitor_window =
@@ -157,11 +157,6 @@ DdsConfig load_dds_config(const std::string& path) {
     }
     config.accepted_controller_ids.push_back(id);
   }
-  config.failover_after_periods =
-      integer(loop, "failover_after_periods", path, "loop.failover_after_periods", 1, 1000);
-  config.standby_eligible_after =
-      integer(loop, "standby_eligible_after", path, "loop.standby_eligible_after", 1, 1000000);
-  config.command_torque_bound = positive_number(loop, "command_torque_bound", path, "loop.command_torque_bound");
   return config;
 }
 

@@ -1,6 +1,9 @@
 #include "scara/inproc/closed_loop.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 
 namespace scara {
 
@@ -8,29 +11,79 @@ std::int64_t period_count(double duration_s, double period_s) {
   return static_cast<std::int64_t>(std::llround(duration_s / period_s));
 }
 
-LoopResult run_closed_loop(ScaraPlant& plant, TrackingController& controller,
-                           const TrajectoryGenerator& trajectory, const JointState& initial_state,
-                           double period_s, std::int64_t periods,
+LoopResult run_closed_loop(ScaraPlant& plant, std::span<const LoopController> controllers,
+                           const LoopDecisions& decisions, const TrajectoryGenerator& trajectory,
+                           const JointState& initial_state, double period_s, std::int64_t periods,
                            const std::function<void(const LoopSample&)>& observer) {
+  if (controllers.empty()) throw std::invalid_argument("the loop needs at least one controller");
+  loop::Arbiter arbiter(decisions.arbiter);
+  loop::CommandLossPolicy command_loss(decisions.command_loss);
+  for (const LoopController& c : controllers) {
+    if (c.controller == nullptr) throw std::invalid_argument("controller id " + std::to_string(c.id) + ": missing");
+    if (!arbiter.accepts(c.id)) {
+      throw std::invalid_argument("controller id " + std::to_string(c.id) + " is not an accepted controller id");
+    }
+    c.controller->reset();
+  }
+  const loop::FaultSchedule& faults = decisions.faults;
   LoopResult result;
   plant.reset(initial_state);
-  controller.reset();
   for (std::int64_t k = 0; k < periods; ++k) {
     const double t = static_cast<double>(k) * period_s;
     const JointState& state = plant.state();
     const JointReference reference = trajectory.sample(t);
-    const JointVector torque = controller.update(t, state, reference);
+    for (const LoopController& c : controllers) {
+      if (c.promote_at == k) arbiter.request_promotion(c.id);
+    }
+    arbiter.open_period(k, 0);
+    for (const LoopController& c : controllers) {
+      if (k < c.first_period || !faults.runs(c.id, k)) continue;
+      loop::Answer answer{c.id, static_cast<std::uint64_t>(k), c.controller->update(t, state, reference), 0};
+      if (faults.non_finite(c.id, k)) answer.torque.setConstant(std::numeric_limits<double>::quiet_NaN());
+      arbiter.offer(answer);
+    }
+    const loop::PeriodDecision decision = arbiter.close_period();
+    const loop::CommandLossPolicy::Output applied =
+        command_loss.on_period(k, decision.controller_id >= 0 ? &decision.torque : nullptr);
+    arbiter.applied(applied.torque);
     result.metrics.add(state.position - reference.position, period_s);
     result.periods = k + 1;
-    if (observer) observer(LoopSample{k, t, &state, &reference, &torque});
-    plant.step(torque, period_s);
+    if (observer) {
+      observer(LoopSample{k, t, &state, &reference, &applied.torque,
+                          applied.mode == loop::CommandMode::kApplied ? decision.controller_id : -1, applied.mode});
+    }
+    if (applied.mode == loop::CommandMode::kStopped && !plant.braked()) plant.engage_brakes();
+    plant.step(applied.torque, period_s);
     if (plant.diverged()) {
       result.diverged = true;
       result.diverged_at_s = t + period_s;
       break;
     }
   }
+  arbiter.finish();
+  result.deadline_misses = arbiter.misses();
+  result.max_consecutive_misses = arbiter.max_consecutive_misses();
+  result.served_by_standby = arbiter.served_by_standby();
+  result.promotion_requests = arbiter.promotion_requests();
+  result.final_active_id = arbiter.active();
+  result.rejected = arbiter.rejections();
+  for (int i = 0; i < arbiter.event_count(); ++i) result.events.push_back(arbiter.event(i));
+  result.held_periods = command_loss.held_periods();
+  result.ramped_periods = command_loss.ramped_periods();
+  result.stopped_periods = command_loss.stopped_periods();
+  result.command_loss_stop_period = command_loss.stop_period();
   return result;
+}
+
+LoopResult run_closed_loop(ScaraPlant& plant, TrackingController& controller,
+                           const TrajectoryGenerator& trajectory, const JointState& initial_state,
+                           double period_s, std::int64_t periods,
+                           const std::function<void(const LoopSample&)>& observer) {
+  LoopDecisions decisions;
+  decisions.arbiter.controller_ids = {1};
+  const LoopController only{1, &controller, 0, -1};
+  return run_closed_loop(plant, std::span<const LoopController>(&only, 1), decisions, trajectory, initial_state,
+                         period_s, periods, observer);
 }
 
 }  // namespace scara

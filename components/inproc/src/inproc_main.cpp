@@ -1,10 +1,14 @@
 // scara_inproc: one closed-loop run with every core in this process and no middleware.
 // Writes OUT/report.json and OUT/trace.csv and prints a short summary. Used by
 // `deploy/launch --inproc` and by the tests as the reference the distributed modes must match.
+// Controllers: id 1 is the active (--controller), ids 2.. the --standby ones in order, then one id
+// per --swap-at T:KIND (it joins at period round(T / T_s) and asks for promotion --settle periods
+// later), the same ids deploy/launch gives them over DDS. --fault SPEC injects faults by period
+// (scara/loop/fault_schedule.hpp), with the same syntax and effect as over DDS in lockstep.
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,74 +23,178 @@
 
 namespace {
 
-void print_summary(const scara::RunDescription& run, const scara::LoopResult& result,
-                   const std::string& out_dir) {
+struct Options {
+  std::string scenario = "default", scenario_dir = "deploy/scenarios", controller = "fadsc", out = "runs/inproc";
+  std::string disturbance = "on";
+  int trajectory = 1;
+  double duration_s = 0.0;
+  bool quiet = false;
+  int settle = 1000;
+  std::vector<std::string> overrides, standbys, swaps, faults;
+};
+
+struct Swap {
+  double at_s = 0.0;
+  std::string kind;
+};
+
+Swap parse_swap(const std::string& text) {
+  const auto colon = text.find(':');
+  const auto fail = [&](const std::string& rule) {
+    throw std::invalid_argument("--swap-at '" + text + "': " + rule + " (form: T:KIND, e.g. 3.0:dsc)");
+  };
+  if (colon == std::string::npos) fail("no ':KIND'");
+  Swap swap;
+  try {
+    std::size_t used = 0;
+    swap.at_s = std::stod(text.substr(0, colon), &used);
+    if (used != colon) fail("T must be a number of seconds");
+  } catch (const std::logic_error&) {
+    fail("T must be a number of seconds");
+  }
+  if (!(swap.at_s >= 0.0) || !std::isfinite(swap.at_s)) fail("T must be finite and >= 0");
+  swap.kind = text.substr(colon + 1);
+  if (swap.kind != "dsc" && swap.kind != "fadsc") fail("KIND must be dsc or fadsc");
+  return swap;
+}
+
+void print_summary(const scara::RunDescription& run, const scara::LoopResult& result, const std::string& out_dir) {
   std::printf("scenario %s, controller %s, trajectory %d, disturbance %s, clock %s: %lld periods\n",
               run.scenario.c_str(), run.controller.c_str(), run.trajectory, run.disturbance ? "on" : "off",
               run.clock.c_str(), static_cast<long long>(result.periods));
   if (result.diverged) std::printf("  DIVERGED at t = %.3f s (plant state left its bounds)\n", result.diverged_at_s);
+  if (result.deadline_misses > 0) {
+    std::printf("  %llu periods without an accepted command (held %llu, ramped %llu)\n",
+                static_cast<unsigned long long>(result.deadline_misses),
+                static_cast<unsigned long long>(result.held_periods),
+                static_cast<unsigned long long>(result.ramped_periods));
+  }
+  if (result.command_loss_stop_period >= 0) {
+    std::printf("  SAFE STOP (command loss) latched at period %lld: torque off from there on\n",
+                static_cast<long long>(result.command_loss_stop_period));
+  }
+  for (const auto& e : result.events) {
+    std::printf("  %s at period %lld: id %d -> id %d, torque step %.4g\n",
+                e.kind == scara::loop::EventKind::kSwap ? "swap" : "failover", static_cast<long long>(e.period),
+                e.from, e.to, e.torque_step);
+  }
   std::printf("  joint      MAPE          IAE       IAE/T\n");
   const scara::JointVector mean = result.metrics.iae_mean();
   for (int j = 0; j < scara::kJointCount; ++j) {
-    std::printf("  %d     %9.5f    %9.5f   %9.5f\n", j + 1, result.metrics.mape()(j), result.metrics.iae()(j),
-                mean(j));
+    std::printf("  %d     %9.5f    %9.5f   %9.5f\n", j + 1, result.metrics.mape()(j), result.metrics.iae()(j), mean(j));
   }
   std::printf("  wrote %s/report.json and %s/trace.csv\n", out_dir.c_str(), out_dir.c_str());
+}
+
+nlohmann::json decisions_report(nlohmann::json report, const scara::LoopResult& result,
+                                const scara::Scenario& scenario) {
+  scara::DecisionFigures figures;
+  figures.deadline_misses = result.deadline_misses;
+  figures.served_by_standby = result.served_by_standby;
+  figures.promotion_requests = result.promotion_requests;
+  figures.final_active_id = result.final_active_id;
+  figures.events = result.events;
+  figures.command_loss = scenario.loop.command_loss;
+  figures.held_periods = result.held_periods;
+  figures.ramped_periods = result.ramped_periods;
+  figures.stopped_periods = result.stopped_periods;
+  figures.stop_period = result.command_loss_stop_period;
+  report["deadline_misses"] = result.deadline_misses;
+  report["rejected_commands"] = {{"non_finite", result.rejected.non_finite},
+                                 {"stale_or_duplicate", result.rejected.stale},
+                                 {"unknown_controller", result.rejected.unknown_controller},
+                                 {"late", result.rejected.late},
+                                 {"out_of_range", result.rejected.out_of_range}};
+  report["arbitration"] = scara::arbitration_json(figures, scenario.control_period_s, false);
+  report["command_loss"] = scara::command_loss_json(figures, scenario.control_period_s);
+  report["safe_stop"] = result.diverged || result.command_loss_stop_period >= 0;
+  return report;
+}
+
+int run(const Options& o) {
+  scara::Scenario scenario = scara::load_scenario_file(scara::resolve_scenario_path(o.scenario, o.scenario_dir),
+                                                       scara::parse_overrides(o.overrides));
+  if (o.disturbance == "off") scara::disable_disturbance(scenario);
+  const double duration_s = o.duration_s > 0.0 ? o.duration_s : scenario.duration_s;
+  const double period_s = scenario.control_period_s;
+  const auto periods = scara::period_count(duration_s, period_s);
+
+  // Controllers and their ids, as deploy/launch numbers them.
+  std::vector<std::unique_ptr<scara::TrackingController>> owned;
+  std::vector<scara::LoopController> controllers;
+  const auto add = [&](const std::string& kind, std::int64_t first_period, std::int64_t promote_at) {
+    owned.push_back(scara::make_controller(kind, scenario));
+    controllers.push_back({static_cast<std::int32_t>(controllers.size() + 1), owned.back().get(), first_period,
+                           promote_at});
+  };
+  add(o.controller, 0, -1);
+  for (const std::string& kind : o.standbys) add(kind, 0, -1);
+  for (const std::string& text : o.swaps) {
+    const Swap swap = parse_swap(text);
+    const auto join = static_cast<std::int64_t>(std::llround(swap.at_s / period_s));
+    add(swap.kind, join, join + o.settle);
+  }
+  std::vector<std::int32_t> ids;
+  for (const auto& c : controllers) ids.push_back(c.id);
+  scara::LoopDecisions decisions{scara::make_arbiter_parameters(scenario, ids, 1), scenario.loop.command_loss,
+                                 scara::loop::FaultSchedule::parse(o.faults)};
+  for (const auto& fault : decisions.faults.faults()) {
+    const bool per_controller = fault.kind == scara::loop::FaultKind::kSilent ||
+                                fault.kind == scara::loop::FaultKind::kNonFinite;
+    if (per_controller && fault.controller_id > static_cast<std::int32_t>(ids.size())) {
+      throw std::invalid_argument("--fault '" + scara::loop::to_string(fault) + "': there is no controller id " +
+                                  std::to_string(fault.controller_id) + " in this run (ids 1.." +
+                                  std::to_string(ids.size()) + ")");
+    }
+  }
+
+  std::filesystem::create_directories(o.out);
+  scara::ScaraPlant plant(scenario.plant);
+  const scara::TrajectoryGenerator reference = scara::make_trajectory(o.trajectory, scenario);
+  scara::TraceWriter trace(o.out + "/trace.csv");
+  const scara::LoopResult result = scara::run_closed_loop(
+      plant, controllers, decisions, reference, scenario.initial_state, period_s, periods,
+      [&](const scara::LoopSample& s) { trace.write(s.time_s, s.state->position, s.reference->position, *s.torque); });
+  trace.flush();
+
+  const scara::RunDescription run{scenario.name, o.controller, o.trajectory, "inproc", o.disturbance == "on"};
+  nlohmann::json report = decisions_report(scara::make_report(run, result.metrics, result.periods), result, scenario);
+  report["diverged"] = result.diverged;
+  if (result.diverged) report["diverged_at_s"] = result.diverged_at_s;
+  report["adaptive_weight_norm"] = owned.front()->adaptive_weight_norm();
+  report["plant_solver_fallbacks"] = plant.fallback_steps();
+  report["faults"] = decisions.faults.specs();
+  scara::write_report(o.out + "/report.json", report);
+  if (!o.quiet) print_summary(run, result, o.out);
+  return result.diverged || result.command_loss_stop_period >= 0 ? 3 : 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"SCARA closed loop, all cores in one process (no DDS)"};
-  std::string scenario_name = "default";
-  std::string scenario_dir = "deploy/scenarios";
-  std::string controller_kind = "fadsc";
-  int trajectory = 1;
-  double duration_s = 0.0;
-  std::string out_dir = "runs/inproc";
-  std::string disturbance = "on";
-  bool quiet = false;
-  std::vector<std::string> overrides;
-  app.add_option("--scenario", scenario_name, "scenario name (in --scenario-dir) or path to a .yaml");
-  app.add_option("--scenario-dir", scenario_dir, "folder of scenario files");
-  app.add_option("--controller", controller_kind, "dsc or fadsc")->check(CLI::IsMember({"dsc", "fadsc"}));
-  app.add_option("--trajectory", trajectory, "1 = mixed sine, 2 = triangle")->check(CLI::IsMember({1, 2}));
-  app.add_option("--duration", duration_s, "simulated seconds (default: the scenario's)")
+  Options o;
+  app.add_option("--scenario", o.scenario, "scenario name (in --scenario-dir) or path to a .yaml");
+  app.add_option("--scenario-dir", o.scenario_dir, "folder of scenario files");
+  app.add_option("--controller", o.controller, "the active controller: dsc or fadsc (id 1)")
+      ->check(CLI::IsMember({"dsc", "fadsc"}));
+  app.add_option("--standby", o.standbys, "a standby controller, dsc or fadsc (ids 2..; repeatable)")
+      ->check(CLI::IsMember({"dsc", "fadsc"}));
+  app.add_option("--swap-at", o.swaps, "T:KIND: a KIND controller joins at sim time T and takes over once settled "
+                                       "(repeatable)");
+  app.add_option("--settle", o.settle, "periods a swapped-in controller answers before it asks for promotion")
       ->check(CLI::PositiveNumber);
-  app.add_option("--out", out_dir, "output folder for report.json and trace.csv");
-  app.add_option("--disturbance", disturbance, "on: friction and model uncertainty as in the scenario; off: none")
+  app.add_option("--fault", o.faults, "silent:ID@P+N, nan:ID@P+N, drop-state@P+N, drop-reference@P+N (repeatable)");
+  app.add_option("--trajectory", o.trajectory, "1 = mixed sine, 2 = triangle")->check(CLI::IsMember({1, 2}));
+  app.add_option("--duration", o.duration_s, "simulated seconds (default: the scenario's)")->check(CLI::PositiveNumber);
+  app.add_option("--out", o.out, "output folder for report.json and trace.csv");
+  app.add_option("--disturbance", o.disturbance, "on: friction and model uncertainty as in the scenario; off: none")
       ->check(CLI::IsMember({"on", "off"}));
-  app.add_flag("--quiet", quiet, "print nothing on success");
-  app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
+  app.add_flag("--quiet", o.quiet, "print nothing on success");
+  app.add_option("--set", o.overrides, "override a scenario value: dotted.key=value (repeatable)");
   CLI11_PARSE(app, argc, argv);
-
   try {
-    scara::Scenario scenario = scara::load_scenario_file(scara::resolve_scenario_path(scenario_name, scenario_dir),
-                                                         scara::parse_overrides(overrides));
-    if (disturbance == "off") scara::disable_disturbance(scenario);
-    if (duration_s <= 0.0) duration_s = scenario.duration_s;
-
-    std::filesystem::create_directories(out_dir);
-    scara::ScaraPlant plant(scenario.plant);
-    auto controller = scara::make_controller(controller_kind, scenario);
-    const scara::TrajectoryGenerator reference = scara::make_trajectory(trajectory, scenario);
-    scara::TraceWriter trace(out_dir + "/trace.csv");
-
-    const auto periods = scara::period_count(duration_s, scenario.control_period_s);
-    const scara::LoopResult result = scara::run_closed_loop(
-        plant, *controller, reference, scenario.initial_state, scenario.control_period_s, periods,
-        [&](const scara::LoopSample& s) { trace.write(s.time_s, s.state->position, s.reference->position, *s.torque); });
-    trace.flush();
-
-    const scara::RunDescription run{scenario.name, controller_kind, trajectory, "inproc", disturbance == "on"};
-    nlohmann::json report = scara::make_report(run, result.metrics, result.periods);
-    report["diverged"] = result.diverged;
-    if (result.diverged) report["diverged_at_s"] = result.diverged_at_s;
-    report["adaptive_weight_norm"] = controller->adaptive_weight_norm();
-    report["plant_solver_fallbacks"] = plant.fallback_steps();
-    scara::write_report(out_dir + "/report.json", report);
-    if (!quiet) print_summary(run, result, out_dir);
-    return result.diverged ? 3 : 0;
+    return run(o);
   } catch (const std::exception& error) {
     spdlog::error("{}", error.what());
     return 2;

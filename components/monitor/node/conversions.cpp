@@ -1,5 +1,7 @@
 #include "conversions.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "monitor_node.hpp"
@@ -50,6 +52,33 @@ PlantFigures from_msg(const msg::Metrics& m) noexcept {
   f.plant_solver_fallbacks = m.plant_solver_fallbacks();
   f.latency_samples = m.latency_samples();
   f.latency_ns = {m.latency_p50_ns(), m.latency_p90_ns(), m.latency_p99_ns(), m.latency_p999_ns(), m.latency_max_ns()};
+  DecisionFigures& d = f.decisions;
+  d.deadline_misses = m.deadline_misses();
+  d.served_by_standby = m.served_by_standby();
+  d.promotion_requests = m.promotion_requests();
+  d.final_active_id = m.final_active_id();
+  d.command_loss.hold_periods = m.hold_periods();
+  d.command_loss.ramp_periods = m.ramp_periods();
+  d.held_periods = m.held_periods();
+  d.ramped_periods = m.ramped_periods();
+  d.stopped_periods = m.stopped_periods();
+  d.stop_period = m.command_loss_stop_period();
+  const std::size_t count = std::min<std::size_t>(m.event_count(), m.events().size());
+  for (std::size_t i = 0; i < count; ++i) {
+    const msg::ArbitrationRecord& r = m.events()[i];
+    loop::ArbitrationEvent e;
+    e.kind = r.kind() == 1 ? loop::EventKind::kSwap : loop::EventKind::kFailover;
+    e.period = r.period();
+    e.from = r.from_id();
+    e.to = r.to_id();
+    e.torque_step = r.torque_step();
+    e.last_from_period = r.last_from_period();
+    e.first_served_period = r.first_served_period();
+    e.missed_periods = r.missed_periods();
+    e.takeover_ns = r.takeover_ns();
+    d.events.push_back(e);
+  }
+  f.lockstep_watchdog_expiries = m.lockstep_watchdog_expiries();
   return f;
 }
 

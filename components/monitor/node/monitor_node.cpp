@@ -82,6 +82,7 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
   status_listener_ = std::make_unique<Listener<msg::ControllerStatus>>(*this);
   metrics_listener_ = std::make_unique<Listener<msg::Metrics>>(*this);
   arbitration_listener_ = std::make_unique<Listener<msg::ArbitrationStatus>>(*this);
+  decision_listener_ = std::make_unique<Listener<msg::LoopDecision>>(*this);
   participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_monitor");
   auto& p = *participant_;
   const std::string& deep = config_.monitor_reader_profile;
@@ -89,6 +90,7 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
   p.reader(p.topic(config_.reference, TypeSupport(new msg::JointReferencePubSubType())), deep,
            reference_listener_.get());
   p.reader(p.topic(config_.command, TypeSupport(new msg::TorqueCommandPubSubType())), deep, command_listener_.get());
+  p.reader(p.topic(config_.decision, TypeSupport(new msg::LoopDecisionPubSubType())), deep, decision_listener_.get());
   p.reader(p.topic(config_.controller_status, TypeSupport(new msg::ControllerStatusPubSubType())),
            config_.controller_status.reader_profile, status_listener_.get());
   if (!options_.watch) {  // a watcher must not take part in the lockstep flow control
@@ -108,6 +110,7 @@ void MonitorNode::on_sample(const msg::ArbitrationStatus& sample) {
 }
 
 std::int32_t MonitorNode::active_for_locked(std::uint64_t k) const {
+  if (recorded_active_ >= 0) return recorded_active_;
   std::int32_t active = config_.accepted_controller_ids.front();
   for (const auto& [since, id] : arbitration_) {
     if (since <= k) active = id;
@@ -179,7 +182,7 @@ void MonitorNode::on_sample(const msg::TorqueCommand& sample) {
   const auto& ids = config_.accepted_controller_ids;
   if (std::find(ids.begin(), ids.end(), sample.controller_id()) == ids.end()) return;
   if (!msg::torque_is_finite(sample)) return;
-  if (!msg::torque_is_within(sample, config_.command_torque_bound)) return;  // the plant rejects it too
+  if (!msg::torque_is_within(sample, scenario_.loop.command_torque_bound)) return;  // the plant rejects it too
   std::lock_guard<std::mutex> lock(mutex_);
   ++commands_seen_;
   timing_.on_command(sample.controller_id(), compute_time_of(sample));
@@ -198,7 +201,17 @@ void MonitorNode::on_sample(const msg::TorqueCommand& sample) {
   answer.torque = torque_of(sample);
   answer.adaptive_weight_norm = sample.adaptive_weight_norm();
   row.has_command = true;
-  newest_command_state_ = std::max(newest_command_state_, static_cast<std::int64_t>(sample.state_seq()));
+}
+
+void MonitorNode::on_sample(const msg::LoopDecision& sample) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (sample.seq() < next_row_) return;
+  Row& row = row_locked(sample.seq());
+  row.has_decision = true;
+  row.applied_id = sample.controller_id();
+  row.active_id = sample.active_controller_id();
+  row.mode = sample.mode();
+  for (int j = 0; j < kJointCount; ++j) row.applied(j) = sample.torque()[j];
 }
 
 void MonitorNode::on_sample(const msg::ControllerStatus& sample) {
@@ -234,20 +247,17 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
   if (!started_ && !force) return;
   while (next_row_ < limit && next_row_ < rows_seen_) {
     Row& row = row_locked(next_row_);
-    // The applied answer: the active's; if it is not (yet) there, wait until newer commands show
-    // the loop went on without it (a miss or a standby's answer), then take the first other one.
-    const std::int32_t active = active_for_locked(next_row_);
-    const Answer* chosen = nullptr;
-    for (int i = 0; i < row.answer_count; ++i) {
-      if (row.answers[static_cast<std::size_t>(i)].id == active) chosen = &row.answers[static_cast<std::size_t>(i)];
-    }
-    const bool moved_on = newest_command_state_ > static_cast<std::int64_t>(next_row_) + 2;
-    if (chosen == nullptr && row.answer_count > 0 && (moved_on || force)) chosen = &row.answers[0];
-    const bool answered = chosen != nullptr || moved_on;
-    if (!force && !(row.has_state && row.has_reference && answered)) return;
-    if (chosen != nullptr) {
-      held_torque_ = chosen->torque;  // else: the plant held the previous command (deadline miss)
-      last_weight_norm_ = chosen->adaptive_weight_norm;
+    if (!force && !(row.has_state && row.has_reference && row.has_decision)) return;
+    if (row.has_decision) {
+      held_torque_ = row.applied;  // the plant's word for what it applied in this period
+      recorded_active_ = row.active_id;
+      for (int i = 0; i < row.answer_count; ++i) {
+        if (row.answers[static_cast<std::size_t>(i)].id == row.applied_id) {
+          last_weight_norm_ = row.answers[static_cast<std::size_t>(i)].adaptive_weight_norm;
+        }
+      }
+    } else {
+      ++missing_decision_;  // lost: the trace repeats the previous torque for it
     }
     if (!row.has_state && missing_state_++ == 0) first_missing_state_ = static_cast<std::int64_t>(next_row_);
     if (!row.has_reference) ++missing_reference_;
@@ -428,7 +438,7 @@ nlohmann::json MonitorNode::run() {
   // Complete: this monitor (with the rows it resumed) saw every period from 0 on.
   // ... and none of them was lost (a gap the straggler timeout gave up on is not "complete").
   report["complete"] = complete && recording_from_ == resume_next_ && !trace_->failed() &&
-                       missing_state_ + missing_reference_ == 0;
+                       missing_state_ + missing_reference_ + missing_decision_ == 0;
   report["plant_final_report"] = final_.has_value();
   report["diverged"] = f.diverged;
   if (f.diverged) report["diverged_at_s"] = f.diverged_at_s;
@@ -439,8 +449,9 @@ nlohmann::json MonitorNode::run() {
   report["deadline_miss_detail"] = {{"max_consecutive", f.max_consecutive_misses},
                                     {"last_period", f.last_miss_period},
                                     {"answered_after_longest_gap", f.answered_after_longest_gap}};
-  report["lost_samples"] = missing_state_ + missing_reference_;
+  report["lost_samples"] = missing_state_ + missing_reference_ + missing_decision_;
   report["lost_samples_detail"] = {{"state", missing_state_}, {"reference", missing_reference_},
+                                   {"decision", missing_decision_},
                                    {"first_missing_state", first_missing_state_}};
   report["release_slips"] = {{"count", f.release_slips}, {"slipped_periods", f.slipped_periods}};
   report["rejected_commands"] = {{"non_finite", f.rejected_non_finite},
@@ -448,6 +459,11 @@ nlohmann::json MonitorNode::run() {
                                  {"unknown_controller", f.rejected_unknown_controller},
                                  {"late", f.rejected_late},
                                  {"out_of_range", f.rejected_out_of_range}};
+  if (final_) {  // the plant's own record of its decisions (over DDS, in the final Metrics)
+    report["arbitration"] = arbitration_json(f.decisions, period_s_, f.clock_mode == 2);
+    report["command_loss"] = command_loss_json(f.decisions, period_s_);
+    report["lockstep_watchdog_expiries"] = f.lockstep_watchdog_expiries;
+  }
   const auto us = [](std::int64_t ns) { return static_cast<double>(ns) / 1e3; };
   report["loop_latency_us"] = {{"p50", us(f.latency_ns[0])},  {"p90", us(f.latency_ns[1])},
                                {"p99", us(f.latency_ns[2])},  {"p999", us(f.latency_ns[3])},

@@ -10,11 +10,10 @@
 // deadline_misses.csv. Live view: status.json rewritten atomically every second and one status
 // line in the log. It may join late (--watch, or a restarted monitor with --resume): it starts at
 // the oldest period the writers' histories still hold and says so (docs/report-schema.md).
-// Several controllers (hot swap / failover, docs/deployment.md): each row keeps the answer of
-// every controller; the trace's torque is the answer of the controller the plant applies for that
-// period as announced by its ArbitrationStatus samples, or (a missed or standby-served period)
-// the first other valid answer. The main loop writes live_monitor.json (rows, current tracking
-// error) every 250 ms for deploy/launch's status line.
+// What the plant applied is the plant's word, not a guess: a row is complete with state k,
+// reference k and the plant's LoopDecision k (whose answer it applied, or held/ramped/stopped, and
+// the torque), and the trace's torque is that decision's. The main loop writes live_monitor.json
+// (rows, current tracking error, active controller) every 250 ms for deploy/launch's status line.
 
 #include <array>
 #include <cstdint>
@@ -52,6 +51,8 @@ struct PlantFigures {
   std::uint64_t plant_solver_fallbacks = 0;
   std::uint64_t latency_samples = 0;
   std::array<std::int64_t, 5> latency_ns{};  // p50, p90, p99, p99.9, max
+  DecisionFigures decisions;                 // arbitration events, command loss
+  std::uint64_t lockstep_watchdog_expiries = 0;
 };
 
 struct Options {
@@ -92,13 +93,15 @@ class MonitorNode {
     double adaptive_weight_norm = 0.0;
   };
   struct Row {
-    bool has_state = false, has_reference = false, has_command = false;
+    bool has_state = false, has_reference = false, has_command = false, has_decision = false;
+    JointVector applied = JointVector::Zero();  // LoopDecision k: the torque the plant applied
+    std::int32_t applied_id = -1, active_id = -1, mode = 0;
     JointVector position = JointVector::Zero();
     JointVector desired = JointVector::Zero();
     std::array<Answer, kAnswersPerRow> answers{};
     int answer_count = 0;
   };
-  std::int32_t active_for_locked(std::uint64_t k) const;
+  std::int32_t active_for_locked(std::uint64_t k) const;  // before any decision: the arbitration samples
   void write_live_locked();
 
   void on_sample(const msg::JointState& sample);
@@ -107,6 +110,7 @@ class MonitorNode {
   void on_sample(const msg::ControllerStatus& sample);
   void on_sample(const msg::Metrics& sample);
   void on_sample(const msg::ArbitrationStatus& sample);
+  void on_sample(const msg::LoopDecision& sample);
   Row& row_locked(std::uint64_t k);
   // Emits rows in order while they are complete (or `force`, up to `limit`).
   void drain_locked(bool force, std::uint64_t limit);
@@ -130,11 +134,11 @@ class MonitorNode {
   std::uint64_t rows_seen_ = 0;            // highest period any sample named + 1
   Row discarded_row_;                      // where samples for already-written periods go
   std::uint64_t next_row_ = 0;
-  std::int64_t newest_command_state_ = -1;
   JointVector held_torque_ = JointVector::Zero();
   double last_weight_norm_ = 0.0;
   TrackingMetrics metrics_;
-  std::uint64_t missing_state_ = 0, missing_reference_ = 0, commands_seen_ = 0, duplicates_ = 0;
+  std::uint64_t missing_state_ = 0, missing_reference_ = 0, missing_decision_ = 0, commands_seen_ = 0, duplicates_ = 0;
+  std::int32_t recorded_active_ = -1;  // the plant's active after the newest recorded row
   std::int64_t first_missing_state_ = -1;
   std::optional<PlantFigures> final_;
   std::optional<msg::ControllerStatus> status_;
@@ -169,6 +173,7 @@ class MonitorNode {
   std::unique_ptr<Listener<msg::ControllerStatus>> status_listener_;
   std::unique_ptr<Listener<msg::Metrics>> metrics_listener_;
   std::unique_ptr<Listener<msg::ArbitrationStatus>> arbitration_listener_;
+  std::unique_ptr<Listener<msg::LoopDecision>> decision_listener_;
   std::unique_ptr<dds::Participant> participant_;
   eprosima::fastdds::dds::DataWriter* progress_writer_ = nullptr;
   msg::MonitorStatus progress_msg_;

@@ -15,6 +15,45 @@
 
 namespace scara {
 
+nlohmann::json arbitration_json(const DecisionFigures& f, double period_s, bool wall_clock) {
+  nlohmann::json events = nlohmann::json::array();
+  for (const loop::ArbitrationEvent& e : f.events) {
+    events.push_back({{"kind", e.kind == loop::EventKind::kSwap ? "swap" : "failover"},
+                      {"period", e.period},
+                      {"t_s", static_cast<double>(e.period) * period_s},
+                      {"from", e.from},
+                      {"to", e.to},
+                      {"torque_step", e.torque_step},
+                      {"last_from_period", e.last_from_period},
+                      {"first_served_period", e.first_served_period},
+                      {"missed_periods", e.missed_periods},
+                      {"takeover_ms", wall_clock && e.takeover_ns >= 0 ? nlohmann::json(static_cast<double>(e.takeover_ns) / 1e6)
+                                                                       : nlohmann::json(nullptr)}});
+  }
+  return {{"final_active_id", f.final_active_id},
+          {"served_by_standby", f.served_by_standby},
+          {"promotion_requests", f.promotion_requests},
+          {"events", events}};
+}
+
+nlohmann::json command_loss_json(const DecisionFigures& f, double period_s) {
+  const bool stopped = f.stop_period >= 0;
+  const int budget = f.command_loss.hold_periods + f.command_loss.ramp_periods;
+  return {{"hold_periods", f.command_loss.hold_periods},
+          {"ramp_periods", f.command_loss.ramp_periods},
+          {"held_periods", f.held_periods},
+          {"ramped_periods", f.ramped_periods},
+          {"stopped_periods", f.stopped_periods},
+          {"safe_stop", stopped},
+          {"safe_stop_period", stopped ? nlohmann::json(f.stop_period) : nlohmann::json(nullptr)},
+          {"safe_stop_t_s", stopped ? nlohmann::json(static_cast<double>(f.stop_period) * period_s) : nlohmann::json(nullptr)},
+          {"reason", stopped ? nlohmann::json("no accepted command for " + std::to_string(budget) +
+                                              " periods (hold " + std::to_string(f.command_loss.hold_periods) +
+                                              ", ramp " + std::to_string(f.command_loss.ramp_periods) +
+                                              "): torque off, latched")
+                             : nlohmann::json(nullptr)}};
+}
+
 nlohmann::json make_report(const RunDescription& run, const TrackingMetrics& metrics,
                            std::int64_t periods) {
   nlohmann::json joints = nlohmann::json::array();

@@ -1,5 +1,6 @@
 #include "conversions.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "plant_node.hpp"
@@ -30,6 +31,19 @@ JointVector torque_of(const msg::TorqueCommand& command) noexcept {
   return torque;
 }
 
+void to_msg(std::int64_t period, double sim_time_s, std::int64_t send_time_ns, const loop::PeriodDecision& decision,
+            const loop::CommandLossPolicy::Output& applied, std::int32_t active_id, msg::LoopDecision& out) noexcept {
+  const bool from_answer = applied.mode == loop::CommandMode::kApplied;
+  out.seq(static_cast<std::uint64_t>(period));
+  out.sim_time_s(sim_time_s);
+  out.send_time_ns(send_time_ns);
+  out.controller_id(from_answer ? decision.controller_id : -1);
+  out.mode(static_cast<std::int32_t>(applied.mode));
+  out.from_standby(from_answer && decision.from_standby);
+  out.active_controller_id(active_id);
+  for (int j = 0; j < kJointCount; ++j) out.torque()[j] = applied.torque(j);
+}
+
 void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& out) noexcept {
   out.seq(figures.periods);
   out.sim_time_s(figures.sim_time_s);
@@ -58,6 +72,33 @@ void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& 
   out.latency_p99_ns(figures.latency.p99_ns);
   out.latency_p999_ns(figures.latency.p999_ns);
   out.latency_max_ns(figures.latency.max_ns);
+  out.served_by_standby(figures.served_by_standby);
+  out.promotion_requests(figures.promotion_requests);
+  out.final_active_id(figures.final_active_id);
+  out.hold_periods(figures.command_loss.hold_periods);
+  out.ramp_periods(figures.command_loss.ramp_periods);
+  out.held_periods(figures.held_periods);
+  out.ramped_periods(figures.ramped_periods);
+  out.stopped_periods(figures.stopped_periods);
+  out.command_loss_stop_period(figures.command_loss_stop_period);
+  out.lockstep_watchdog_expiries(figures.watchdog_expiries);
+  const std::size_t capacity = out.events().size();
+  const std::size_t count = std::min(capacity, figures.events.size());
+  out.event_count(static_cast<std::uint32_t>(count));
+  out.events_dropped(static_cast<std::uint32_t>(figures.events.size() - count));
+  for (std::size_t i = 0; i < count; ++i) {
+    const loop::ArbitrationEvent& e = figures.events[i];
+    msg::ArbitrationRecord& r = out.events()[i];
+    r.kind(static_cast<std::int32_t>(e.kind));
+    r.period(e.period);
+    r.from_id(e.from);
+    r.to_id(e.to);
+    r.torque_step(e.torque_step);
+    r.last_from_period(e.last_from_period);
+    r.first_served_period(e.first_served_period);
+    r.missed_periods(e.missed_periods);
+    r.takeover_ns(e.takeover_ns);
+  }
 }
 
 }  // namespace scara::plant_node

@@ -4,6 +4,8 @@
 #include <cstdint>
 
 #include "scara/common/types.hpp"
+#include "scara/loop/arbiter.hpp"
+#include "scara/loop/command_loss.hpp"
 #include "scara_msgs.h"
 
 namespace scara::plant_node {
@@ -16,6 +18,9 @@ void to_msg(const JointState& state, std::uint64_t period, double sim_time_s, st
 void set_timing(std::int64_t previous_latency_ns, std::uint64_t misses_before, std::int64_t wake_late_ns,
                 msg::JointState& out) noexcept;
 JointVector torque_of(const msg::TorqueCommand& command) noexcept;
+// LoopDecision k: whose answer the plant applied and how (the torque as applied, before saturation).
+void to_msg(std::int64_t period, double sim_time_s, std::int64_t send_time_ns, const loop::PeriodDecision& decision,
+            const loop::CommandLossPolicy::Output& applied, std::int32_t active_id, msg::LoopDecision& out) noexcept;
 void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& out) noexcept;
 
 }  // namespace scara::plant_node

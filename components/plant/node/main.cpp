@@ -91,12 +91,13 @@ int main(int argc, char** argv) {
   app.add_option("--failover-after", options.failover_after_periods,
                  "promote a standby after this many periods unanswered by the active (default: the config's)")
       ->check(CLI::Range(1, 1000));
-  app.add_option("--failover-timeout", options.failover_timeout_s,
-                 "lockstep: seconds the active may be silent before a standby's answer is applied")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--standby-grace", options.standby_grace_s,
-                 "lockstep: seconds to wait for live standbys once the active has answered")
-      ->check(CLI::NonNegativeNumber);
+  app.add_option("--launched-controllers", options.launched_controller_ids,
+                 "lockstep: the controller ids launched with the plant, waited for every period (default: the active)")
+      ->delimiter(',');
+  std::vector<std::string> fault_specs;
+  app.add_option("--fault", fault_specs,
+                 "the run's injected faults (silent:ID@P+N, nan:ID@P+N, drop-state@P+N, drop-reference@P+N): in "
+                 "lockstep the plant does not wait for the answers they suppress");
   app.add_option("--standby-eligible-after", options.standby_eligible_after,
                  "a standby serves a period only after this many answers (default: the config's)")
       ->check(CLI::Range(1, 1000000));
@@ -131,6 +132,7 @@ int main(int argc, char** argv) {
     options.duration_s = duration_s > 0.0 ? duration_s : scenario.duration_s;
     options.domain = scara::dds::resolve_domain(domain, config);
     options.wake_early_s = wake_early_us * 1e-6;
+    options.faults = scara::loop::FaultSchedule::parse(fault_specs);
 
     scara::plant_node::PlantNode node(scenario, config, options);
     spdlog::info("scara_plant: domain {}, clock {}, {} s, waiting for peers", options.domain, clock, options.duration_s);
@@ -199,16 +201,28 @@ int main(int argc, char** argv) {
                    "(re-anchored, not run back to back)",
                    f.release_slips, f.slipped_periods);
     }
+    if (f.held_periods + f.ramped_periods > 0) {
+      spdlog::warn("scara_plant: command loss: {} periods held, {} ramped towards zero (hold {}, ramp {})",
+                   f.held_periods, f.ramped_periods, f.command_loss.hold_periods, f.command_loss.ramp_periods);
+    }
+    if (f.controller_silent) {
+      spdlog::error("scara_plant: {} time(s) a launched controller left a period unanswered for {} s (lockstep "
+                    "watchdog); the loop went on without it",
+                    f.watchdog_expiries, options.lockstep_timeout_s);
+    }
     if (f.diverged) {
       spdlog::error("scara_plant: state diverged at t = {:.3f} s: stopped safely, no further torque applied",
                     f.diverged_at_s);
       return 3;
     }
-    if (f.controller_silent) {
-      spdlog::error("scara_plant: no command answered state {} within {} s (lockstep watchdog)", f.periods,
-                    options.lockstep_timeout_s);
-      return 5;
+    if (f.command_loss_stop_period >= 0) {
+      spdlog::error("scara_plant: SAFE STOP at period {} (t = {:.3f} s): no accepted command for {} periods; torque "
+                    "off and brakes closed, latched for the rest of the run",
+                    f.command_loss_stop_period, static_cast<double>(f.command_loss_stop_period) * period_s,
+                    f.command_loss.hold_periods + f.command_loss.ramp_periods);
+      return 3;
     }
+    if (f.controller_silent) return 5;
     if (f.interrupted) spdlog::warn("scara_plant: stopped by signal after {} periods", f.periods);
     return 0;
   } catch (const std::exception& error) {

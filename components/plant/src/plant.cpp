@@ -203,6 +203,12 @@ void ScaraPlant::reset(const JointState& initial) {
   state_ = initial;
   applied_torque_.setZero();
   diverged_ = false;
+  braked_ = false;
+}
+
+void ScaraPlant::engage_brakes() noexcept {
+  braked_ = true;
+  state_.velocity.setZero();
 }
 
 void ScaraPlant::step(const JointVector& torque, double period_s) noexcept {
@@ -212,6 +218,11 @@ void ScaraPlant::step(const JointVector& torque, double period_s) noexcept {
     applied_torque_(j) = std::isfinite(torque(j)) ? std::clamp(torque(j), -limit, limit) : 0.0;
   }
   if (diverged_) return;  // a diverged state is held, not integrated further
+  if (braked_) {           // brakes closed: the arm stands still, only time goes on
+    applied_torque_.setZero();
+    state_.time_s += period_s;
+    return;
+  }
   const int substeps = parameters_.substeps;
   const double h = period_s / substeps;
   const double start = state_.time_s;

@@ -28,4 +28,16 @@ TrajectoryGenerator make_trajectory(int trajectory, const Scenario& scenario) {
   return TrajectoryGenerator(static_cast<TrajectoryKind>(trajectory), scenario.trajectories);
 }
 
+loop::ArbiterParameters make_arbiter_parameters(const Scenario& scenario, std::vector<std::int32_t> controller_ids,
+                                                std::int32_t initial_active) {
+  loop::ArbiterParameters p;
+  p.controller_ids = std::move(controller_ids);
+  p.initial_active = initial_active;
+  p.failover_after_periods = scenario.loop.failover_after_periods;
+  p.standby_eligible_after = scenario.loop.standby_eligible_after;
+  p.torque_bound = scenario.loop.command_torque_bound;
+  loop::validate(p);
+  return p;
+}
+
 }  // namespace scara

@@ -297,6 +297,17 @@ void apply_override(const std::string& path, YAML::Node root, const ScenarioOver
 
 }  // namespace
 
+void read_loop(const Reader& r, LoopParameters& loop) {
+  r.expect_keys({"command_loss", "failover_after_periods", "standby_eligible_after", "command_torque_bound"});
+  const Reader loss = r.child("command_loss");
+  loss.expect_keys({"hold_periods", "ramp_periods"});
+  loop.command_loss.hold_periods = loss.integer("hold_periods", 0, 1000000);
+  loop.command_loss.ramp_periods = loss.integer("ramp_periods", 1, 1000000);
+  loop.failover_after_periods = static_cast<std::uint64_t>(r.integer("failover_after_periods", 1, 1000));
+  loop.standby_eligible_after = static_cast<std::uint64_t>(r.integer("standby_eligible_after", 1, 1000000));
+  loop.command_torque_bound = r.number("command_torque_bound", kPositive, "must be finite and > 0 [N m, N]");
+}
+
 Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
   YAML::Node root;
   try {
@@ -309,7 +320,7 @@ Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioO
   for (const auto& override_ : overrides) apply_override(path, root, override_);
   const Reader r(path, root);
   r.expect_keys({"name", "description", "control_period_s", "duration_s", "initial_state", "model", "plant",
-                 "controllers", "trajectories"});
+                 "controllers", "trajectories", "loop"});
   Scenario s;
   s.source_path = path;
   s.name = r.string("name");
@@ -325,6 +336,7 @@ Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioO
   read_controllers(r.child("controllers"), s);
   s.dsc.nominal_model = s.plant.model;
   read_trajectories(r.child("trajectories"), s.trajectories);
+  read_loop(r.child("loop"), s.loop);
   // Backstop: the cores' own validators (they cover cross-field rules too).
   if (auto error = validate(s.plant)) r.fail("plant", *error);
   if (auto error = validate(s.dsc)) r.fail("controllers.dsc", *error);

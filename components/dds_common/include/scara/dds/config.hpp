@@ -38,16 +38,13 @@ struct DdsConfig {
   TopicConfig monitor_status;
   TopicConfig promotion;
   TopicConfig arbitration;
+  TopicConfig decision;
   std::string monitor_reader_profile;
   int reference_lookahead = 32;
   int lockstep_monitor_window = 128;
   std::vector<std::int32_t> accepted_controller_ids;
-  int failover_after_periods = 5;
-  int standby_eligible_after = 200;
-  // A command with any |torque| above this (N·m, N for joint 3) is rejected and counted as
-  // out_of_range by the plant, and ignored by the monitor: no drive of this arm can produce it, so
-  // it is a fault or an attack, not a command to saturate (docs/fault-campaign.md).
-  double command_torque_bound = 1.0e4;
+  // The loop decisions (failover, eligibility, torque bound, command loss) are the scenario's
+  // `loop:` section: the same in every mode (docs/loop-decisions.md).
 };
 
 // Throws ConfigError naming the file, the key and the rule.

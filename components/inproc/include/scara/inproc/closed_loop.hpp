@@ -1,16 +1,29 @@
 #pragma once
-// The in-process closed loop: trajgen, controller, plant and metrics cores joined by plain
-// function calls, no middleware. It defines the loop's semantics that the distributed
-// lockstep mode reproduces exactly:
-//
-//   for k = 0 … N−1, t_k = k T:
-//     state_k = plant state;  ref_k = x_1d(t_k);  τ_k = controller.update(t_k, state_k, ref_k)
-//     metrics += |q_k − q_d(t_k)|;  plant integrates over [t_k, t_k + T] holding τ_k.
+/// The in-process closed loop: trajgen, controllers, plant and metrics cores joined by plain
+/// function calls, no middleware. It defines the loop's semantics that the distributed lockstep
+/// mode reproduces to the last bit (faults, standbys and swaps included):
+///
+///   for k = 0 … N−1, t_k = k T:
+///     state_k = plant state;  ref_k = x_1d(t_k)
+///     every controller i that has joined and runs at k (loop::FaultSchedule):
+///         τ_i,k = controller_i.update(t_k, state_k, ref_k)       (non-finite under a nan fault)
+///     arbiter: open k (a pending promotion takes effect), offer every τ_i,k in id order, close k
+///         → the applied answer or none (loop::Arbiter)
+///     command loss: applied, held, ramped or stopped → τ_k (loop::CommandLossPolicy)
+///     metrics += |q_k − q_d(t_k)|;  plant integrates over [t_k, t_k + T] holding τ_k.
+///
+/// The same three cores decide in scara_plant; only the arrival of the answers differs.
 
 #include <cstdint>
 #include <functional>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "scara/controller/tracking_controller.hpp"
+#include "scara/loop/arbiter.hpp"
+#include "scara/loop/command_loss.hpp"
+#include "scara/loop/fault_schedule.hpp"
 #include "scara/monitor/tracking_metrics.hpp"
 #include "scara/plant/plant.hpp"
 #include "scara/trajgen/trajectory.hpp"
@@ -22,7 +35,24 @@ struct LoopSample {
   double time_s = 0.0;
   const JointState* state = nullptr;
   const JointReference* reference = nullptr;
-  const JointVector* torque = nullptr;  // as commanded; the plant saturates it
+  const JointVector* torque = nullptr;  ///< as applied (arbiter + command-loss policy); the plant saturates it
+  std::int32_t controller_id = -1;      ///< whose answer was applied; −1: none
+  loop::CommandMode mode = loop::CommandMode::kApplied;
+};
+
+/// One controller of the loop.
+struct LoopController {
+  std::int32_t id = 1;
+  TrackingController* controller = nullptr;
+  std::int64_t first_period = 0;  ///< answers from this period on (a swapped-in controller joins late)
+  std::int64_t promote_at = -1;   ///< asks for promotion before this period opens (−1: never)
+};
+
+/// Everything the loop decides with.
+struct LoopDecisions {
+  loop::ArbiterParameters arbiter;
+  loop::CommandLossParameters command_loss;
+  loop::FaultSchedule faults;
 };
 
 struct LoopResult {
@@ -30,10 +60,28 @@ struct LoopResult {
   std::int64_t periods = 0;
   bool diverged = false;
   double diverged_at_s = 0.0;
+  // The decisions (the same figures scara_plant reports).
+  std::uint64_t deadline_misses = 0;  ///< periods with no accepted answer
+  std::uint64_t max_consecutive_misses = 0;
+  std::uint64_t served_by_standby = 0;
+  std::uint64_t promotion_requests = 0;
+  std::int32_t final_active_id = -1;
+  loop::RejectionCounts rejected;
+  std::vector<loop::ArbitrationEvent> events;
+  std::uint64_t held_periods = 0, ramped_periods = 0, stopped_periods = 0;
+  std::int64_t command_loss_stop_period = -1;  ///< the latched stop's first period; −1: none
 };
 
 std::int64_t period_count(double duration_s, double period_s);
 
+/// N controllers, arbitrated, with faults. Throws std::invalid_argument on inconsistent input
+/// (no controller, an id the arbiter does not accept).
+LoopResult run_closed_loop(ScaraPlant& plant, std::span<const LoopController> controllers,
+                           const LoopDecisions& decisions, const TrajectoryGenerator& trajectory,
+                           const JointState& initial_state, double period_s, std::int64_t periods,
+                           const std::function<void(const LoopSample&)>& observer = {});
+
+/// One controller (id 1), no faults, default decisions: the paper's loop.
 LoopResult run_closed_loop(ScaraPlant& plant, TrackingController& controller,
                            const TrajectoryGenerator& trajectory, const JointState& initial_state,
                            double period_s, std::int64_t periods,

@@ -68,6 +68,12 @@ class ScaraPlant {
   // Advance one control period holding `torque` (saturated first). Allocation-free.
   void step(const JointVector& torque, double period_s) noexcept;
 
+  // The holding brakes close (the command-loss policy's latched stop, docs/loop-decisions.md):
+  // from now on the arm stands still where it is, q̇ = 0, whatever torque is commanded, as a
+  // SCARA's axis brakes hold it with the drives off. reset() releases them.
+  void engage_brakes() noexcept;
+  bool braked() const noexcept { return braked_; }
+
   const JointState& state() const noexcept { return state_; }
   const JointVector& applied_torque() const noexcept { return applied_torque_; }
   bool diverged() const noexcept { return diverged_; }
@@ -81,6 +87,7 @@ class ScaraPlant {
   JointState state_;
   JointVector applied_torque_ = JointVector::Zero();
   bool diverged_ = false;
+  bool braked_ = false;
   long fallback_steps_ = 0;
 };
 

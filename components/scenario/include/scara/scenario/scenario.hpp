@@ -3,6 +3,7 @@
 // The file format is documented in docs/scenarios.md; every key is required to be known, typed
 // and in range, and a violation stops the run with ScenarioError naming file, key and rule.
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "scara/common/types.hpp"
 #include "scara/controller/dsc_controller.hpp"
 #include "scara/controller/fadsc_controller.hpp"
+#include "scara/loop/command_loss.hpp"
 #include "scara/model/scara_model.hpp"
 #include "scara/plant/plant.hpp"
 #include "scara/trajgen/trajectory.hpp"
@@ -19,6 +21,15 @@ namespace scara {
 class ScenarioError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// The loop's decisions (docs/loop-decisions.md): the same in every mode, so they belong to the
+/// scenario, not to the deployment.
+struct LoopParameters {
+  loop::CommandLossParameters command_loss;     ///< loop.command_loss.{hold_periods, ramp_periods}
+  std::uint64_t failover_after_periods = 5;     ///< a standby that served this many periods in a row takes over
+  std::uint64_t standby_eligible_after = 200;   ///< answers before a standby may serve (settled filters)
+  double command_torque_bound = 1.0e4;          ///< |τ_j| above this is rejected as out of range, not saturated
 };
 
 struct Scenario {
@@ -32,6 +43,7 @@ struct Scenario {
   DscParameters dsc;
   FadscParameters fadsc;
   TrajectoryParameters trajectories;
+  LoopParameters loop;
 };
 
 // A command-line override "dotted.key=value", the value read as YAML (e.g. "controllers.fadsc.k=15",

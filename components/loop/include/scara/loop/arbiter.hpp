@@ -1,0 +1,186 @@
+#pragma once
+/// The arbiter: which controller's answer the plant applies in each period (hot swap and
+/// failover, docs/deployment.md). After ros2_control's controller manager, the decision of who
+/// owns the command interface is a small state machine applied at period boundaries; the
+/// requests that move it (a promotion, a silence) are inputs. Pure: no clock, no DDS, no lock, no
+/// allocation after construction. The plant node feeds it the answers its listener received, the
+/// in-process loop the answers its controllers computed; both then apply exactly the same rules.
+///
+/// One period k:
+///   open_period(k)    a pending promotion of id p takes effect (swap) if p answered k − 1;
+///   offer(answer)*    every answer that arrived, in arrival order, screened and registered;
+///   close_period()    the applied answer: the active's answer to k if it is there, else the
+///                     answer to k of the first eligible standby in controller-id order
+///                     (non-demoted ones first). Then failover: after F = failover_after_periods
+///                     consecutive periods that the active left unanswered while a standby served,
+///                     that standby becomes the active from k + 1 (F·demoted_failover_factor when
+///                     the serving standby was itself demoted by an earlier failover);
+///   applied(τ)        the torque the plant really applied (after the command-loss policy), for
+///                     the torque step of the period's events.
+///
+/// Rejections (each counted): an id not in the accepted list (unknown), a non-finite torque, a
+/// finite one with some |τ_j| > torque_bound (out of range), an answer to a period other than the
+/// open one or a second answer to it (stale), the active's first answer to a period already
+/// closed (late). A standby is eligible once it has given standby_eligible_after accepted answers
+/// (its filters have settled); one demoted by a failover must give that many more first, so a
+/// stalled controller that resumes does not take control straight back.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "scara/common/types.hpp"
+
+namespace scara::loop {
+
+inline constexpr int kMaxControllers = 8;
+inline constexpr int kMaxEvents = 64;
+
+struct ArbiterParameters {
+  std::vector<std::int32_t> controller_ids;   ///< accepted ids, in standby priority order (≤ kMaxControllers)
+  std::int32_t initial_active = -1;           ///< −1: the first accepted id
+  std::uint64_t failover_after_periods = 5;   ///< F ≥ 1
+  std::uint64_t standby_eligible_after = 200; ///< answers before a standby may serve
+  double torque_bound = 1.0e4;                ///< |τ_j| above this is out of range
+  std::uint64_t demoted_failover_factor = 20;
+  std::int64_t swap_window_periods = 10;      ///< a swap's missed_periods counts misses in [period, period + this)
+};
+
+/// Throws std::invalid_argument naming the parameter and the rule.
+void validate(const ArbiterParameters& parameters);
+
+enum class Verdict : std::int32_t {
+  kAccepted = 0,
+  kUnknownController,
+  kNonFinite,
+  kOutOfRange,
+  kStale,
+  kLate,
+};
+
+/// One controller's answer to one state.
+struct Answer {
+  std::int32_t controller_id = -1;
+  std::uint64_t state_seq = 0;             ///< the period it answers
+  JointVector torque = JointVector::Zero();
+  std::int64_t received_ns = 0;            ///< when it arrived (the caller's clock; 0 in-process)
+};
+
+/// The rules that need no loop state (unknown id, non-finite, out of range); safe to call from
+/// any thread. kAccepted means "not rejected by these rules".
+Verdict screen(const ArbiterParameters& parameters, const Answer& answer) noexcept;
+
+enum class EventKind : std::int32_t { kSwap = 1, kFailover = 2 };
+
+/// One change of the active controller.
+struct ArbitrationEvent {
+  EventKind kind = EventKind::kSwap;
+  std::int64_t period = 0;                ///< the first period with `to` as the active
+  std::int32_t from = -1, to = -1;
+  double torque_step = 0.0;               ///< max_j |τ_applied(period) − τ_applied(period − 1)| (failover: at its last standby-served period)
+  std::int64_t last_from_period = -1;     ///< the last period applied from `from`
+  std::int64_t first_served_period = -1;  ///< failover: the first period a standby served
+  std::uint64_t missed_periods = 0;       ///< swap: misses in the window; failover: misses since last_from_period
+  std::int64_t takeover_ns = -1;          ///< failover: state sent for last_from_period + 1 → the standby's answer received
+};
+
+struct RejectionCounts {
+  std::uint64_t unknown_controller = 0, non_finite = 0, out_of_range = 0, stale = 0, late = 0;
+};
+
+/// The decision of one period.
+struct PeriodDecision {
+  std::int64_t period = -1;
+  std::int32_t controller_id = -1;  ///< whose answer is applied; −1: none
+  bool from_standby = false;
+  JointVector torque = JointVector::Zero();  ///< that answer (zero when none)
+  std::int64_t received_ns = -1;
+};
+
+class Arbiter {
+ public:
+  explicit Arbiter(ArbiterParameters parameters);  ///< throws std::invalid_argument
+  void reset() noexcept;
+
+  /// Period k opens; its state was sent at `state_send_ns`. Returns true if a swap took effect.
+  bool open_period(std::int64_t period, std::int64_t state_send_ns) noexcept;
+  /// An answer that arrived (before or after close_period of the open period).
+  Verdict offer(const Answer& answer) noexcept;
+  /// A promotion request for `controller_id`; an id that is not accepted is ignored. Counted.
+  void request_promotion(std::int32_t controller_id) noexcept;
+  /// Closes the open period and decides.
+  PeriodDecision close_period() noexcept;
+  /// The torque the plant applied in the period just closed (after the command-loss policy).
+  void applied(const JointVector& torque) noexcept;
+  /// Ends the run: a swap event still in its window is recorded.
+  void finish() noexcept;
+
+  // Queries (the lockstep plant waits on these; tests read them).
+  std::int32_t active() const noexcept { return active_; }
+  std::int64_t open() const noexcept { return open_; }
+  bool closed() const noexcept { return closed_; }
+  /// Has `controller_id` an accepted answer to the open period?
+  bool answered(std::int32_t controller_id) const noexcept;
+  bool eligible(std::int32_t controller_id) const noexcept;
+  bool registered(std::int32_t controller_id) const noexcept;
+  std::uint64_t answers(std::int32_t controller_id) const noexcept;
+  bool accepts(std::int32_t controller_id) const noexcept { return index_of(controller_id) >= 0; }
+  std::int32_t pending_promotion() const noexcept { return requested_; }
+
+  const ArbiterParameters& parameters() const noexcept { return parameters_; }
+  const RejectionCounts& rejections() const noexcept { return rejected_; }
+  std::uint64_t misses() const noexcept { return misses_; }  ///< periods closed with no answer applied
+  std::uint64_t max_consecutive_misses() const noexcept { return max_consecutive_; }
+  std::int64_t last_miss_period() const noexcept { return last_miss_period_; }
+  std::int64_t longest_gap_end() const noexcept { return longest_gap_end_; }
+  std::uint64_t served_by_standby() const noexcept { return served_by_standby_; }
+  std::uint64_t promotion_requests() const noexcept { return promotion_requests_; }
+  int event_count() const noexcept { return event_count_; }
+  const ArbitrationEvent& event(int i) const noexcept { return events_[static_cast<std::size_t>(i)]; }
+
+ private:
+  struct Slot {
+    bool registered = false;
+    std::uint64_t answers = 0;       // accepted answers so far
+    std::uint64_t eligible_at = 0;   // after a demotion: answers needed before serving again
+    bool demoted = false;
+    std::int64_t answered_period = -1;  // the newest period it answered
+    JointVector torque = JointVector::Zero();
+    std::int64_t received_ns = 0;
+  };
+  static constexpr std::size_t kSendRing = 4096;
+
+  int index_of(std::int32_t controller_id) const noexcept;
+  bool eligible_index(int index) const noexcept;
+  void record(const ArbitrationEvent& event) noexcept;
+
+  ArbiterParameters parameters_;
+  std::array<Slot, kMaxControllers> slots_{};
+  std::array<std::int64_t, kSendRing> send_ns_{};
+  std::array<ArbitrationEvent, kMaxEvents> events_{};
+  int event_count_ = 0;
+  RejectionCounts rejected_;
+
+  std::int32_t active_ = -1;
+  std::int32_t requested_ = -1;
+  std::int64_t open_ = -1;
+  bool closed_ = true;
+  bool swapped_now_ = false;
+  bool swap_pending_ = false;
+  ArbitrationEvent swap_event_;
+  bool failover_now_ = false;
+  ArbitrationEvent failover_event_;
+  JointVector last_applied_ = JointVector::Zero();
+
+  std::uint64_t active_silent_ = 0;       // consecutive periods without the active's answer
+  std::int64_t last_active_period_ = -1;  // the last period applied from the active
+  std::int64_t first_served_ = -1;        // first standby-served period of the current silence
+  std::int64_t first_served_ns_ = -1;
+  std::uint64_t silent_misses_ = 0;
+
+  std::uint64_t misses_ = 0, consecutive_ = 0, max_consecutive_ = 0;
+  std::int64_t last_miss_period_ = -1, longest_gap_end_ = -1;
+  std::uint64_t served_by_standby_ = 0, promotion_requests_ = 0;
+};
+
+}  // namespace scara::loop

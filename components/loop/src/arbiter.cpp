@@ -1,0 +1,291 @@
+#include "scara/loop/arbiter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace scara::loop {
+
+void validate(const ArbiterParameters& p) {
+  if (p.controller_ids.empty()) throw std::invalid_argument("loop.accepted_controller_ids: must not be empty");
+  if (p.controller_ids.size() > static_cast<std::size_t>(kMaxControllers)) {
+    throw std::invalid_argument("loop.accepted_controller_ids: at most " + std::to_string(kMaxControllers) + " ids");
+  }
+  for (std::size_t i = 0; i < p.controller_ids.size(); ++i) {
+    if (p.controller_ids[i] < 0) throw std::invalid_argument("loop.accepted_controller_ids: ids must be >= 0");
+    for (std::size_t j = 0; j < i; ++j) {
+      if (p.controller_ids[i] == p.controller_ids[j]) {
+        throw std::invalid_argument("loop.accepted_controller_ids: id " + std::to_string(p.controller_ids[i]) +
+                                    " appears twice");
+      }
+    }
+  }
+  if (p.initial_active >= 0 &&
+      std::find(p.controller_ids.begin(), p.controller_ids.end(), p.initial_active) == p.controller_ids.end()) {
+    throw std::invalid_argument("--active-controller: id " + std::to_string(p.initial_active) +
+                                " is not an accepted controller id");
+  }
+  if (p.failover_after_periods < 1) throw std::invalid_argument("loop.failover_after_periods: must be >= 1");
+  if (p.standby_eligible_after < 1) throw std::invalid_argument("loop.standby_eligible_after: must be >= 1");
+  if (!(p.torque_bound > 0.0)) throw std::invalid_argument("loop.command_torque_bound: must be > 0");
+  if (p.demoted_failover_factor < 1) throw std::invalid_argument("demoted_failover_factor: must be >= 1");
+  if (p.swap_window_periods < 1) throw std::invalid_argument("swap_window_periods: must be >= 1");
+}
+
+Verdict screen(const ArbiterParameters& p, const Answer& answer) noexcept {
+  if (std::find(p.controller_ids.begin(), p.controller_ids.end(), answer.controller_id) == p.controller_ids.end()) {
+    return Verdict::kUnknownController;
+  }
+  for (int j = 0; j < kJointCount; ++j) {
+    if (!std::isfinite(answer.torque(j))) return Verdict::kNonFinite;
+  }
+  for (int j = 0; j < kJointCount; ++j) {
+    if (!(std::abs(answer.torque(j)) <= p.torque_bound)) return Verdict::kOutOfRange;
+  }
+  return Verdict::kAccepted;
+}
+
+Arbiter::Arbiter(ArbiterParameters parameters) : parameters_(std::move(parameters)) {
+  validate(parameters_);
+  if (parameters_.initial_active < 0) parameters_.initial_active = parameters_.controller_ids.front();
+  reset();
+}
+
+void Arbiter::reset() noexcept {
+  slots_ = {};
+  send_ns_.fill(0);
+  event_count_ = 0;
+  rejected_ = {};
+  active_ = parameters_.initial_active;
+  requested_ = -1;
+  open_ = -1;
+  closed_ = true;
+  swapped_now_ = swap_pending_ = failover_now_ = false;
+  last_applied_.setZero();
+  active_silent_ = 0;
+  last_active_period_ = first_served_ = first_served_ns_ = -1;
+  silent_misses_ = 0;
+  misses_ = consecutive_ = max_consecutive_ = 0;
+  last_miss_period_ = longest_gap_end_ = -1;
+  served_by_standby_ = promotion_requests_ = 0;
+}
+
+int Arbiter::index_of(std::int32_t controller_id) const noexcept {
+  for (std::size_t i = 0; i < parameters_.controller_ids.size(); ++i) {
+    if (parameters_.controller_ids[i] == controller_id) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+bool Arbiter::answered(std::int32_t controller_id) const noexcept {
+  const int i = index_of(controller_id);
+  return i >= 0 && open_ >= 0 && slots_[static_cast<std::size_t>(i)].answered_period == open_;
+}
+
+bool Arbiter::eligible_index(int index) const noexcept {
+  const Slot& slot = slots_[static_cast<std::size_t>(index)];
+  return slot.answers >= std::max(slot.eligible_at, parameters_.standby_eligible_after);
+}
+
+bool Arbiter::eligible(std::int32_t controller_id) const noexcept {
+  const int i = index_of(controller_id);
+  return i >= 0 && eligible_index(i);
+}
+
+bool Arbiter::registered(std::int32_t controller_id) const noexcept {
+  const int i = index_of(controller_id);
+  return i >= 0 && slots_[static_cast<std::size_t>(i)].registered;
+}
+
+std::uint64_t Arbiter::answers(std::int32_t controller_id) const noexcept {
+  const int i = index_of(controller_id);
+  return i < 0 ? 0 : slots_[static_cast<std::size_t>(i)].answers;
+}
+
+void Arbiter::record(const ArbitrationEvent& event) noexcept {
+  if (event_count_ >= kMaxEvents) return;
+  events_[static_cast<std::size_t>(event_count_++)] = event;
+}
+
+void Arbiter::request_promotion(std::int32_t controller_id) noexcept {
+  ++promotion_requests_;
+  if (index_of(controller_id) >= 0) requested_ = controller_id;
+}
+
+bool Arbiter::open_period(std::int64_t period, std::int64_t state_send_ns) noexcept {
+  open_ = period;
+  closed_ = false;
+  swapped_now_ = false;
+  failover_now_ = false;
+  send_ns_[static_cast<std::size_t>(period) % kSendRing] = state_send_ns;
+  const int requested = index_of(requested_);
+  if (requested >= 0 && requested_ != active_ && period > 0 &&
+      slots_[static_cast<std::size_t>(requested)].answered_period == period - 1) {
+    if (swap_pending_) record(swap_event_);
+    swap_event_ = ArbitrationEvent{};
+    swap_event_.kind = EventKind::kSwap;
+    swap_event_.period = period;
+    swap_event_.from = active_;
+    swap_event_.to = requested_;
+    swap_event_.last_from_period = last_active_period_;
+    swap_pending_ = true;
+    swapped_now_ = true;
+    slots_[static_cast<std::size_t>(requested)].demoted = false;  // asked for: trusted again
+    active_ = requested_;
+    active_silent_ = 0;
+    first_served_ = -1;
+    silent_misses_ = 0;
+  }
+  if (requested_ >= 0 && requested_ == active_) requested_ = -1;
+  return swapped_now_;
+}
+
+Verdict Arbiter::offer(const Answer& answer) noexcept {
+  const Verdict screened = screen(parameters_, answer);
+  switch (screened) {
+    case Verdict::kUnknownController: ++rejected_.unknown_controller; return screened;
+    case Verdict::kNonFinite: ++rejected_.non_finite; return screened;
+    case Verdict::kOutOfRange: ++rejected_.out_of_range; return screened;
+    default: break;
+  }
+  Slot& slot = slots_[static_cast<std::size_t>(index_of(answer.controller_id))];
+  const bool is_active = answer.controller_id == active_;
+  const auto seq = static_cast<std::int64_t>(answer.state_seq);
+  if (open_ < 0 || seq != open_ || slot.answered_period == open_) {
+    // The active's first answer to a period already closed is late; anything else is stale
+    // (old, duplicate, or for a period not yet opened).
+    if (seq < open_ && slot.answered_period < seq && is_active) {
+      ++rejected_.late;
+      return Verdict::kLate;
+    }
+    ++rejected_.stale;
+    return Verdict::kStale;
+  }
+  // An answer to the open period. Once the period is closed it is not applied, but it still proves
+  // its controller alive (it counts towards eligibility and a pending promotion); the active's
+  // is counted late.
+  slot.registered = true;
+  slot.answered_period = open_;
+  slot.torque = answer.torque;
+  slot.received_ns = answer.received_ns;
+  ++slot.answers;
+  if (closed_ && is_active) {
+    ++rejected_.late;
+    return Verdict::kLate;
+  }
+  return Verdict::kAccepted;
+}
+
+PeriodDecision Arbiter::close_period() noexcept {
+  closed_ = true;
+  PeriodDecision decision;
+  decision.period = open_;
+  const int active_index = index_of(active_);
+  int applied = -1;
+  if (active_index >= 0 && slots_[static_cast<std::size_t>(active_index)].answered_period == open_) {
+    applied = active_index;
+  } else {
+    const int count = static_cast<int>(parameters_.controller_ids.size());
+    for (int pass = 0; pass < 2 && applied < 0; ++pass) {
+      for (int i = 0; i < count && applied < 0; ++i) {
+        const Slot& slot = slots_[static_cast<std::size_t>(i)];
+        if (slot.demoted != (pass == 1)) continue;  // demoted standbys serve last
+        if (i != active_index && slot.answered_period == open_ && eligible_index(i)) applied = i;
+      }
+    }
+  }
+  if (applied >= 0) {
+    const Slot& slot = slots_[static_cast<std::size_t>(applied)];
+    decision.controller_id = parameters_.controller_ids[static_cast<std::size_t>(applied)];
+    decision.from_standby = applied != active_index;
+    decision.torque = slot.torque;
+    decision.received_ns = slot.received_ns;
+    consecutive_ = 0;
+    if (decision.from_standby) ++served_by_standby_;
+  } else {
+    ++misses_;
+    last_miss_period_ = open_;
+    if (++consecutive_ > max_consecutive_) {
+      max_consecutive_ = consecutive_;
+      longest_gap_end_ = open_;
+    }
+    if (swap_pending_) ++swap_event_.missed_periods;
+  }
+  if (applied >= 0 && applied == active_index) {
+    active_silent_ = 0;
+    last_active_period_ = open_;
+    first_served_ = -1;
+    silent_misses_ = 0;
+    return decision;
+  }
+  ++active_silent_;
+  if (applied < 0) {
+    ++silent_misses_;
+    return decision;
+  }
+  if (first_served_ < 0) {
+    first_served_ = open_;
+    first_served_ns_ = decision.received_ns;
+  }
+  const std::uint64_t needed = slots_[static_cast<std::size_t>(applied)].demoted
+                                   ? parameters_.demoted_failover_factor * parameters_.failover_after_periods
+                                   : parameters_.failover_after_periods;
+  if (active_silent_ < needed) return decision;
+  // Failover: the serving standby becomes the active from the next period.
+  if (swap_pending_) {
+    record(swap_event_);
+    swap_pending_ = false;
+  }
+  failover_event_ = ArbitrationEvent{};
+  failover_event_.kind = EventKind::kFailover;
+  failover_event_.period = open_ + 1;
+  failover_event_.from = active_;
+  failover_event_.to = decision.controller_id;
+  failover_event_.last_from_period = last_active_period_;
+  failover_event_.first_served_period = first_served_;
+  failover_event_.missed_periods = silent_misses_;
+  const std::int64_t first_unanswered = last_active_period_ + 1;
+  failover_event_.takeover_ns = first_served_ns_ - send_ns_[static_cast<std::size_t>(first_unanswered) % kSendRing];
+  failover_now_ = true;
+  if (active_index >= 0) {
+    Slot& demoted = slots_[static_cast<std::size_t>(active_index)];
+    demoted.eligible_at = demoted.answers + parameters_.standby_eligible_after;
+    demoted.demoted = true;
+  }
+  slots_[static_cast<std::size_t>(applied)].demoted = false;
+  active_ = decision.controller_id;
+  active_silent_ = 0;
+  last_active_period_ = open_;
+  first_served_ = -1;
+  silent_misses_ = 0;
+  return decision;
+}
+
+void Arbiter::applied(const JointVector& torque) noexcept {
+  const double step = (torque - last_applied_).cwiseAbs().maxCoeff();
+  last_applied_ = torque;
+  if (swapped_now_) swap_event_.torque_step = step;
+  if (failover_now_) {
+    failover_event_.torque_step = step;
+    record(failover_event_);
+    failover_now_ = false;
+  }
+  if (swap_pending_ && open_ + 1 >= swap_event_.period + parameters_.swap_window_periods) {
+    record(swap_event_);
+    swap_pending_ = false;
+  }
+}
+
+void Arbiter::finish() noexcept {
+  if (failover_now_) {
+    record(failover_event_);
+    failover_now_ = false;
+  }
+  if (swap_pending_) {
+    record(swap_event_);
+    swap_pending_ = false;
+  }
+}
+
+}  // namespace scara::loop

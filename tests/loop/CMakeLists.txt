@@ -1,0 +1,5 @@
+# Unit tests of the loop's decision cores (no DDS, no clock): transition by transition.
+scara_add_test(arbiter_test SOURCES arbiter_test.cpp LIBS scara::loop_core LABELS core)
+scara_add_test(command_loss_test SOURCES command_loss_test.cpp LIBS scara::loop_core LABELS core)
+scara_add_test(release_schedule_test SOURCES release_schedule_test.cpp LIBS scara::loop_core LABELS core)
+scara_add_test(fault_schedule_test SOURCES fault_schedule_test.cpp LIBS scara::loop_core LABELS core)

@@ -1,0 +1,243 @@
+// Arbiter: every transition of docs/deployment.md's arbitration, fed with made-up answers.
+#include "scara/loop/arbiter.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <vector>
+
+namespace scara::loop {
+namespace {
+
+JointVector tau(double v) { return JointVector::Constant(v); }
+
+ArbiterParameters params(std::uint64_t eligible_after = 3, std::uint64_t failover_after = 5) {
+  ArbiterParameters p;
+  p.controller_ids = {1, 2, 3};
+  p.standby_eligible_after = eligible_after;
+  p.failover_after_periods = failover_after;
+  return p;
+}
+
+// One period: open, every listed controller answers with torque = its id + k/1000, close, apply.
+PeriodDecision period(Arbiter& arbiter, std::int64_t k, const std::vector<std::int32_t>& answering) {
+  arbiter.open_period(k, 1000 * k);
+  for (const std::int32_t id : answering) {
+    EXPECT_EQ(arbiter.offer({id, static_cast<std::uint64_t>(k), tau(id + k / 1000.0), 1000 * k + 10 * id}),
+              Verdict::kAccepted)
+        << "id " << id << " period " << k;
+  }
+  const PeriodDecision decision = arbiter.close_period();
+  arbiter.applied(decision.controller_id >= 0 ? decision.torque : JointVector::Zero());
+  return decision;
+}
+
+TEST(Arbiter, TheFirstAcceptedIdIsActiveAndItsAnswerIsApplied) {
+  Arbiter arbiter(params());
+  EXPECT_EQ(arbiter.active(), 1);
+  const auto d = period(arbiter, 0, {2, 1});
+  EXPECT_EQ(d.controller_id, 1);
+  EXPECT_FALSE(d.from_standby);
+  EXPECT_EQ(d.torque, tau(1));
+  EXPECT_EQ(d.received_ns, 10);
+}
+
+TEST(Arbiter, ScreensUnknownNonFiniteAndOutOfRange) {
+  Arbiter arbiter(params());
+  arbiter.open_period(0, 0);
+  EXPECT_EQ(arbiter.offer({9, 0, tau(1), 0}), Verdict::kUnknownController);
+  JointVector nan = tau(1);
+  nan(2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(arbiter.offer({1, 0, nan, 0}), Verdict::kNonFinite);
+  nan(2) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(arbiter.offer({1, 0, nan, 0}), Verdict::kNonFinite);
+  EXPECT_EQ(arbiter.offer({1, 0, tau(2e4), 0}), Verdict::kOutOfRange);
+  EXPECT_EQ(screen(arbiter.parameters(), {1, 0, tau(1e4), 0}), Verdict::kAccepted) << "the bound itself is allowed";
+  EXPECT_FALSE(arbiter.answered(1)) << "a rejected answer never registers";
+  EXPECT_EQ(arbiter.close_period().controller_id, -1);
+  const auto& r = arbiter.rejections();
+  EXPECT_EQ(r.unknown_controller, 1u);
+  EXPECT_EQ(r.non_finite, 2u);
+  EXPECT_EQ(r.out_of_range, 1u);
+}
+
+TEST(Arbiter, StaleDuplicateFutureAndLate) {
+  Arbiter arbiter(params());
+  period(arbiter, 0, {1, 2});
+  arbiter.open_period(1, 0);
+  EXPECT_EQ(arbiter.offer({1, 2, tau(1), 0}), Verdict::kStale) << "not yet published";
+  EXPECT_EQ(arbiter.offer({2, 0, tau(1), 0}), Verdict::kStale) << "old, already answered";
+  EXPECT_EQ(arbiter.offer({1, 1, tau(1), 0}), Verdict::kAccepted);
+  EXPECT_EQ(arbiter.offer({1, 1, tau(5), 0}), Verdict::kStale) << "duplicate";
+  arbiter.close_period();
+  EXPECT_EQ(arbiter.offer({2, 1, tau(2), 0}), Verdict::kAccepted) << "a standby after close proves itself alive";
+  arbiter.open_period(2, 0);
+  arbiter.close_period();  // nobody answered 2
+  arbiter.open_period(3, 0);
+  EXPECT_EQ(arbiter.offer({1, 2, tau(1), 0}), Verdict::kLate) << "the active's first answer to a closed period";
+  EXPECT_EQ(arbiter.offer({2, 2, tau(1), 0}), Verdict::kStale) << "a standby's is just stale";
+  EXPECT_EQ(arbiter.rejections().late, 1u);
+  EXPECT_EQ(arbiter.rejections().stale, 4u);
+}
+
+TEST(Arbiter, ActivesAnswerAfterCloseIsLateButCountsAsAlive) {
+  Arbiter arbiter(params());
+  arbiter.open_period(0, 0);
+  const auto d = arbiter.close_period();
+  EXPECT_EQ(d.controller_id, -1);
+  EXPECT_EQ(arbiter.offer({1, 0, tau(1), 0}), Verdict::kLate);
+  EXPECT_EQ(arbiter.answers(1), 1u);
+  EXPECT_EQ(arbiter.misses(), 1u);
+}
+
+TEST(Arbiter, UnsettledStandbyDoesNotServeASettledOneDoes) {
+  Arbiter arbiter(params(3));
+  period(arbiter, 0, {2});  // active 1 silent, standby 2 has 1 answer: not eligible
+  EXPECT_EQ(arbiter.misses(), 1u);
+  period(arbiter, 1, {1, 2});
+  const auto d = period(arbiter, 2, {2});  // third answer: eligible
+  EXPECT_EQ(d.controller_id, 2);
+  EXPECT_TRUE(d.from_standby);
+  EXPECT_EQ(arbiter.served_by_standby(), 1u);
+  EXPECT_EQ(arbiter.active(), 1) << "one period served is not a failover";
+}
+
+TEST(Arbiter, StandbysServeInIdOrder) {
+  Arbiter arbiter(params(1));
+  period(arbiter, 0, {3, 2, 1});
+  EXPECT_EQ(period(arbiter, 1, {3, 2}).controller_id, 2);
+}
+
+TEST(Arbiter, FailoverAfterFUnansweredPeriodsWithItsFigures) {
+  Arbiter arbiter(params(1, 5));
+  for (int k = 0; k < 10; ++k) period(arbiter, k, {1, 2});
+  period(arbiter, 10, {});  // a miss first
+  for (int k = 11; k < 14; ++k) EXPECT_EQ(period(arbiter, k, {2}).controller_id, 2);
+  EXPECT_EQ(arbiter.active(), 1);
+  EXPECT_EQ(arbiter.event_count(), 0);
+  period(arbiter, 14, {2});  // the fifth unanswered period
+  EXPECT_EQ(arbiter.active(), 2);
+  ASSERT_EQ(arbiter.event_count(), 1);
+  const ArbitrationEvent& e = arbiter.event(0);
+  EXPECT_EQ(e.kind, EventKind::kFailover);
+  EXPECT_EQ(e.period, 15);
+  EXPECT_EQ(e.from, 1);
+  EXPECT_EQ(e.to, 2);
+  EXPECT_EQ(e.last_from_period, 9);
+  EXPECT_EQ(e.first_served_period, 11);
+  EXPECT_EQ(e.missed_periods, 1u);
+  EXPECT_EQ(e.takeover_ns, (1000 * 11 + 20) - 1000 * 10) << "state of period 10 sent -> standby's answer to 11";
+  EXPECT_NEAR(e.torque_step, 0.001, 1e-12) << "2.013 -> 2.014";
+  EXPECT_FALSE(period(arbiter, 15, {2, 1}).from_standby);
+}
+
+TEST(Arbiter, NoFailoverWithoutAServingStandby) {
+  Arbiter arbiter(params(1, 2));
+  for (int k = 0; k < 10; ++k) period(arbiter, k, {});
+  EXPECT_EQ(arbiter.active(), 1);
+  EXPECT_EQ(arbiter.misses(), 10u);
+  EXPECT_EQ(arbiter.max_consecutive_misses(), 10u);
+  EXPECT_EQ(arbiter.longest_gap_end(), 9);
+  EXPECT_EQ(arbiter.last_miss_period(), 9);
+}
+
+TEST(Arbiter, DemotedControllerReEarnsEligibilityAndServesLast) {
+  Arbiter arbiter(params(2, 2));
+  for (int k = 0; k < 3; ++k) period(arbiter, k, {1, 2, 3});
+  period(arbiter, 3, {2, 3});
+  period(arbiter, 4, {2, 3});
+  ASSERT_EQ(arbiter.active(), 2);
+  EXPECT_FALSE(arbiter.eligible(1)) << "demoted: needs standby_eligible_after more answers";
+  period(arbiter, 5, {1, 2, 3});
+  period(arbiter, 6, {1, 2, 3});
+  EXPECT_TRUE(arbiter.eligible(1));
+  EXPECT_EQ(period(arbiter, 7, {1, 3}).controller_id, 3) << "a demoted standby serves after the others";
+  EXPECT_EQ(period(arbiter, 8, {1}).controller_id, 1) << "but rather than a miss";
+}
+
+TEST(Arbiter, DemotedStandbyTakesOverOnlyAfterTheLongerSilence) {
+  ArbiterParameters p = params(1, 2);
+  p.controller_ids = {1, 2};
+  p.demoted_failover_factor = 3;
+  Arbiter arbiter(p);
+  period(arbiter, 0, {1, 2});
+  period(arbiter, 1, {2});
+  period(arbiter, 2, {2});
+  ASSERT_EQ(arbiter.active(), 2);  // 1 demoted
+  period(arbiter, 3, {1, 2});
+  for (int k = 4; k < 9; ++k) period(arbiter, k, {1});
+  EXPECT_EQ(arbiter.active(), 2) << "5 < 3 * 2 periods";
+  period(arbiter, 9, {1});
+  EXPECT_EQ(arbiter.active(), 1);
+}
+
+TEST(Arbiter, PromotionSwapsAtTheNextPeriodOnlyIfTheRequestedAnsweredTheLastOne) {
+  Arbiter arbiter(params(1));
+  period(arbiter, 0, {1, 2});
+  arbiter.request_promotion(7);  // not accepted: ignored, counted
+  arbiter.request_promotion(3);  // 3 has not answered period 0
+  EXPECT_FALSE(arbiter.open_period(1, 0));
+  EXPECT_EQ(arbiter.pending_promotion(), 3) << "stays pending";
+  arbiter.offer({1, 1, tau(1), 0});
+  arbiter.offer({3, 1, tau(30), 0});
+  arbiter.applied(arbiter.close_period().torque);
+  EXPECT_TRUE(arbiter.open_period(2, 0));
+  EXPECT_EQ(arbiter.active(), 3);
+  EXPECT_EQ(arbiter.pending_promotion(), -1);
+  arbiter.offer({3, 2, tau(31), 0});
+  arbiter.applied(arbiter.close_period().torque);
+  for (int k = 3; k < 12; ++k) period(arbiter, k, k == 4 ? std::vector<std::int32_t>{} : std::vector<std::int32_t>{3});
+  ASSERT_EQ(arbiter.event_count(), 1);
+  const ArbitrationEvent& e = arbiter.event(0);
+  EXPECT_EQ(e.kind, EventKind::kSwap);
+  EXPECT_EQ(e.period, 2);
+  EXPECT_EQ(e.from, 1);
+  EXPECT_EQ(e.to, 3);
+  EXPECT_EQ(e.last_from_period, 1);
+  EXPECT_DOUBLE_EQ(e.torque_step, 30.0);
+  EXPECT_EQ(e.missed_periods, 1u) << "the miss at 4 is in [2, 12)";
+  EXPECT_EQ(arbiter.promotion_requests(), 2u);
+}
+
+TEST(Arbiter, SwapStillInItsWindowIsRecordedAtFinish) {
+  Arbiter arbiter(params(1));
+  period(arbiter, 0, {1, 2});
+  arbiter.request_promotion(2);
+  period(arbiter, 1, {1, 2});
+  EXPECT_EQ(arbiter.active(), 2);
+  EXPECT_EQ(arbiter.event_count(), 0);
+  arbiter.finish();
+  EXPECT_EQ(arbiter.event_count(), 1);
+}
+
+TEST(Arbiter, ResetForgetsEverything) {
+  Arbiter arbiter(params(1, 1));
+  period(arbiter, 0, {2});
+  ASSERT_EQ(arbiter.active(), 2);
+  arbiter.reset();
+  EXPECT_EQ(arbiter.active(), 1);
+  EXPECT_EQ(arbiter.event_count(), 0);
+  EXPECT_EQ(arbiter.answers(2), 0u);
+}
+
+TEST(Arbiter, BadParametersAreRefusedWithTheKey) {
+  ArbiterParameters p = params();
+  p.controller_ids = {};
+  EXPECT_THROW(Arbiter{p}, std::invalid_argument);
+  p.controller_ids = {1, 1};
+  EXPECT_THROW(Arbiter{p}, std::invalid_argument);
+  p = params();
+  p.initial_active = 9;
+  try {
+    Arbiter arbiter(p);
+    FAIL();
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("id 9"), std::string::npos);
+  }
+  p = params();
+  p.failover_after_periods = 0;
+  EXPECT_THROW(Arbiter{p}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace scara::loop
