@@ -12,14 +12,14 @@
 namespace scara {
 namespace {
 
-struct Run {
+struct LoopRun {
   LoopResult result;
   std::vector<JointVector> torque;
   std::vector<std::int32_t> applied_id;
   std::vector<loop::CommandMode> mode;
 };
 
-Run run(const std::vector<std::string>& kinds, const std::vector<std::string>& faults, std::int64_t periods,
+LoopRun run_loop(const std::vector<std::string>& kinds, const std::vector<std::string>& faults, std::int64_t periods,
         std::int64_t swap_join = -1, const std::string& swap_kind = "dsc", std::int64_t settle = 1000) {
   const Scenario scenario = load_scenario_file(SCARA_SOURCE_DIR "/deploy/scenarios/default.yaml");
   std::vector<std::unique_ptr<TrackingController>> owned;
@@ -39,7 +39,7 @@ Run run(const std::vector<std::string>& kinds, const std::vector<std::string>& f
                                 loop::FaultSchedule::parse(faults)};
   ScaraPlant plant(scenario.plant);
   const TrajectoryGenerator trajectory = make_trajectory(1, scenario);
-  Run r;
+  LoopRun r;
   r.result = run_closed_loop(plant, controllers, decisions, trajectory, scenario.initial_state,
                              scenario.control_period_s, periods, [&](const LoopSample& s) {
                                r.torque.push_back(*s.torque);
@@ -55,20 +55,20 @@ TEST(InprocFaults, OneControllerNoFaultEqualsTheSingleControllerLoop) {
   ScaraPlant plant(scenario.plant);
   const LoopResult single = run_closed_loop(plant, *controller, make_trajectory(1, scenario), scenario.initial_state,
                                             scenario.control_period_s, 3000);
-  const Run n = run({"fadsc"}, {}, 3000);
+  const LoopRun n = run_loop({"fadsc"}, {}, 3000);
   EXPECT_EQ(single.metrics.iae(), n.result.metrics.iae());
   EXPECT_EQ(n.result.deadline_misses, 0u);
 }
 
 TEST(InprocFaults, StandbyDoesNotChangeTheRunUntilItServes) {
-  const Run one = run({"fadsc"}, {}, 3000);
-  const Run two = run({"fadsc", "dsc"}, {}, 3000);
+  const LoopRun one = run_loop({"fadsc"}, {}, 3000);
+  const LoopRun two = run_loop({"fadsc", "dsc"}, {}, 3000);
   EXPECT_EQ(one.result.metrics.iae(), two.result.metrics.iae());
   EXPECT_EQ(two.result.served_by_standby, 0u);
 }
 
 TEST(InprocFaults, SilentActiveStandbyServesFromTheFirstPeriodAndTakesOverAfterF) {
-  const Run r = run({"fadsc", "fadsc"}, {"silent:1@2000+50"}, 2600);
+  const LoopRun r = run_loop({"fadsc", "fadsc"}, {"silent:1@2000+50"}, 2600);
   EXPECT_EQ(r.applied_id[1999], 1);
   for (int k = 2000; k < 2005; ++k) EXPECT_EQ(r.applied_id[static_cast<std::size_t>(k)], 2) << k;
   ASSERT_EQ(r.result.events.size(), 1u);
@@ -81,7 +81,7 @@ TEST(InprocFaults, SilentActiveStandbyServesFromTheFirstPeriodAndTakesOverAfterF
 
 TEST(InprocFaults, SilentOnlyControllerHoldThenRampThenLatchedStop) {
   const int H = 20, R = 50;
-  const Run r = run({"fadsc"}, {"silent:1@2000+500"}, 3000);
+  const LoopRun r = run_loop({"fadsc"}, {"silent:1@2000+500"}, 3000);
   const JointVector last = r.torque[1999];
   for (int k = 2000; k < 2000 + H; ++k) {
     EXPECT_EQ(r.mode[static_cast<std::size_t>(k)], loop::CommandMode::kHeld) << k;
@@ -102,7 +102,7 @@ TEST(InprocFaults, SilentOnlyControllerHoldThenRampThenLatchedStop) {
 }
 
 TEST(InprocFaults, NonFiniteAnswersAreRejectedAndTheStandbyServes) {
-  const Run r = run({"fadsc", "fadsc"}, {"nan:1@3000+20"}, 3200);
+  const LoopRun r = run_loop({"fadsc", "fadsc"}, {"nan:1@3000+20"}, 3200);
   EXPECT_EQ(r.result.rejected.non_finite, 20u);
   EXPECT_EQ(r.applied_id[3000], 2);
   ASSERT_EQ(r.result.events.size(), 1u);
@@ -111,14 +111,14 @@ TEST(InprocFaults, NonFiniteAnswersAreRejectedAndTheStandbyServes) {
 }
 
 TEST(InprocFaults, DroppedStatesLeaveThePeriodsUnanswered) {
-  const Run r = run({"fadsc"}, {"drop-state@3000+5"}, 3100);
+  const LoopRun r = run_loop({"fadsc"}, {"drop-state@3000+5"}, 3100);
   EXPECT_EQ(r.result.deadline_misses, 5u);
   for (int k = 3000; k < 3005; ++k) EXPECT_EQ(r.mode[static_cast<std::size_t>(k)], loop::CommandMode::kHeld);
   EXPECT_EQ(r.mode[3005], loop::CommandMode::kApplied);
 }
 
 TEST(InprocFaults, SwapInProcessTakesEffectAtJoinPlusSettle) {
-  const Run r = run({"fadsc"}, {}, 3000, 1000, "dsc", 500);
+  const LoopRun r = run_loop({"fadsc"}, {}, 3000, 1000, "dsc", 500);
   ASSERT_EQ(r.result.events.size(), 1u);
   EXPECT_EQ(r.result.events[0].kind, loop::EventKind::kSwap);
   EXPECT_EQ(r.result.events[0].period, 1500);

@@ -50,8 +50,13 @@ TEST(DefaultScenario, EachOfTheThreeChangesIsNeeded) {
   no_drive.plant.model.drive_inertia(3) = 0.0;
   no_drive.dsc.nominal_model.drive_inertia(3) = 0.0;
   const LoopResult diverging = test::run_scenario(no_drive, "fadsc", 1);
-  EXPECT_TRUE(diverging.diverged);
-  EXPECT_LT(diverging.diverged_at_s, 0.1);
+  // Its commands leave loop.command_torque_bound within a few periods: rejected, so the
+  // command-loss policy stops the arm safely (docs/loop-decisions.md) before the state diverges.
+  EXPECT_TRUE(diverging.diverged || diverging.command_loss_stop_period >= 0);
+  EXPECT_GT(diverging.rejected.out_of_range, 0u);
+  const double stopped_at = diverging.diverged ? diverging.diverged_at_s
+                                               : static_cast<double>(diverging.command_loss_stop_period) * 1e-3;
+  EXPECT_LT(stopped_at, 0.1);
 
   Scenario strong_leakage = base;  // change 2 undone
   strong_leakage.fadsc.leakage = 15.0;

@@ -253,6 +253,8 @@ const std::set<std::string> kAcceptedScenario = {
     // infinities that mean "no limit" (documented in the file)
     "plant.stroke_limits[0] -.inf", "plant.stroke_limits[0] negative", "plant.stroke_limits[0] zero",
     "plant.torque_limit[0] .inf",
+    // H = 0: no hold, the ramp starts at the first period without a command (docs/loop-decisions.md)
+    "loop.command_loss.hold_periods zero",
 };
 
 TEST(FaultConfigFuzz, ScenarioEveryKeyVariantIsRefusedNamingFileAndKey) {
