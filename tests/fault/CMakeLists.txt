@@ -25,3 +25,5 @@ scara_fault_test(fault_campaign_test 180)
 scara_fault_test(fault_config_fuzz_test 600 yaml-cpp)
 # Output folder read-only / full (domains 165..169), in a private mount namespace (root).
 scara_fault_test(fault_output_test 180)
+# Realtime command loss: the only controller SIGSTOPped (domain 178).
+scara_fault_test(command_loss_realtime_test 180)

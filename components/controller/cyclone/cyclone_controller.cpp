@@ -66,11 +66,11 @@ void CycloneControllerNode::request_promotion() {
   std::lock_guard<std::mutex> lock(mutex_);
   scara_msg_PromotionRequest request{};
   request.seq = ++promotion_seq_;
-  request.sim_time_s = last_answered_ < 0 ? 0.0 : static_cast<double>(last_answered_) * period_s_;
+  request.sim_time_s = pairing_.last_answered() < 0 ? 0.0 : static_cast<double>(pairing_.last_answered()) * period_s_;
   request.send_time_ns = dds::monotonic_ns();
   request.controller_id = options_.controller_id;
   dds_write(promotion_writer_, &request);
-  promotion_requested_after_ = last_answered_;
+  promotion_requested_after_ = pairing_.last_answered();
 #else
   throw cyclone::CycloneError("promotion request: this build's idl/scara_msgs.idl has no PromotionRequest (issue 4)");
 #endif
@@ -119,29 +119,17 @@ std::uint64_t CycloneControllerNode::commands_sent() const {
 
 void CycloneControllerNode::on_state(const scara_msg_JointState& state) {
   std::lock_guard<std::mutex> lock(mutex_);
-  ++states_received_;
-  const auto k = static_cast<std::int64_t>(state.seq);
-  if (k <= last_answered_) return;  // old or duplicate
-  const RefSlot& slot = ring_[static_cast<std::size_t>(k) % kRing];
-  if (slot.seq == k) {
-    answer_locked(state, slot.reference);
-    return;
+  if (const JointReference* reference = pairing_.on_state(static_cast<std::int64_t>(state.seq), state)) {
+    answer_locked(state, *reference);
   }
-  // Reference k not here yet: park the state (a newer state replaces an older parked one).
-  parked_ = true;
-  parked_state_ = state;
-  ++reference_waits_;
 }
 
 void CycloneControllerNode::on_reference(const scara_msg_JointReference& reference) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto k = static_cast<std::int64_t>(reference.seq);
-  RefSlot& slot = ring_[static_cast<std::size_t>(k) % kRing];
-  slot.seq = k;
-  slot.reference = from_msg(reference);
-  if (parked_ && static_cast<std::int64_t>(parked_state_.seq) == k) {
-    parked_ = false;
-    answer_locked(parked_state_, slot.reference);
+  if (const scara_msg_JointState* parked = pairing_.on_reference(k, from_msg(reference))) {
+    const scara_msg_JointState state = *parked;
+    answer_locked(state, pairing_.reference(k));
   }
 }
 
@@ -153,8 +141,7 @@ void CycloneControllerNode::answer_locked(const scara_msg_JointState& state, con
   // The command's seq is this controller's count of written commands: filled in when written.
   to_msg(torque, state, commands_sent_, options_.controller_id, controller_->adaptive_weight_norm(),
          dds::monotonic_ns(), command_msg_);
-  last_answered_ = k;
-  if (parked_ && static_cast<std::int64_t>(parked_state_.seq) <= k) parked_ = false;
+  pairing_.answered(k);
   if (writing_) write_command_locked();
 }
 
@@ -177,23 +164,23 @@ void CycloneControllerNode::write_status_locked(double sim_time_s) {
   status_msg_.send_time_ns = dds::monotonic_ns();
   status_msg_.controller_id = options_.controller_id;
   status_msg_.kind = options_.kind == "dsc" ? 1 : 2;
-  status_msg_.states_received = states_received_;
+  status_msg_.states_received = pairing_.states_received();
   status_msg_.commands_sent = commands_sent_;
-  status_msg_.reference_waits = reference_waits_;
+  status_msg_.reference_waits = pairing_.reference_waits();
   status_msg_.adaptive_weight_norm = controller_->adaptive_weight_norm();
   dds_write(status_writer_, &status_msg_);
 }
 
 void CycloneControllerNode::publish_status() {
   std::lock_guard<std::mutex> lock(mutex_);
-  write_status_locked(last_answered_ < 0 ? 0.0 : static_cast<double>(last_answered_) * period_s_);
+  write_status_locked(pairing_.last_answered() < 0 ? 0.0 : static_cast<double>(pairing_.last_answered()) * period_s_);
 }
 
 std::string CycloneControllerNode::promote() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (promoted_ || options_.role == Role::kActive) return "already active";
   promoted_ = true;
-  promoted_after_state_ = last_answered_;
+  promoted_after_state_ = pairing_.last_answered();
   std::string what;
   if (command_qos_.exclusive) {
     const int strength = options_.promoted_strength.value_or(command_qos_.strength.value_or(0) + 1000);
@@ -208,13 +195,13 @@ std::string CycloneControllerNode::promote() {
     what = "EXCLUSIVE ownership: command writer strength raised to " + std::to_string(strength);
   } else {
     writing_ = true;
-    what = "SHARED ownership: writing commands from state " + std::to_string(last_answered_ + 1);
+    what = "SHARED ownership: writing commands from state " + std::to_string(pairing_.last_answered() + 1);
   }
   // The newest computed answer has not been written by us: write it now (a lockstep plant may be
   // waiting for exactly this period; a realtime plant rejects it as stale if it was answered).
-  if (last_answered_ >= 0 && last_written_ < last_answered_) {
+  if (pairing_.last_answered() >= 0 && last_written_ < pairing_.last_answered()) {
     write_command_locked();
-    what += "; wrote the pending answer to state " + std::to_string(last_answered_);
+    what += "; wrote the pending answer to state " + std::to_string(pairing_.last_answered());
   }
   return what;
 }
@@ -228,11 +215,11 @@ nlohmann::json CycloneControllerNode::summary() const {
                       {"ownership", command_qos_.exclusive ? "EXCLUSIVE" : "SHARED"},
                       {"ownership_strength", command_qos_.strength.value_or(0)},
                       {"promoted", promoted_},
-                      {"states_received", states_received_},
+                      {"states_received", pairing_.states_received()},
                       {"updates", updates_},
                       {"commands_sent", commands_sent_},
-                      {"reference_waits", reference_waits_},
-                      {"last_answered_state", last_answered_},
+                      {"reference_waits", pairing_.reference_waits()},
+                      {"pairing_.last_answered()state", pairing_.last_answered()},
                       {"first_written_state", first_written_},
                       {"last_written_state", last_written_},
                       {"adaptive_weight_norm", controller_->adaptive_weight_norm()}};

@@ -2,9 +2,8 @@
 // scara_cyclone_controller's node: the Fast DDS controller node (components/controller/node/)
 // on Cyclone DDS's C API, with the same topics, types, QoS profiles and pairing:
 // every JointState k is answered with τ_k = update(t_k = k T, state_k, reference_k) from the
-// same TrackingController core (scara::make_controller). References arrive ahead into a ring
-// indexed by k; a state that arrives before its reference is parked and answered from the
-// reference listener when reference k lands; old or duplicate states are ignored. The command
+// same TrackingController core (scara::make_controller), paired by the same StateReferencePairing
+// core as the Fast DDS node (scara/controller/state_reference_pairing.hpp). The command
 // is computed and written inside the state listener (Cyclone's receive thread), guarded by one
 // mutex shared with the reference listener.
 //
@@ -35,6 +34,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cyclone_dds.hpp"
+#include "scara/controller/state_reference_pairing.hpp"
 #include "scara/controller/tracking_controller.hpp"
 #include "scara/dds/config.hpp"
 #include "scara/scenario/scenario.hpp"
@@ -83,7 +83,6 @@ class CycloneControllerNode {
   nlohmann::json summary() const;
 
  private:
-  static constexpr std::size_t kRing = 256;
   static void state_available(dds_entity_t reader, void* self);
   static void reference_available(dds_entity_t reader, void* self);
 
@@ -102,20 +101,13 @@ class CycloneControllerNode {
   double period_s_;
 
   mutable std::mutex mutex_;  // guards everything below
-  struct RefSlot {
-    std::int64_t seq = -1;
-    JointReference reference;
-  };
-  std::array<RefSlot, kRing> ring_{};
-  bool parked_ = false;
-  scara_msg_JointState parked_state_{};
-  std::int64_t last_answered_ = -1;   // newest state update() was run for
+  StateReferencePairing<scara_msg_JointState> pairing_;  // the same pairing core as the Fast DDS node
   std::int64_t last_written_ = -1;    // newest state whose command this controller wrote
   std::int64_t first_written_ = -1;
   bool writing_ = true;               // false: SHARED-ownership standby (computes, writes nothing)
   bool promoted_ = false;
   std::int64_t promoted_after_state_ = -1;
-  std::uint64_t states_received_ = 0, updates_ = 0, commands_sent_ = 0, reference_waits_ = 0, status_seq_ = 0;
+  std::uint64_t updates_ = 0, commands_sent_ = 0, status_seq_ = 0;
   scara_msg_TorqueCommand command_msg_{};
   scara_msg_ControllerStatus status_msg_{};
 

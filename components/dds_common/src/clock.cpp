@@ -5,6 +5,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <climits>
 
 namespace scara::dds {
@@ -25,11 +26,16 @@ std::int64_t monotonic_ns() noexcept {
 
 void sleep_until_ns(std::int64_t deadline_ns) noexcept {
   const timespec ts = to_timespec(deadline_ns);
-  clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+  // Absolute: a signal (SIGCONT, SIGTERM) interrupts the sleep and it simply goes on sleeping.
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
 }
 
 void sleep_then_spin_until_ns(std::int64_t deadline_ns, std::int64_t spin_ns) noexcept {
-  if (spin_ns > 0) sleep_until_ns(deadline_ns - spin_ns);
+  // spin_ns = 0 means "sleep only": a SCHED_FIFO thread must never spin a whole period, it would
+  // starve everything else on its CPU (seen: an orphaned plant spinning for 35 min at FIFO 50).
+  sleep_until_ns(deadline_ns - spin_ns);
+  if (spin_ns <= 0) return;
   while (monotonic_ns() < deadline_ns) cpu_relax();
 }
 

@@ -70,19 +70,6 @@ int integer(const YAML::Node& node, const std::string& key, const std::string& p
   return result;
 }
 
-double positive_number(const YAML::Node& node, const std::string& key, const std::string& path,
-                       const std::string& full) {
-  const YAML::Node value = child(node, key, path, full);
-  double result = 0.0;
-  if (!value.IsScalar()) fail(path, full, "must be a finite number > 0");
-  try {
-    result = value.as<double>();
-  } catch (const YAML::Exception&) {
-    fail(path, full, "must be a finite number > 0, got '" + value.Scalar() + "'");
-  }
-  if (!std::isfinite(result) || !(result > 0.0)) fail(path, full, "must be a finite number > 0, got " + value.Scalar());
-  return result;
-}
 
 TopicConfig topic(const YAML::Node& topics, const std::string& key, const std::string& path) {
   const YAML::Node node = child(topics, key, path, "topics." + key);
