@@ -15,11 +15,19 @@ TEST(CommandLoss, AcceptedCommandIsAppliedUnchanged) {
   EXPECT_EQ(out.torque, kTau);
 }
 
-TEST(CommandLoss, NoCommandBeforeAnyIsZeroHeld) {
+TEST(CommandLoss, BeforeTheFirstCommandItWaitsAndNeverLatches) {
   CommandLossPolicy policy({5, 50});
-  const auto out = policy.on_period(0, nullptr);
-  EXPECT_EQ(out.mode, CommandMode::kHeld);
-  EXPECT_EQ(out.torque, JointVector::Zero());
+  for (int k = 0; k < 1000; ++k) {
+    const auto out = policy.on_period(k, nullptr);
+    ASSERT_EQ(out.mode, CommandMode::kWaiting) << k;
+    ASSERT_EQ(out.torque, JointVector::Zero());
+  }
+  EXPECT_FALSE(policy.armed());
+  EXPECT_FALSE(policy.stopped());
+  EXPECT_EQ(policy.waiting_periods(), 1000u);
+  EXPECT_EQ(policy.on_period(1000, &kTau).mode, CommandMode::kApplied);
+  EXPECT_TRUE(policy.armed());
+  EXPECT_EQ(policy.on_period(1001, nullptr).mode, CommandMode::kHeld) << "armed from the first command on";
 }
 
 TEST(CommandLoss, HoldsHThenRampsToZeroOverRThenLatches) {

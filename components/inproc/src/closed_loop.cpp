@@ -7,6 +7,12 @@
 
 namespace scara {
 
+void apply_brakes(ScaraPlant& plant, loop::CommandMode mode) noexcept {
+  const bool closed = mode == loop::CommandMode::kStopped || mode == loop::CommandMode::kWaiting;
+  if (closed && !plant.braked()) plant.engage_brakes();
+  if (!closed && plant.braked()) plant.release_brakes();
+}
+
 std::int64_t period_count(double duration_s, double period_s) {
   return static_cast<std::int64_t>(std::llround(duration_s / period_s));
 }
@@ -52,7 +58,7 @@ LoopResult run_closed_loop(ScaraPlant& plant, std::span<const LoopController> co
       observer(LoopSample{k, t, &state, &reference, &applied.torque,
                           applied.mode == loop::CommandMode::kApplied ? decision.controller_id : -1, applied.mode});
     }
-    if (applied.mode == loop::CommandMode::kStopped && !plant.braked()) plant.engage_brakes();
+    apply_brakes(plant, applied.mode);
     plant.step(applied.torque, period_s);
     if (plant.diverged()) {
       result.diverged = true;
@@ -71,6 +77,7 @@ LoopResult run_closed_loop(ScaraPlant& plant, std::span<const LoopController> co
   result.held_periods = command_loss.held_periods();
   result.ramped_periods = command_loss.ramped_periods();
   result.stopped_periods = command_loss.stopped_periods();
+  result.waiting_periods = command_loss.waiting_periods();
   result.command_loss_stop_period = command_loss.stop_period();
   return result;
 }

@@ -98,6 +98,7 @@ nlohmann::json decisions_report(nlohmann::json report, const scara::LoopResult& 
   figures.held_periods = result.held_periods;
   figures.ramped_periods = result.ramped_periods;
   figures.stopped_periods = result.stopped_periods;
+  figures.waiting_periods = result.waiting_periods;
   figures.stop_period = result.command_loss_stop_period;
   report["deadline_misses"] = result.deadline_misses;
   report["rejected_commands"] = {{"non_finite", result.rejected.non_finite},

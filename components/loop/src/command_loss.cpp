@@ -10,6 +10,7 @@ const char* to_string(CommandMode mode) noexcept {
     case CommandMode::kHeld: return "held";
     case CommandMode::kRamped: return "ramped";
     case CommandMode::kStopped: return "stopped";
+    case CommandMode::kWaiting: return "waiting";
   }
   return "unknown";
 }
@@ -32,6 +33,8 @@ CommandLossPolicy::CommandLossPolicy(CommandLossParameters parameters) : paramet
 void CommandLossPolicy::reset() noexcept {
   last_.setZero();
   lost_ = 0;
+  armed_ = false;
+  waiting_ = 0;
   stop_period_ = -1;
   held_ = ramped_ = stopped_ = 0;
 }
@@ -44,10 +47,16 @@ CommandLossPolicy::Output CommandLossPolicy::on_period(std::int64_t period, cons
     return out;
   }
   if (accepted != nullptr) {
+    armed_ = true;
     last_ = *accepted;
     lost_ = 0;
     out.torque = last_;
     out.mode = CommandMode::kApplied;
+    return out;
+  }
+  if (!armed_) {
+    ++waiting_;
+    out.mode = CommandMode::kWaiting;
     return out;
   }
   ++lost_;

@@ -62,6 +62,7 @@ PlantFigures from_msg(const msg::Metrics& m) noexcept {
   d.held_periods = m.held_periods();
   d.ramped_periods = m.ramped_periods();
   d.stopped_periods = m.stopped_periods();
+  d.waiting_periods = m.waiting_periods();
   d.stop_period = m.command_loss_stop_period();
   const std::size_t count = std::min<std::size_t>(m.event_count(), m.events().size());
   for (std::size_t i = 0; i < count; ++i) {

@@ -44,6 +44,7 @@ nlohmann::json command_loss_json(const DecisionFigures& f, double period_s) {
           {"held_periods", f.held_periods},
           {"ramped_periods", f.ramped_periods},
           {"stopped_periods", f.stopped_periods},
+          {"waiting_periods", f.waiting_periods},
           {"safe_stop", stopped},
           {"safe_stop_period", stopped ? nlohmann::json(f.stop_period) : nlohmann::json(nullptr)},
           {"safe_stop_t_s", stopped ? nlohmann::json(static_cast<double>(f.stop_period) * period_s) : nlohmann::json(nullptr)},

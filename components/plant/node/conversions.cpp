@@ -80,6 +80,7 @@ void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& 
   out.held_periods(figures.held_periods);
   out.ramped_periods(figures.ramped_periods);
   out.stopped_periods(figures.stopped_periods);
+  out.waiting_periods(figures.waiting_periods);
   out.command_loss_stop_period(figures.command_loss_stop_period);
   out.lockstep_watchdog_expiries(figures.watchdog_expiries);
   const std::size_t capacity = out.events().size();

@@ -346,6 +346,9 @@ RunFigures PlantNode::run() {
       figures.interrupted = true;
       break;
     }
+    // Answers to k - 1 that arrived after it closed still prove their controller alive (standby
+    // eligibility, a pending promotion): offer them while k - 1 is the arbiter's period.
+    drain_answers();
     const std::int32_t asked = requested_active_.exchange(-1, std::memory_order_acq_rel);
     if (asked >= 0) arbiter_.request_promotion(asked);  // pending in the arbiter until it takes effect
     const std::int32_t before = arbiter_.active();
@@ -370,7 +373,7 @@ RunFigures PlantNode::run() {
     copy_new_events();
     live_misses_.store(arbiter_.misses(), std::memory_order_relaxed);
     live_served_by_standby_.store(arbiter_.served_by_standby(), std::memory_order_relaxed);
-    if (applied.mode == loop::CommandMode::kStopped && !plant_.braked()) plant_.engage_brakes();
+    apply_brakes(plant_, applied.mode);
     plant_.step(applied.torque, period_s);
     figures.periods = static_cast<std::uint64_t>(k + 1);
     figures.sim_time_s = static_cast<double>(k + 1) * period_s;
@@ -411,6 +414,7 @@ void PlantNode::finish(RunFigures& figures) {
   figures.held_periods = command_loss_.held_periods();
   figures.ramped_periods = command_loss_.ramped_periods();
   figures.stopped_periods = command_loss_.stopped_periods();
+  figures.waiting_periods = command_loss_.waiting_periods();
   figures.command_loss_stop_period = command_loss_.stop_period();
   if (command_loss_.stopped()) figures.safe_stop = true;
   std::vector<std::int64_t> latencies;

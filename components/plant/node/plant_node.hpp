@@ -99,7 +99,7 @@ struct RunFigures {
   std::uint64_t watchdog_expiries = 0;
   // The command-loss policy.
   loop::CommandLossParameters command_loss;
-  std::uint64_t held_periods = 0, ramped_periods = 0, stopped_periods = 0;
+  std::uint64_t held_periods = 0, ramped_periods = 0, stopped_periods = 0, waiting_periods = 0;
   std::int64_t command_loss_stop_period = -1;
   LatencySummary latency;
   std::uint64_t served_by_standby = 0;  // periods applied from a standby's answer

@@ -68,11 +68,15 @@ struct LoopResult {
   std::int32_t final_active_id = -1;
   loop::RejectionCounts rejected;
   std::vector<loop::ArbitrationEvent> events;
-  std::uint64_t held_periods = 0, ramped_periods = 0, stopped_periods = 0;
+  std::uint64_t held_periods = 0, ramped_periods = 0, stopped_periods = 0, waiting_periods = 0;
   std::int64_t command_loss_stop_period = -1;  ///< the latched stop's first period; −1: none
 };
 
 std::int64_t period_count(double duration_s, double period_s);
+
+/// The arm's brakes follow the command-loss mode: closed while waiting for the first command and
+/// once the stop has latched, open otherwise. Both loops call this before ScaraPlant::step.
+void apply_brakes(ScaraPlant& plant, loop::CommandMode mode) noexcept;
 
 /// N controllers, arbitrated, with faults. Throws std::invalid_argument on inconsistent input
 /// (no controller, an id the arbiter does not accept).

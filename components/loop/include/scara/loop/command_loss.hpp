@@ -11,7 +11,9 @@
 ///   H < n ≤ H + R:  τ = τ_last · (H + R − n) / R        (ramped; reaches 0 at n = H + R)
 ///   n > H + R:      τ = 0, latched                       (stopped)
 ///
-/// where τ_last is the last command applied. Once latched, later commands are ignored: the stop
+/// where τ_last is the last command applied. The watchdog arms with the first accepted command (a
+/// drive's does when it is enabled): before it the plant applies nothing and keeps the arm's
+/// brakes closed (waiting), however long the controllers take to start. Once latched, later commands are ignored: the stop
 /// holds until reset(), as a drive's quick stop does until the fault is acknowledged. A period
 /// with an accepted command before the latch applies it and resets n. So the plant never holds a
 /// stale torque for more than H periods, and never applies one for more than H + R periods.
@@ -30,6 +32,7 @@ enum class CommandMode : std::int32_t {
   kHeld = 2,     ///< no command: the last one, held (n ≤ H)
   kRamped = 3,   ///< no command: the last one, scaled towards zero (H < n ≤ H + R)
   kStopped = 4,  ///< latched stop: zero torque whatever arrives
+  kWaiting = 5,  ///< no command accepted yet: zero torque, brakes closed, the watchdog not armed
 };
 
 const char* to_string(CommandMode mode) noexcept;
@@ -57,6 +60,8 @@ class CommandLossPolicy {
   Output on_period(std::int64_t period, const JointVector* accepted) noexcept;
 
   bool stopped() const noexcept { return stop_period_ >= 0; }
+  bool armed() const noexcept { return armed_; }
+  std::uint64_t waiting_periods() const noexcept { return waiting_; }
   /// The first period of the latched stop (n = H + R + 1), −1 while not stopped.
   std::int64_t stop_period() const noexcept { return stop_period_; }
   std::uint64_t held_periods() const noexcept { return held_; }
@@ -68,6 +73,8 @@ class CommandLossPolicy {
   CommandLossParameters parameters_;
   JointVector last_ = JointVector::Zero();
   std::int64_t lost_ = 0;  // n: consecutive periods without an accepted command
+  bool armed_ = false;     // an accepted command has been applied
+  std::uint64_t waiting_ = 0;
   std::int64_t stop_period_ = -1;
   std::uint64_t held_ = 0, ramped_ = 0, stopped_ = 0;
 };

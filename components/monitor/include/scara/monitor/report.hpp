@@ -41,7 +41,7 @@ struct DecisionFigures {
   std::int32_t final_active_id = -1;
   std::vector<loop::ArbitrationEvent> events;
   loop::CommandLossParameters command_loss;
-  std::uint64_t held_periods = 0, ramped_periods = 0, stopped_periods = 0;
+  std::uint64_t held_periods = 0, ramped_periods = 0, stopped_periods = 0, waiting_periods = 0;
   std::int64_t stop_period = -1;  ///< the latched command-loss stop; −1: none
 };
 /// report.json "arbitration": {"final_active_id", "served_by_standby", "promotion_requests",

@@ -72,6 +72,8 @@ class ScaraPlant {
   // from now on the arm stands still where it is, q̇ = 0, whatever torque is commanded, as a
   // SCARA's axis brakes hold it with the drives off. reset() releases them.
   void engage_brakes() noexcept;
+  // Opens the brakes again (the drives are enabled: the first command arrived).
+  void release_brakes() noexcept { braked_ = false; }
   bool braked() const noexcept { return braked_; }
 
   const JointState& state() const noexcept { return state_; }
