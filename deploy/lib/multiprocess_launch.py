@@ -546,8 +546,8 @@ def main(args, rest, repo):
     failed = {name: code for name, code in codes.items() if code != 0}
     report = read_json(os.path.join(out, "report.json"))
     if report is not None:
-        latency = report.get("loop_latency_us", {})
-        arbitration = report.get("arbitration", {})
+        latency = report.get("loop_latency_us") or {}  # null when the plant was killed
+        arbitration = report.get("arbitration") or {}
         print(f"dds {options.clock} domain {domain}: {report.get('periods')} periods, "
               f"{report.get('deadline_misses')} deadline misses, {report.get('lost_samples')} lost samples, "
               f"latency p50 {latency.get('p50')} us p99 {latency.get('p99')} us max {latency.get('max')} us")

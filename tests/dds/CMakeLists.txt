@@ -40,3 +40,10 @@ scara_set_warnings(deployment_test)
 gtest_discover_tests(deployment_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                      PROPERTIES TIMEOUT 240 LABELS dds RUN_SERIAL TRUE DISCOVERY_TIMEOUT 30)
 add_dependencies(deployment_test scara_plant scara_controller scara_trajgen scara_monitor scara_inproc)
+
+# The shutdown watchdog of every node (docs/deployment.md "Bounded shutdown"); no DDS traffic.
+add_executable(shutdown_test shutdown_test.cpp)
+target_link_libraries(shutdown_test PRIVATE scara::dds_common GTest::gtest GTest::gtest_main)
+scara_set_warnings(shutdown_test)
+gtest_discover_tests(shutdown_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                     PROPERTIES TIMEOUT 60 LABELS dds DISCOVERY_TIMEOUT 30)

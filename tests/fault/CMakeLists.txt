@@ -25,3 +25,5 @@ scara_fault_test(fault_campaign_test 180)
 scara_fault_test(fault_config_fuzz_test 600 yaml-cpp)
 # Output folder read-only / full (domains 165..169), in a private mount namespace (root).
 scara_fault_test(fault_output_test 180)
+# Under load (issue 13): stalls the monitor must survive, orphans, /dev/shm leftovers (domains 210..219).
+scara_fault_test(load_test 300)

@@ -47,13 +47,14 @@ int main(int argc, char** argv) {
     options.domain = scara::dds::resolve_domain(domain, config);
     options.realtime = clock == "realtime";
     scara::controller_node::ControllerNode node(scenario, config, options);
+    scara::dds::ShutdownGuard shutdown;  // bounds the teardown below (docs/deployment.md)
     spdlog::info("scara_controller: {} id {} on domain {}, waiting for the plant and monitor", options.kind,
                  options.controller_id, options.domain);
     if (!node.start()) {
-      if (scara::dds::stop_requested()) return 0;
+      if (scara::dds::stop_requested()) return shutdown.done(0);
       spdlog::error("scara_controller: the plant and monitor did not read our commands within {} s (domain {})",
                     options.discovery_timeout_s, options.domain);
-      return 4;
+      return shutdown.done(4);
     }
     spdlog::info("scara_controller: ready");
     if (promote_after > 0) {
@@ -67,7 +68,7 @@ int main(int argc, char** argv) {
     }
     scara::dds::wait_for_stop();
     spdlog::info("scara_controller: stopping after {} commands", node.commands_sent());
-    return 0;
+    return shutdown.done(0);
   } catch (const std::exception& error) {
     spdlog::error("scara_controller: {}", error.what());
     return 2;

@@ -60,14 +60,15 @@ int main(int argc, char** argv) {
     if (options.watch && !out_given) options.out_dir = "runs/watch-" + std::to_string(options.domain);
     std::filesystem::create_directories(options.out_dir);
     scara::monitor_node::MonitorNode node(scenario, config, options);
+    scara::dds::ShutdownGuard shutdown;  // bounds the teardown below (docs/deployment.md)
     spdlog::info("scara_monitor: domain {}, writing to {}", options.domain, options.out_dir);
     const nlohmann::json report = node.run();
     spdlog::info("scara_monitor: {} periods, {} lost samples, {} deadline misses, complete {}",
                  report["periods"].get<long long>(), report["lost_samples"].get<long long>(),
-                 report["deadline_misses"].get<long long>(), report["complete"].get<bool>());
-    if (node.output_failed()) return 6;  // an output file could not be written (logged, and in the report)
-    if (options.watch) return 0;  // a watcher's view is partial by design; its report says which part
-    return report["complete"].get<bool>() ? 0 : 1;
+                 report["deadline_misses"].dump(), report["complete"].get<bool>());
+    if (node.output_failed()) return shutdown.done(6);  // an output file could not be written (logged, and in the report)
+    if (options.watch) return shutdown.done(0);  // a watcher's view is partial by design; its report says which part
+    return shutdown.done(report["complete"].get<bool>() ? 0 : 1);
   } catch (const std::exception& error) {
     spdlog::error("scara_monitor: {}", error.what());
     return 2;

@@ -420,7 +420,7 @@ nlohmann::json MonitorNode::run() {
   if (!final_ && !options_.watch) {
     spdlog::error("scara_monitor: stopped before the plant's final report arrived (plant killed or gone?): "
                   "report.json has the {} periods this monitor recorded; the plant's figures (deadline_misses, "
-                  "rejected_commands, loop_latency_us) are missing and left at 0", next_row_);
+                  "rejected_commands, loop_latency_us, ...) are missing and null in the report", next_row_);
   }
 
   nlohmann::json report = make_report(options_.run, metrics_, static_cast<std::int64_t>(periods));
@@ -430,28 +430,33 @@ nlohmann::json MonitorNode::run() {
   report["complete"] = complete && recording_from_ == resume_next_ && !trace_->failed() &&
                        missing_state_ + missing_reference_ == 0;
   report["plant_final_report"] = final_.has_value();
-  report["diverged"] = f.diverged;
+  // The plant's own figures come only with its final report. Without it (the plant was killed or
+  // never finished) they are unknown: null, never a 0 that reads as "no miss, no rejection".
+  const auto plant_figure = [&](auto&& value) { return final_ ? nlohmann::json(value) : nlohmann::json(nullptr); };
+  report["diverged"] = plant_figure(f.diverged);
   if (f.diverged) report["diverged_at_s"] = f.diverged_at_s;
-  report["safe_stop"] = f.safe_stop;
-  report["plant_solver_fallbacks"] = f.plant_solver_fallbacks;
+  report["safe_stop"] = plant_figure(f.safe_stop);
+  report["plant_solver_fallbacks"] = plant_figure(f.plant_solver_fallbacks);
   report["adaptive_weight_norm"] = last_weight_norm_;
-  report["deadline_misses"] = f.deadline_misses;
-  report["deadline_miss_detail"] = {{"max_consecutive", f.max_consecutive_misses},
-                                    {"last_period", f.last_miss_period},
-                                    {"answered_after_longest_gap", f.answered_after_longest_gap}};
+  report["deadline_misses"] = plant_figure(f.deadline_misses);
+  report["deadline_miss_detail"] =
+      plant_figure(nlohmann::json{{"max_consecutive", f.max_consecutive_misses},
+                                  {"last_period", f.last_miss_period},
+                                  {"answered_after_longest_gap", f.answered_after_longest_gap}});
   report["lost_samples"] = missing_state_ + missing_reference_;
   report["lost_samples_detail"] = {{"state", missing_state_}, {"reference", missing_reference_},
                                    {"first_missing_state", first_missing_state_}};
-  report["release_slips"] = {{"count", f.release_slips}, {"slipped_periods", f.slipped_periods}};
-  report["rejected_commands"] = {{"non_finite", f.rejected_non_finite},
-                                 {"stale_or_duplicate", f.rejected_stale},
-                                 {"unknown_controller", f.rejected_unknown_controller},
-                                 {"late", f.rejected_late},
-                                 {"out_of_range", f.rejected_out_of_range}};
+  report["release_slips"] =
+      plant_figure(nlohmann::json{{"count", f.release_slips}, {"slipped_periods", f.slipped_periods}});
+  report["rejected_commands"] = plant_figure(nlohmann::json{{"non_finite", f.rejected_non_finite},
+                                                            {"stale_or_duplicate", f.rejected_stale},
+                                                            {"unknown_controller", f.rejected_unknown_controller},
+                                                            {"late", f.rejected_late},
+                                                            {"out_of_range", f.rejected_out_of_range}});
   const auto us = [](std::int64_t ns) { return static_cast<double>(ns) / 1e3; };
-  report["loop_latency_us"] = {{"p50", us(f.latency_ns[0])},  {"p90", us(f.latency_ns[1])},
-                               {"p99", us(f.latency_ns[2])},  {"p999", us(f.latency_ns[3])},
-                               {"max", us(f.latency_ns[4])}, {"samples", f.latency_samples}};
+  report["loop_latency_us"] = plant_figure(nlohmann::json{{"p50", us(f.latency_ns[0])},  {"p90", us(f.latency_ns[1])},
+                                                          {"p99", us(f.latency_ns[2])},  {"p999", us(f.latency_ns[3])},
+                                                          {"max", us(f.latency_ns[4])}, {"samples", f.latency_samples}});
   if (status_) {
     report["controller_status"] = {{"id", status_->controller_id()},
                                    {"states_received", status_->states_received()},

@@ -133,12 +133,13 @@ int main(int argc, char** argv) {
     options.wake_early_s = wake_early_us * 1e-6;
 
     scara::plant_node::PlantNode node(scenario, config, options);
+    scara::dds::ShutdownGuard shutdown;  // bounds the teardown below (docs/deployment.md)
     spdlog::info("scara_plant: domain {}, clock {}, {} s, waiting for peers", options.domain, clock, options.duration_s);
     if (!node.wait_for_peers()) {
-      if (scara::dds::stop_requested()) return 0;
+      if (scara::dds::stop_requested()) return shutdown.done(0);
       spdlog::error("scara_plant: the controller, trajgen and monitor did not all appear within {} s (domain {})",
                     options.discovery_timeout_s, options.domain);
-      return 4;
+      return shutdown.done(4);
     }
     if (clock == "realtime") {
       for (const auto& line : scara::dds::apply_realtime_hygiene({lock_memory, fifo_priority, cpu})) {
@@ -202,15 +203,15 @@ int main(int argc, char** argv) {
     if (f.diverged) {
       spdlog::error("scara_plant: state diverged at t = {:.3f} s: stopped safely, no further torque applied",
                     f.diverged_at_s);
-      return 3;
+      return shutdown.done(3);
     }
     if (f.controller_silent) {
       spdlog::error("scara_plant: no command answered state {} within {} s (lockstep watchdog)", f.periods,
                     options.lockstep_timeout_s);
-      return 5;
+      return shutdown.done(5);
     }
     if (f.interrupted) spdlog::warn("scara_plant: stopped by signal after {} periods", f.periods);
-    return 0;
+    return shutdown.done(0);
   } catch (const std::exception& error) {
     spdlog::error("scara_plant: {}", error.what());
     return 2;

@@ -36,18 +36,19 @@ int main(int argc, char** argv) {
     options.domain = scara::dds::resolve_domain(domain, config);
     options.realtime = clock == "realtime";
     scara::trajgen_node::TrajgenNode node(scenario, config, options);
+    scara::dds::ShutdownGuard shutdown;  // bounds the teardown below (docs/deployment.md)
     spdlog::info("scara_trajgen: trajectory {} on domain {}, lookahead {}, waiting for readers", options.trajectory,
                  options.domain, config.reference_lookahead);
     if (!node.start()) {
-      if (scara::dds::stop_requested()) return 0;
+      if (scara::dds::stop_requested()) return shutdown.done(0);
       spdlog::error("scara_trajgen: the controller and monitor did not subscribe within {} s (domain {})",
                     options.discovery_timeout_s, options.domain);
-      return 4;
+      return shutdown.done(4);
     }
     spdlog::info("scara_trajgen: ready");
     scara::dds::wait_for_stop();
     spdlog::info("scara_trajgen: stopping after {} references", node.published());
-    return 0;
+    return shutdown.done(0);
   } catch (const std::exception& error) {
     spdlog::error("scara_trajgen: {}", error.what());
     return 2;

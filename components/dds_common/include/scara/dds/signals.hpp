@@ -1,12 +1,44 @@
 #pragma once
-// SIGINT/SIGTERM → a stop flag that every node's loop polls (async-signal-safe: one atomic store).
+// SIGINT/SIGTERM → a stop flag that every node's loop polls (async-signal-safe: one atomic store),
+// and the shutdown watchdog that bounds how long a node may take to exit (docs/deployment.md
+// "Bounded shutdown").
 
 namespace scara::dds {
 
+// Seconds from SIGTERM/SIGINT, or from the end of a node's run, to a forced _exit() if the node is
+// still alive (a middleware thread that never returns from a join, a listener thread spinning).
+// Below the launcher's and the tests' 2 s bound; the node flushes what it owns before that.
+inline constexpr double kShutdownBudgetS = 1.5;
+// Exit status of a node the watchdog ended before it had decided its own.
+inline constexpr int kShutdownWatchdogExit = 8;
+
+// Installs the stop signals and starts the shutdown watchdog thread (idle until armed).
 void install_stop_signals();
 bool stop_requested() noexcept;
 void request_stop() noexcept;
 // Blocks the calling thread until a stop is requested (polls every 20 ms).
 void wait_for_stop();
+
+// Starts the shutdown budget (once; a later call only records the exit code). A stop signal arms
+// it too. When the budget runs out the process says so on stderr and _exit()s with `exit_code`.
+void arm_shutdown_watchdog(int exit_code) noexcept;
+
+// Declared right after a node: its destructor runs before the node's, so the watchdog is armed
+// while the node tears its participant down. `done(code)` records the status main returns; an
+// exception leaving the scope arms with 2 (the nodes' "error" status).
+class ShutdownGuard {
+ public:
+  ShutdownGuard() = default;
+  ShutdownGuard(const ShutdownGuard&) = delete;
+  ShutdownGuard& operator=(const ShutdownGuard&) = delete;
+  ~ShutdownGuard() { arm_shutdown_watchdog(code_); }
+  int done(int code) noexcept {
+    code_ = code;
+    return code;
+  }
+
+ private:
+  int code_ = 2;
+};
 
 }  // namespace scara::dds
