@@ -6,10 +6,15 @@
 # is a strict hand-off (state -> controller -> command -> plant); a thread woken on the same CPU
 # runs as soon as the waker blocks, while waking a thread on the other, sleeping vCPU costs tens
 # of microseconds here (measured: bench/run, docs/benchmarks.md "What costs the time"). The
-# processes off the critical path (monitor, trajgen, standby reserves) run on the same CPU at a
-# lower priority: they only get it when the loop waits, and every sample they receive is a local
-# wake-up too. Measured: a reliable reader on the *other* CPU (as the monitor is) adds 20-40 us to
-# a ping-pong round trip, because the writer pays a cross-CPU wake-up for it inside write().
+# standby reserves share CPU 1 at a lower FIFO priority.
+# Monitor and trajgen: CPU 0, SCHED_FIFO 10 (issue 13). On CPU 1 at SCHED_OTHER they only ran when
+# both FIFO processes (which spin before each release) let them, and under --secure every sample
+# they receive costs a session-key derivation in Fast DDS 2.9.1 (AESGCMGMAC compute_sessionkey ->
+# OpenSSL EVP_PKEY_new_mac_key, seen in gdb): starved, trajgen's references came late (the
+# controllers could not answer: thousands of misses) and the monitor fell behind its writers'
+# history for good. On CPU 0 they never wait for the loop; FIFO 10 keeps a SCHED_OTHER CPU hog
+# (stress-ng --cpu 2, a build) from starving them, and stays below every loop process. The cost is
+# a cross-CPU wake-up inside the plant's write() for their readers (docs/benchmarks.md).
 # keep_awake (off by default): for the run, a SCHED_IDLE thread of the plant spins on CPU 1 so
 # that the vCPU never halts; a halted vCPU takes tens of microseconds, sometimes milliseconds, to
 # run a woken thread. Measured (bench/run, "What costs the time"): loop p50 ~30 us instead of
@@ -31,8 +36,8 @@ realtime:
   plant:      {cpus: [1], fifo_priority: 50, wake_early_us: 100, keep_awake: false}
   controller: {cpus: [1], fifo_priority: 50}
   standby:    {cpus: [1], fifo_priority: 40}
-  trajgen:    {cpus: [1], fifo_priority: 0}
-  monitor:    {cpus: [1], fifo_priority: 0}
+  trajgen:    {cpus: [0], fifo_priority: 10}
+  monitor:    {cpus: [0], fifo_priority: 10}
 lockstep:
   plant:      {cpus: [1], fifo_priority: 0}
   controller: {cpus: [1], fifo_priority: 0}

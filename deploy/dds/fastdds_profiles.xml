@@ -259,6 +259,13 @@
         <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
       </topic>
       <qos>
+        <!-- Data sharing OFF on the monitor's side only (a reader that refuses it gets the samples
+             through the SHM transport; the loop's own endpoints keep it). A monitor that fell more
+             than a writer history behind met the 2.9.1 DataSharingListener on a lapped pool: a
+             listener thread stayed busy in process_new_data (gdb, issue 13) and the monitor never
+             received again, nor exited. Over the transport a lapped reliable reader gets a GAP
+             for what the writer no longer holds (counted and located as lost) and goes on. -->
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>

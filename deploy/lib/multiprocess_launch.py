@@ -41,6 +41,7 @@ Options beyond deploy/launch's common ones (given after them, they arrive here i
 """
 import argparse
 import glob
+import importlib.machinery
 import json
 import os
 import re
@@ -48,6 +49,7 @@ import signal
 import subprocess
 import sys
 import time
+import types
 
 import placement
 
@@ -126,6 +128,32 @@ def binary(build_dir, node):
 NODES = ["monitor", "trajgen", "controller", "plant"]
 
 
+def refresh_secure_profile(profile, base, repo):
+    """A secure profile is a copy of fastdds_profiles.xml plus the security properties, made by
+    deploy/security/setup: after a QoS change in the base it would silently keep the old QoS.
+    Rewrites it from the current base with the same identity, CA, governance and permissions."""
+    with open(profile, encoding="utf-8") as handle:
+        text = handle.read()
+    keys = {"ca": "PKI-DH.identity_ca", "cert": "PKI-DH.identity_certificate", "key": "PKI-DH.private_key",
+            "permissions_ca": "Access-Permissions.permissions_ca", "governance": "Access-Permissions.governance",
+            "permissions": "Access-Permissions.permissions"}
+    paths = {}
+    for name, prop in keys.items():
+        match = re.search(re.escape(prop) + r"</name><value>file://([^<]+)</value>", text)
+        if match is None:
+            sys.exit(f"deploy/launch: --secure: {profile} is older than {base} and has no {prop} property to keep; "
+                     f"rerun deploy/security/setup --force")
+        paths[name] = match.group(1)
+    loader = importlib.machinery.SourceFileLoader("scara_security_setup", os.path.join(repo, "deploy", "security", "setup"))
+    setup = types.ModuleType(loader.name)
+    setup.__file__ = loader.path
+    loader.exec_module(setup)
+    setup.secure_profile(profile, paths["ca"], paths["cert"], paths["key"], paths["governance"], paths["permissions"],
+                         paths["permissions_ca"], base=base)
+    print(f"deploy/launch: --secure: {profile} was older than {base}; rewritten from it (same identity)",
+          file=sys.stderr, flush=True)
+
+
 def secure_environments(env, security_dir, repo):
     """--secure: each node's environment names its own secure profiles file (deploy/security/setup)."""
     security_dir = os.path.abspath(security_dir)
@@ -136,10 +164,13 @@ def secure_environments(env, security_dir, repo):
         if subprocess.run([sys.executable, setup, security_dir]).returncode != 0:
             sys.exit(f"deploy/launch: --secure: {setup} {security_dir} failed")
     result = {}
+    base = os.path.join(repo, "deploy", "dds", "fastdds_profiles.xml")
     for node in NODES:
         profile = os.path.join(security_dir, "profiles", node + ".xml")
         if not os.path.isfile(profile):
             sys.exit(f"deploy/launch: --secure: {profile} missing (rerun deploy/security/setup --force {security_dir})")
+        if os.path.getmtime(profile) < os.path.getmtime(base):
+            refresh_secure_profile(profile, base, repo)
         result[node] = dict(env, FASTRTPS_DEFAULT_PROFILES_FILE=profile)
     return result
 

@@ -1,6 +1,7 @@
 #include "scara/dds/signals.hpp"
 
-#include <semaphore.h>
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -16,20 +17,36 @@ namespace {
 std::atomic<bool> g_stop{false};
 std::atomic<bool> g_armed{false};
 std::atomic<int> g_exit_code{kShutdownWatchdogExit};
-sem_t g_arm;
 
-void arm() noexcept {
-  if (!g_armed.exchange(true)) sem_post(&g_arm);  // sem_post is async-signal-safe
-}
-
-extern "C" void on_signal(int) {
-  g_stop.store(true);
-  arm();
-}
-
+// SIGINT/SIGTERM are blocked in every thread but this one (install_stop_signals blocks them
+// before any other thread exists, and threads inherit the mask), so the kernel hands them to
+// this thread even when a SCHED_FIFO thread of the node spins on its CPU. In a realtime node it
+// runs at the highest FIFO priority: seen on this machine, an orphaned plant with a thread
+// spinning at FIFO 50 starved a same-priority watchdog for minutes (issue 13).
 void watchdog() {
-  while (sem_wait(&g_arm) != 0 && errno == EINTR) {
+  int policy = 0;
+  sched_param param{};
+  if (pthread_getschedparam(pthread_self(), &policy, &param) == 0 && (policy == SCHED_FIFO || policy == SCHED_RR)) {
+    param.sched_priority = sched_get_priority_max(SCHED_FIFO);
+    pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);  // best effort: stays as it was if not permitted
   }
+  sigset_t stops;
+  sigemptyset(&stops);
+  sigaddset(&stops, SIGINT);
+  sigaddset(&stops, SIGTERM);
+  for (;;) {
+    // Either a stop signal or arm_shutdown_watchdog (which posts the semaphore and signals us).
+    int sig = 0;
+    if (g_armed.load()) break;
+    timespec poll{0, 50'000'000};
+    siginfo_t info{};
+    sig = sigtimedwait(&stops, &info, &poll);
+    if (sig == SIGINT || sig == SIGTERM) {
+      g_stop.store(true);
+      break;
+    }
+  }
+  g_armed.store(true);
   timespec budget{static_cast<time_t>(kShutdownBudgetS),
                   static_cast<long>((kShutdownBudgetS - static_cast<double>(static_cast<time_t>(kShutdownBudgetS))) * 1e9)};
   while (clock_nanosleep(CLOCK_MONOTONIC, 0, &budget, &budget) == EINTR) {
@@ -50,16 +67,14 @@ void watchdog() {
 
 void install_stop_signals() {
   static bool started = false;
-  if (!started) {
-    started = true;
-    sem_init(&g_arm, 0, 0);
-    std::thread(watchdog).detach();
-  }
-  struct sigaction action{};
-  action.sa_handler = on_signal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  if (started) return;
+  started = true;
+  sigset_t stops;
+  sigemptyset(&stops);
+  sigaddset(&stops, SIGINT);
+  sigaddset(&stops, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stops, nullptr);  // inherited by every thread created from now on
+  std::thread(watchdog).detach();
 }
 
 bool stop_requested() noexcept { return g_stop.load(std::memory_order_relaxed); }
@@ -71,7 +86,7 @@ void wait_for_stop() {
 
 void arm_shutdown_watchdog(int exit_code) noexcept {
   g_exit_code.store(exit_code);
-  arm();
+  g_armed.store(true);  // the watchdog sees it within 50 ms and starts the budget
 }
 
 }  // namespace scara::dds

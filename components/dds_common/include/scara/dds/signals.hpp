@@ -12,7 +12,8 @@ inline constexpr double kShutdownBudgetS = 1.5;
 // Exit status of a node the watchdog ended before it had decided its own.
 inline constexpr int kShutdownWatchdogExit = 8;
 
-// Installs the stop signals and starts the shutdown watchdog thread (idle until armed).
+// Blocks SIGINT/SIGTERM in the calling thread (and so in every thread created later) and starts the
+// watchdog thread, the only one that takes them. Call it first in main, before any thread exists.
 void install_stop_signals();
 bool stop_requested() noexcept;
 void request_stop() noexcept;
