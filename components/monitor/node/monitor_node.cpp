@@ -155,6 +155,7 @@ void MonitorNode::on_sample(const msg::JointState& sample) {
                    sample.deadline_misses(), sample.wake_late_ns());
   if (first_state_seq_ < 0) first_state_seq_ = static_cast<std::int64_t>(sample.seq());
   last_state_arrival_ns_ = arrival_ns;
+  newest_state_seq_ = std::max(newest_state_seq_, static_cast<std::int64_t>(sample.seq()));
   if (sample.seq() < next_row_) return;
   Row& row = row_locked(sample.seq());
   if (row.has_state) ++duplicates_;
@@ -167,6 +168,7 @@ void MonitorNode::on_sample(const msg::JointReference& sample) {
   std::lock_guard<std::mutex> lock(mutex_);
   timing_.on_reference(sample.seq(), arrival_ns);
   if (first_reference_seq_ < 0) first_reference_seq_ = static_cast<std::int64_t>(sample.seq());
+  newest_reference_seq_ = std::max(newest_reference_seq_, static_cast<std::int64_t>(sample.seq()));
   if (sample.seq() < next_row_) return;
   Row& row = row_locked(sample.seq());
   row.has_reference = true;
@@ -244,7 +246,13 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
     const bool moved_on = newest_command_state_ > static_cast<std::int64_t>(next_row_) + 2;
     if (chosen == nullptr && row.answer_count > 0 && (moved_on || force)) chosen = &row.answers[0];
     const bool answered = chosen != nullptr || moved_on;
-    if (!force && !(row.has_state && row.has_reference && answered)) return;
+    // A sample missing while a later one of the same topic has arrived is lost for good (reliable,
+    // in order: the writer no longer held it): count it and go on, never wait for it. Waiting
+    // here kept the trace at the first lost row until the end of the run (issue 13, --secure).
+    const auto k = static_cast<std::int64_t>(next_row_);
+    const bool state_settled = row.has_state || newest_state_seq_ > k;
+    const bool reference_settled = row.has_reference || newest_reference_seq_ > k;
+    if (!force && !(state_settled && reference_settled && answered)) return;
     if (chosen != nullptr) {
       held_torque_ = chosen->torque;  // else: the plant held the previous command (deadline miss)
       last_weight_norm_ = chosen->adaptive_weight_norm;

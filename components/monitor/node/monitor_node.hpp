@@ -131,6 +131,9 @@ class MonitorNode {
   Row discarded_row_;                      // where samples for already-written periods go
   std::uint64_t next_row_ = 0;
   std::int64_t newest_command_state_ = -1;
+  // Newest state / reference received: the readers are RELIABLE with in-order delivery from one
+  // writer each, so once a later sample arrived an earlier missing one will never come (lost).
+  std::int64_t newest_state_seq_ = -1, newest_reference_seq_ = -1;
   JointVector held_torque_ = JointVector::Zero();
   double last_weight_norm_ = 0.0;
   TrackingMetrics metrics_;
