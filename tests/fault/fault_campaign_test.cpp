@@ -147,6 +147,11 @@ TEST(FaultCampaign, SigkillPlantLauncherStopsEveryoneAndMonitorReportsTheFinalRe
   ASSERT_TRUE(o.report.is_object()) << o.log;
   EXPECT_FALSE(o.report["plant_final_report"].get<bool>());
   EXPECT_FALSE(o.report["complete"].get<bool>());
+  // The plant's own figures are unknown without its final report: null, not 0 (issue 13).
+  for (const char* key : {"deadline_misses", "rejected_commands", "loop_latency_us", "deadline_miss_detail",
+                          "release_slips"}) {
+    EXPECT_TRUE(o.report[key].is_null()) << key << ": " << o.report[key].dump();
+  }
   const std::string monitor_log = read_file(o.dir + "/monitor.log");
   EXPECT_NE(monitor_log.find("stopped before the plant's final report arrived"), std::string::npos) << monitor_log;
   // The trace holds every period the monitor could complete, contiguous from 0, all finite.

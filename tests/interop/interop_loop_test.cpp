@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <cstdio>
 #include <regex>
 #include <set>
 
@@ -161,10 +162,18 @@ TEST(InteropRealtime, CycloneControllerTakesOverThroughPlantArbitration) {
   const nlohmann::json report = read_json(run.dir + "/monitor/report.json");
   const nlohmann::json summary = read_json(run.dir + "/controller1-summary.json");
   if (plant_code == 3 && starved(report)) {
-    GTEST_SKIP() << "realtime loop starved by the machine: diverged at " << report["diverged_at_s"]
-                 << " s after a run of " << report["deadline_miss_detail"]["max_consecutive"]
-                 << " missed periods (promotion requested after state "
-                 << summary.value("promotion_requested_after_state", -1) << "); not a verdict on the hand-over";
+    // A loop the machine starved stops safely; what must still hold: it stopped on divergence with
+    // no further torque, every period it ran is recorded (none lost), and every plant miss is
+    // located by the monitor. The hand-over itself is asserted in the runs that reach the end.
+    std::printf("[ interop ] realtime loop starved: diverged at %s s after %s missed periods in a row\n",
+                report["diverged_at_s"].dump().c_str(), report["deadline_miss_detail"]["max_consecutive"].dump().c_str());
+    EXPECT_TRUE(report["diverged"].get<bool>());
+    EXPECT_TRUE(report["safe_stop"].get<bool>());
+    EXPECT_EQ(report["lost_samples"], 0) << report["lost_samples_detail"].dump();
+    EXPECT_EQ(report["coverage"]["trace_rows"], report["periods"]);
+    EXPECT_EQ(report["deadline_miss_sources"]["plant"], report["deadline_misses"]);
+    EXPECT_EQ(summary["last_written_state"].get<std::int64_t>() < report["periods"].get<std::int64_t>(), true);
+    return;
   }
   ASSERT_TRUE(requested) << logs_of(run);
   ASSERT_EQ(plant_code, 0) << logs_of(run);
