@@ -97,7 +97,8 @@ Outcome inject(const std::string& name, int domain, Victim victim, int sig, int 
               victim_name(victim), sig == SIGKILL ? "SIGKILL" : "SIGSTOP", static_cast<long long>(o.at), o.code,
               o.exit_after_s, r.is_object() ? r["periods"].dump().c_str() : "-",
               r.is_object() ? r.value("deadline_misses", nlohmann::json()).dump().c_str() : "-",
-              r.is_object() && r.contains("deadline_miss_detail") ? r["deadline_miss_detail"]["max_consecutive"].dump().c_str() : "-",
+              r.is_object() && r.contains("deadline_miss_detail") && r["deadline_miss_detail"].is_object()
+                  ? r["deadline_miss_detail"]["max_consecutive"].dump().c_str() : "-",
               r.is_object() ? r.value("lost_samples", nlohmann::json()).dump().c_str() : "-",
               static_cast<long long>(o.trace.rows), o.trace.problem.empty() ? "" : (" PROBLEM " + o.trace.problem).c_str(),
               r.is_object() && r.contains("arbitration") ? std::to_string(r["arbitration"]["failovers"].size()).c_str() : "-",
@@ -353,12 +354,19 @@ TEST(FaultCampaign, RogueFloodIsCountedNeverAppliedAndTheLoopKeepsTracking) {
     EXPECT_TRUE(r["diverged"].get<bool>() && r["safe_stop"].get<bool>()) << read_file(dir + "/launch.log");
   }
   const auto n = r["periods"].get<std::int64_t>();
-  // Counted: per state 1e6, NaN and +inf from the accepted id, two from the unknown id, one stale
-  // (a few may be lost to the reader's history under load: at least 90 % of each).
-  EXPECT_GE(rejected["out_of_range"].get<std::int64_t>(), 9 * n / 10);
-  EXPECT_GE(rejected["non_finite"].get<std::int64_t>(), 2 * 9 * n / 10);
-  EXPECT_GE(rejected["unknown_controller"].get<std::int64_t>(), 2 * 9 * n / 10);
-  EXPECT_GE(rejected["stale_or_duplicate"].get<std::int64_t>(), 9 * n / 10);
+  // Counted: per state the rogue answered, 1e6, NaN and +inf from the accepted id, two from the
+  // unknown id, one stale (a few may be lost to the reader's history under load: at least 90 % of
+  // each). The base is what the rogue sent (its log), not the periods: how many states it got to
+  // answer depends on its CPU share on a loaded machine, which is no verdict on the plant.
+  const std::string rogue_log = read_file(dir + "/rogue.log");
+  const auto answered_at = rogue_log.find("answered ");
+  ASSERT_NE(answered_at, std::string::npos) << rogue_log;
+  const std::int64_t sent = std::atoll(rogue_log.c_str() + answered_at + 9);
+  EXPECT_GT(sent, n / 10) << rogue_log;
+  EXPECT_GE(rejected["out_of_range"].get<std::int64_t>(), 9 * sent / 10);
+  EXPECT_GE(rejected["non_finite"].get<std::int64_t>(), 2 * 9 * sent / 10);
+  EXPECT_GE(rejected["unknown_controller"].get<std::int64_t>(), 2 * 9 * sent / 10);
+  EXPECT_GE(rejected["stale_or_duplicate"].get<std::int64_t>(), 9 * sent / 10);
   // Never applied: a 1e6 N m torque for one period would drive the arm past divergence_velocity.
   EXPECT_FALSE(r["diverged"].get<bool>());
   const TraceCheck t = check_trace(dir + "/dds/trace.csv");
