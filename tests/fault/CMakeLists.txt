@@ -27,3 +27,6 @@ scara_fault_test(fault_config_fuzz_test 600 yaml-cpp)
 scara_fault_test(fault_output_test 180)
 # Realtime command loss: the only controller SIGSTOPped (domain 178).
 scara_fault_test(command_loss_realtime_test 180)
+
+# Under load (issue 13): stalls the monitor must survive, orphans, /dev/shm leftovers (domains 210..219).
+scara_fault_test(load_test 300)

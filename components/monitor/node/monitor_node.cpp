@@ -158,6 +158,7 @@ void MonitorNode::on_sample(const msg::JointState& sample) {
                    sample.deadline_misses(), sample.wake_late_ns());
   if (first_state_seq_ < 0) first_state_seq_ = static_cast<std::int64_t>(sample.seq());
   last_state_arrival_ns_ = arrival_ns;
+  newest_state_seq_ = std::max(newest_state_seq_, static_cast<std::int64_t>(sample.seq()));
   if (sample.seq() < next_row_) return;
   Row& row = row_locked(sample.seq());
   if (row.has_state) ++duplicates_;
@@ -170,6 +171,7 @@ void MonitorNode::on_sample(const msg::JointReference& sample) {
   std::lock_guard<std::mutex> lock(mutex_);
   timing_.on_reference(sample.seq(), arrival_ns);
   if (first_reference_seq_ < 0) first_reference_seq_ = static_cast<std::int64_t>(sample.seq());
+  newest_reference_seq_ = std::max(newest_reference_seq_, static_cast<std::int64_t>(sample.seq()));
   if (sample.seq() < next_row_) return;
   Row& row = row_locked(sample.seq());
   row.has_reference = true;
@@ -205,6 +207,7 @@ void MonitorNode::on_sample(const msg::TorqueCommand& sample) {
 
 void MonitorNode::on_sample(const msg::LoopDecision& sample) {
   std::lock_guard<std::mutex> lock(mutex_);
+  newest_decision_seq_ = std::max(newest_decision_seq_, static_cast<std::int64_t>(sample.seq()));
   if (sample.seq() < next_row_) return;
   Row& row = row_locked(sample.seq());
   row.has_decision = true;
@@ -247,7 +250,14 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
   if (!started_ && !force) return;
   while (next_row_ < limit && next_row_ < rows_seen_) {
     Row& row = row_locked(next_row_);
-    if (!force && !(row.has_state && row.has_reference && row.has_decision)) return;
+    // A sample missing while a later one of the same topic has arrived is lost for good (reliable,
+    // in order: the writer no longer held it): count it and go on, never wait for it. Waiting
+    // here kept the trace at the first lost row until the end of the run (issue 13, --secure).
+    const auto k = static_cast<std::int64_t>(next_row_);
+    const bool state_settled = row.has_state || newest_state_seq_ > k;
+    const bool reference_settled = row.has_reference || newest_reference_seq_ > k;
+    const bool decision_settled = row.has_decision || newest_decision_seq_ > k;
+    if (!force && !(state_settled && reference_settled && decision_settled)) return;
     if (row.has_decision) {
       held_torque_ = row.applied;  // the plant's word for what it applied in this period
       recorded_active_ = row.active_id;
@@ -430,7 +440,7 @@ nlohmann::json MonitorNode::run() {
   if (!final_ && !options_.watch) {
     spdlog::error("scara_monitor: stopped before the plant's final report arrived (plant killed or gone?): "
                   "report.json has the {} periods this monitor recorded; the plant's figures (deadline_misses, "
-                  "rejected_commands, loop_latency_us) are missing and left at 0", next_row_);
+                  "rejected_commands, loop_latency_us, ...) are missing and null in the report", next_row_);
   }
 
   nlohmann::json report = make_report(options_.run, metrics_, static_cast<std::int64_t>(periods));
@@ -440,34 +450,38 @@ nlohmann::json MonitorNode::run() {
   report["complete"] = complete && recording_from_ == resume_next_ && !trace_->failed() &&
                        missing_state_ + missing_reference_ + missing_decision_ == 0;
   report["plant_final_report"] = final_.has_value();
-  report["diverged"] = f.diverged;
+  // The plant's own figures come only with its final report. Without it (the plant was killed or
+  // never finished) they are unknown: null, never a 0 that reads as "no miss, no rejection".
+  const auto plant_figure = [&](auto&& value) { return final_ ? nlohmann::json(value) : nlohmann::json(nullptr); };
+  report["diverged"] = plant_figure(f.diverged);
   if (f.diverged) report["diverged_at_s"] = f.diverged_at_s;
-  report["safe_stop"] = f.safe_stop;
-  report["plant_solver_fallbacks"] = f.plant_solver_fallbacks;
+  report["safe_stop"] = plant_figure(f.safe_stop);
+  report["plant_solver_fallbacks"] = plant_figure(f.plant_solver_fallbacks);
   report["adaptive_weight_norm"] = last_weight_norm_;
-  report["deadline_misses"] = f.deadline_misses;
-  report["deadline_miss_detail"] = {{"max_consecutive", f.max_consecutive_misses},
-                                    {"last_period", f.last_miss_period},
-                                    {"answered_after_longest_gap", f.answered_after_longest_gap}};
+  report["deadline_misses"] = plant_figure(f.deadline_misses);
+  report["deadline_miss_detail"] =
+      plant_figure(nlohmann::json{{"max_consecutive", f.max_consecutive_misses},
+                                  {"last_period", f.last_miss_period},
+                                  {"answered_after_longest_gap", f.answered_after_longest_gap}});
   report["lost_samples"] = missing_state_ + missing_reference_ + missing_decision_;
   report["lost_samples_detail"] = {{"state", missing_state_}, {"reference", missing_reference_},
                                    {"decision", missing_decision_},
                                    {"first_missing_state", first_missing_state_}};
-  report["release_slips"] = {{"count", f.release_slips}, {"slipped_periods", f.slipped_periods}};
-  report["rejected_commands"] = {{"non_finite", f.rejected_non_finite},
-                                 {"stale_or_duplicate", f.rejected_stale},
-                                 {"unknown_controller", f.rejected_unknown_controller},
-                                 {"late", f.rejected_late},
-                                 {"out_of_range", f.rejected_out_of_range}};
-  if (final_) {  // the plant's own record of its decisions (over DDS, in the final Metrics)
-    report["arbitration"] = arbitration_json(f.decisions, period_s_, f.clock_mode == 2);
-    report["command_loss"] = command_loss_json(f.decisions, period_s_);
-    report["lockstep_watchdog_expiries"] = f.lockstep_watchdog_expiries;
-  }
+  report["release_slips"] =
+      plant_figure(nlohmann::json{{"count", f.release_slips}, {"slipped_periods", f.slipped_periods}});
+  report["rejected_commands"] = plant_figure(nlohmann::json{{"non_finite", f.rejected_non_finite},
+                                                            {"stale_or_duplicate", f.rejected_stale},
+                                                            {"unknown_controller", f.rejected_unknown_controller},
+                                                            {"late", f.rejected_late},
+                                                            {"out_of_range", f.rejected_out_of_range}});
+  // The plant's own record of its decisions (over DDS, in the final Metrics); null without it.
+  report["arbitration"] = plant_figure(arbitration_json(f.decisions, period_s_, f.clock_mode == 2));
+  report["command_loss"] = plant_figure(command_loss_json(f.decisions, period_s_));
+  report["lockstep_watchdog_expiries"] = plant_figure(f.lockstep_watchdog_expiries);
   const auto us = [](std::int64_t ns) { return static_cast<double>(ns) / 1e3; };
-  report["loop_latency_us"] = {{"p50", us(f.latency_ns[0])},  {"p90", us(f.latency_ns[1])},
-                               {"p99", us(f.latency_ns[2])},  {"p999", us(f.latency_ns[3])},
-                               {"max", us(f.latency_ns[4])}, {"samples", f.latency_samples}};
+  report["loop_latency_us"] = plant_figure(nlohmann::json{{"p50", us(f.latency_ns[0])},  {"p90", us(f.latency_ns[1])},
+                                                          {"p99", us(f.latency_ns[2])},  {"p999", us(f.latency_ns[3])},
+                                                          {"max", us(f.latency_ns[4])}, {"samples", f.latency_samples}});
   if (status_) {
     report["controller_status"] = {{"id", status_->controller_id()},
                                    {"states_received", status_->states_received()},
