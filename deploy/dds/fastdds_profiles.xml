@@ -259,13 +259,12 @@
         <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
       </topic>
       <qos>
-        <!-- Data sharing OFF on the monitor's side only (a reader that refuses it gets the samples
-             through the SHM transport; the loop's own endpoints keep it). A monitor that fell more
-             than a writer history behind met the 2.9.1 DataSharingListener on a lapped pool: a
-             listener thread stayed busy in process_new_data (gdb, issue 13) and the monitor never
-             received again, nor exited. Over the transport a lapped reliable reader gets a GAP
-             for what the writer no longer holds (counted and located as lost) and goes on. -->
-        <data_sharing><kind>OFF</kind></data_sharing>
+        <!-- Data sharing stays on (AUTO) for the monitor's readers. With it OFF (samples over the
+             SHM transport) a SIGSTOPped monitor made the realtime plant's reliable writers stall:
+             FaultCampaign.SigstopMonitorBeyondTheHistory... froze the plant at ~70 periods after the
+             stop in 2 of 2 suite runs (exit 8 from the shutdown guard); with data sharing on it passed
+             2 of 2, the lapped monitor counting and locating what it lost (the monitor no longer
+             waits on a lost row, which was the deafness seen in issue 13). -->
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>

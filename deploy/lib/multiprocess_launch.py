@@ -161,12 +161,21 @@ def refresh_secure_profile(profile, base, repo):
 def secure_environments(env, security_dir, repo):
     """--secure: each node's environment names its own secure profiles file (deploy/security/setup)."""
     security_dir = os.path.abspath(security_dir)
-    if not os.path.isfile(os.path.join(security_dir, "ca", "ca.pem")):
-        setup = os.path.join(repo, "deploy", "security", "setup")
+    setup = os.path.join(repo, "deploy", "security", "setup")
+    ca = os.path.join(security_dir, "ca", "ca.pem")
+    topics = os.path.join(repo, "deploy", "dds", "topics.yaml")
+    if not os.path.isfile(ca):
         print(f"deploy/launch: --secure: no security material in {security_dir}; creating it with {setup}",
               file=sys.stderr)
         if subprocess.run([sys.executable, setup, security_dir]).returncode != 0:
             sys.exit(f"deploy/launch: --secure: {setup} {security_dir} failed")
+    elif os.path.getmtime(ca) < max(os.path.getmtime(setup), os.path.getmtime(topics)):
+        # The signed permissions name the topics: material older than the grants or the topic list
+        # would refuse a topic added since (e.g. scara/loop_decision). Made anew, never patched.
+        print(f"deploy/launch: --secure: {security_dir} predates {setup} or {topics}; creating it anew",
+              file=sys.stderr)
+        if subprocess.run([sys.executable, setup, "--force", security_dir]).returncode != 0:
+            sys.exit(f"deploy/launch: --secure: {setup} --force {security_dir} failed")
     result = {}
     base = os.path.join(repo, "deploy", "dds", "fastdds_profiles.xml")
     for node in NODES:

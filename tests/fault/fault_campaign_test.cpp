@@ -204,18 +204,22 @@ TEST(FaultCampaign, SigkillTrajgenStarvesTheControllersMissesAreCountedAndReport
   EXPECT_FALSE(o.report["complete"].get<bool>() && o.trace.rows < n);
 }
 
-TEST(FaultCampaign, SigstopTrajgenCostsCountedMissesAndTheLoopRecovers) {
+TEST(FaultCampaign, SigstopTrajgenCostsCountedMissesThenTheCommandLossStop) {
   const Outcome o = inject("stop_trajgen", 153, Victim::kTrajgen, SIGSTOP);
   ASSERT_TRUE(o.report.is_object()) << o.log;
-  if (o.code != 0) {
-    EXPECT_TRUE(o.report["diverged"].get<bool>()) << o.log;
-  }
   expect_full_trace(o);
-  // The lookahead (32 periods) covers the start of the stop; the rest of ~200 ms is missed.
+  // The lookahead (32 periods) covers the start of the stop; the rest of ~200 ms is missed, far
+  // beyond the command-loss budget (H + R = 70 periods): the plant holds, ramps and latches a stop
+  // (docs/loop-decisions.md) instead of holding one torque for the rest of the stall.
   const auto longest = o.report["deadline_miss_detail"]["max_consecutive"].get<std::int64_t>();
   EXPECT_GE(longest, 100);
-  if (o.report["periods"] == kPeriods) {
-    EXPECT_GE(o.report["deadline_miss_detail"]["answered_after_longest_gap"].get<std::int64_t>(), 1000);
+  const auto& loss = o.report["command_loss"];
+  const auto budget = loss["hold_periods"].get<std::int64_t>() + loss["ramp_periods"].get<std::int64_t>();
+  if (longest > budget) {
+    EXPECT_TRUE(loss["safe_stop"].get<bool>()) << loss.dump();
+    EXPECT_GE(loss["safe_stop_period"].get<std::int64_t>(), o.at);
+    EXPECT_TRUE(o.report["safe_stop"].get<bool>());
+    EXPECT_EQ(o.code, 1) << "a latched stop is a failed run";
   }
   EXPECT_EQ(o.report["deadline_miss_sources"]["plant"], o.report["deadline_misses"]);
 }

@@ -118,7 +118,7 @@ TEST(Load, PlantSigstop300msTheMonitorRecordsEveryLaterPeriod) {
   expect_every_later_period_recorded(stalled_run("sigstop_plant", 210, Stall::kSigstopPlant, false), Stall::kSigstopPlant);
 }
 
-TEST(Load, PlantSigstop300msTheMonitorRecordsEveryLaterPeriodSecure) {
+TEST(LoadSecure, PlantSigstop300msTheMonitorRecordsEveryLaterPeriod) {
   expect_every_later_period_recorded(stalled_run("sigstop_plant_secure", 211, Stall::kSigstopPlant, true), Stall::kSigstopPlant);
 }
 
@@ -126,7 +126,7 @@ TEST(Load, ForcedScheduleSlipTheMonitorRecordsEveryLaterPeriod) {
   expect_every_later_period_recorded(stalled_run("slip", 212, Stall::kScheduleSlip, false), Stall::kScheduleSlip);
 }
 
-TEST(Load, ForcedScheduleSlipTheMonitorRecordsEveryLaterPeriodSecure) {
+TEST(LoadSecure, ForcedScheduleSlipTheMonitorRecordsEveryLaterPeriod) {
   expect_every_later_period_recorded(stalled_run("slip_secure", 213, Stall::kScheduleSlip, true), Stall::kScheduleSlip);
 }
 

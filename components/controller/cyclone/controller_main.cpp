@@ -18,106 +18,114 @@
 namespace {
 std::atomic<bool> g_promote{false};
 extern "C" void on_promote(int) { g_promote.store(true); }
+
+struct CycloneCli {
+  std::string scenario_path, dds_config = "deploy/dds/topics.yaml", qos_profiles, disturbance = "on", role = "active";
+  std::string summary_path;
+  int domain = -1, strength = -1, promoted_strength = -1;
+  std::uint64_t promote_after = 0;
+  std::vector<std::string> overrides;
+  scara::cyclone_controller::Options options;
+};
+
+void add_options(CLI::App& app, CycloneCli& o) {
+  app.add_option("--scenario", o.scenario_path, "scenario file (.yaml)")->required()->check(CLI::ExistingFile);
+  app.add_option("--dds-config", o.dds_config, "topics/QoS/domain config")->check(CLI::ExistingFile);
+  app.add_option("--qos-profiles", o.qos_profiles,
+                 "the XML QoS profiles the topics config names (default: fastdds_profiles.xml beside it)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--domain", o.domain, "DDS domain id (default: the config's)")->check(CLI::Range(0, 232));
+  app.add_option("--kind", o.options.kind, "dsc or fadsc")->check(CLI::IsMember({"dsc", "fadsc"}));
+  app.add_option("--id", o.options.controller_id, "controller id carried by every command")
+      ->check(CLI::Range(0, 1 << 30));
+  app.add_option("--disturbance", o.disturbance, "on or off (only affects the scenario as loaded)")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--expect-command-readers", o.options.expect_command_readers, "command readers to wait for")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--discovery-timeout", o.options.discovery_timeout_s, "seconds to wait for the plant and monitor")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--role", o.role, "active, or standby (warm; promoted by SIGUSR1)")
+      ->check(CLI::IsMember({"active", "standby"}));
+  app.add_option("--ownership-strength", o.strength, "command writer ownership strength (default: the profile's)")
+      ->check(CLI::Range(0, 2147483647));
+  app.add_option("--promoted-strength", o.promoted_strength,
+                 "EXCLUSIVE ownership: strength after promotion (default: the starting strength + 1000)")
+      ->check(CLI::Range(0, 2147483647));
+  app.add_option("--summary", o.summary_path, "write what this controller did as JSON here at exit");
+  app.add_option("--promote-after", o.promote_after,
+                 "hot swap by plant arbitration: once this many states are answered, ask the plant to make this "
+                 "controller (--id) active (0: never)");
+  app.add_option("--set", o.overrides, "override a scenario value: dotted.key=value (repeatable)");
+}
+
+// Answers until a stop is requested; a SIGUSR1 promotes, --promote-after asks the plant.
+void serve(scara::cyclone_controller::CycloneControllerNode& node, const CycloneCli& o) {
+  spdlog::info("scara_cyclone_controller: ready ({})", o.role);
+  bool promotion_requested = false;
+  while (!scara::dds::stop_requested()) {
+    if (g_promote.exchange(false)) spdlog::info("scara_cyclone_controller: promoted: {}", node.promote());
+    if (o.promote_after > 0 && !promotion_requested && node.commands_sent() >= o.promote_after) {
+      node.request_promotion();
+      promotion_requested = true;
+      spdlog::info("scara_cyclone_controller: settled after {} answered states; promotion requested (id {})",
+                   node.commands_sent(), o.options.controller_id);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  spdlog::info("scara_cyclone_controller: stopping after {} commands", node.commands_sent());
+}
+
+int run_controller(CycloneCli& o) {
+  scara::cyclone::require_cyclone_config();  // before anything else: no participant without it
+  const scara::dds::DdsConfig config = scara::dds::load_dds_config(o.dds_config);
+  const scara::cyclone::QosProfiles profiles(o.qos_profiles.empty() ? scara::cyclone::default_profiles_path(o.dds_config)
+                                                                      : o.qos_profiles);
+  scara::Scenario scenario = scara::load_scenario_file(o.scenario_path, scara::parse_overrides(o.overrides));
+  if (o.disturbance == "off") scara::disable_disturbance(scenario);
+  auto& options = o.options;
+  options.domain = scara::dds::resolve_domain(o.domain, config);
+  if (o.promote_after > 0 && !scara::cyclone_controller::promotion_requests_supported()) {
+    throw std::invalid_argument(
+        "--promote-after: needs the hot-swap topics of issue 4 (PromotionRequest in idl/scara_msgs.idl), "
+        "which this checkout does not have");
+  }
+  options.role = o.role == "standby" ? scara::cyclone_controller::Role::kStandby : scara::cyclone_controller::Role::kActive;
+  if (o.strength >= 0) options.ownership_strength = o.strength;
+  if (o.promoted_strength >= 0) options.promoted_strength = o.promoted_strength;
+  int rc = 0;
+  scara::cyclone_controller::CycloneControllerNode node(scenario, config, profiles, options);
+  spdlog::info("scara_cyclone_controller: {} id {} ({}, {} ownership) on domain {}, waiting for the plant and "
+               "monitor", options.kind, options.controller_id, o.role,
+               node.exclusive_ownership() ? "EXCLUSIVE" : "SHARED", options.domain);
+  if (node.start()) {
+    serve(node, o);
+  } else if (!scara::dds::stop_requested()) {
+    spdlog::error("scara_cyclone_controller: the plant and monitor did not read our commands within {} s "
+                  "(domain {})", options.discovery_timeout_s, options.domain);
+    rc = 4;
+  }
+  if (!o.summary_path.empty()) {
+    std::ofstream out(o.summary_path, std::ios::trunc);
+    out << node.summary().dump(2) << '\n';
+    if (!out) throw std::runtime_error("--summary: cannot write '" + o.summary_path + "'");
+  }
+  return rc;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"SCARA controller node on Cyclone DDS: answers every joint state with a torque command"};
-  std::string scenario_path;
-  std::string dds_config = "deploy/dds/topics.yaml";
-  std::string qos_profiles;
-  std::string disturbance = "on";
-  std::string role = "active";
-  std::string summary_path;
-  int domain = -1;
-  int strength = -1;
-  int promoted_strength = -1;
-  scara::cyclone_controller::Options options;
-  app.add_option("--scenario", scenario_path, "scenario file (.yaml)")->required()->check(CLI::ExistingFile);
-  app.add_option("--dds-config", dds_config, "topics/QoS/domain config")->check(CLI::ExistingFile);
-  app.add_option("--qos-profiles", qos_profiles,
-                 "the XML QoS profiles the topics config names (default: fastdds_profiles.xml beside it)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--domain", domain, "DDS domain id (default: the config's)")->check(CLI::Range(0, 232));
-  app.add_option("--kind", options.kind, "dsc or fadsc")->check(CLI::IsMember({"dsc", "fadsc"}));
-  app.add_option("--id", options.controller_id, "controller id carried by every command")->check(CLI::Range(0, 1 << 30));
-  app.add_option("--disturbance", disturbance, "on or off (only affects the scenario as loaded)")
-      ->check(CLI::IsMember({"on", "off"}));
-  app.add_option("--expect-command-readers", options.expect_command_readers, "command readers to wait for")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--discovery-timeout", options.discovery_timeout_s, "seconds to wait for the plant and monitor")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--role", role, "active, or standby (warm; promoted by SIGUSR1)")
-      ->check(CLI::IsMember({"active", "standby"}));
-  app.add_option("--ownership-strength", strength, "command writer ownership strength (default: the profile's)")
-      ->check(CLI::Range(0, 2147483647));
-  app.add_option("--promoted-strength", promoted_strength,
-                 "EXCLUSIVE ownership: strength after promotion (default: the starting strength + 1000)")
-      ->check(CLI::Range(0, 2147483647));
-  app.add_option("--summary", summary_path, "write what this controller did as JSON here at exit");
-  std::uint64_t promote_after = 0;
-  app.add_option("--promote-after", promote_after,
-                 "hot swap by plant arbitration: once this many states are answered, ask the plant to make this "
-                 "controller (--id) active (0: never)");
-  std::vector<std::string> overrides;
-  app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
+  CycloneCli options;
+  add_options(app, options);
   CLI11_PARSE(app, argc, argv);
-
   scara::dds::install_stop_signals();
   struct sigaction action{};
   action.sa_handler = on_promote;
   sigemptyset(&action.sa_mask);
   sigaction(SIGUSR1, &action, nullptr);
   try {
-    scara::cyclone::require_cyclone_config();  // before anything else: no participant without it
-    const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
-    const scara::cyclone::QosProfiles profiles(qos_profiles.empty() ? scara::cyclone::default_profiles_path(dds_config)
-                                                                    : qos_profiles);
-    scara::Scenario scenario = scara::load_scenario_file(scenario_path, scara::parse_overrides(overrides));
-    if (disturbance == "off") scara::disable_disturbance(scenario);
-    options.domain = scara::dds::resolve_domain(domain, config);
-    if (promote_after > 0 && !scara::cyclone_controller::promotion_requests_supported()) {
-      throw std::invalid_argument(
-          "--promote-after: needs the hot-swap topics of issue 4 (PromotionRequest in idl/scara_msgs.idl), "
-          "which this checkout does not have");
-    }
-    options.role = role == "standby" ? scara::cyclone_controller::Role::kStandby
-                                     : scara::cyclone_controller::Role::kActive;
-    if (strength >= 0) options.ownership_strength = strength;
-    if (promoted_strength >= 0) options.promoted_strength = promoted_strength;
-    int rc = 0;
-    {
-      scara::cyclone_controller::CycloneControllerNode node(scenario, config, profiles, options);
-      spdlog::info("scara_cyclone_controller: {} id {} ({}, {} ownership) on domain {}, waiting for the plant and "
-                   "monitor", options.kind, options.controller_id, role,
-                   node.exclusive_ownership() ? "EXCLUSIVE" : "SHARED", options.domain);
-      if (!node.start()) {
-        if (!scara::dds::stop_requested()) {
-          spdlog::error("scara_cyclone_controller: the plant and monitor did not read our commands within {} s "
-                        "(domain {})", options.discovery_timeout_s, options.domain);
-          rc = 4;
-        }
-      } else {
-        spdlog::info("scara_cyclone_controller: ready ({})", role);
-        bool promotion_requested = false;
-        while (!scara::dds::stop_requested()) {
-          if (g_promote.exchange(false)) spdlog::info("scara_cyclone_controller: promoted: {}", node.promote());
-          if (promote_after > 0 && !promotion_requested && node.commands_sent() >= promote_after) {
-            node.request_promotion();
-            promotion_requested = true;
-            spdlog::info("scara_cyclone_controller: settled after {} answered states; promotion requested (id {})",
-                         node.commands_sent(), options.controller_id);
-          }
-          std::this_thread::sleep_for(std::chrono::milliseconds(2));
-        }
-        spdlog::info("scara_cyclone_controller: stopping after {} commands", node.commands_sent());
-      }
-      if (!summary_path.empty()) {
-        std::ofstream out(summary_path, std::ios::trunc);
-        out << node.summary().dump(2) << '\n';
-        if (!out) throw std::runtime_error("--summary: cannot write '" + summary_path + "'");
-      }
-    }
-    return rc;
+    return run_controller(options);
   } catch (const std::exception& error) {
     spdlog::error("scara_cyclone_controller: {}", error.what());
     return 2;

@@ -63,6 +63,90 @@ long long integer_of(const tinyxml2::XMLElement* element, const std::string& pat
   return value;
 }
 
+// <topic><historyQos> of an endpoint profile.
+void parse_topic(const tinyxml2::XMLElement* topic, EndpointQos& qos, const std::string& path,
+                 const std::string& profile) {
+  only_known(topic, {"historyQos"}, path, profile, "topic");
+  if (const auto* history = topic->FirstChildElement("historyQos")) {
+    only_known(history, {"kind", "depth"}, path, profile, "topic/historyQos");
+    if (const auto* kind = history->FirstChildElement("kind")) {
+      const std::string k = text_of(kind);
+      if (k != "KEEP_LAST" && k != "KEEP_ALL") {
+        fail_profile(path, profile, "<historyQos/kind> must be KEEP_LAST or KEEP_ALL, got '" + k + "'");
+      }
+      qos.keep_all = k == "KEEP_ALL";
+    }
+    if (const auto* depth = history->FirstChildElement("depth")) {
+      qos.depth = static_cast<int>(integer_of(depth, path, profile, "historyQos/depth", 1, 1 << 20));
+    }
+  }
+}
+
+// <qos> of an endpoint profile: reliability, durability, ownership, deadline, publish mode.
+void parse_qos(const tinyxml2::XMLElement* q, bool writer, EndpointQos& qos, const std::string& path,
+               const std::string& profile) {
+  // data_sharing: Fast DDS's own local delivery path (shared history pools); no wire effect and
+  // nothing to translate: between vendors samples go over the transport anyway (docs/interop.md).
+  std::set<std::string> known{"reliability", "durability", "ownership", "deadline", "data_sharing"};
+  if (writer) {
+    known.insert("ownershipStrength");
+    known.insert("publishMode");  // Fast DDS's sender-thread choice; no wire effect (docs/interop.md)
+  }
+  only_known(q, known, path, profile, "qos");
+  if (const auto* reliability = q->FirstChildElement("reliability")) {
+    only_known(reliability, {"kind"}, path, profile, "qos/reliability");
+    const std::string k = text_of(required_child(reliability, "kind", path, profile, "qos/reliability"));
+    if (k != "RELIABLE" && k != "BEST_EFFORT") {
+      fail_profile(path, profile, "<reliability/kind> must be RELIABLE or BEST_EFFORT, got '" + k + "'");
+    }
+    qos.reliable = k == "RELIABLE";
+  }
+  if (const auto* durability = q->FirstChildElement("durability")) {
+    only_known(durability, {"kind"}, path, profile, "qos/durability");
+    const std::string k = text_of(required_child(durability, "kind", path, profile, "qos/durability"));
+    if (k != "VOLATILE" && k != "TRANSIENT_LOCAL") {
+      fail_profile(path, profile,
+                   "<durability/kind> must be VOLATILE or TRANSIENT_LOCAL (TRANSIENT/PERSISTENT need a durability "
+                   "service Cyclone 0.10 does not have), got '" + k + "'");
+    }
+    qos.transient_local = k == "TRANSIENT_LOCAL";
+  }
+  if (const auto* ownership = q->FirstChildElement("ownership")) {
+    only_known(ownership, {"kind"}, path, profile, "qos/ownership");
+    const std::string k = text_of(required_child(ownership, "kind", path, profile, "qos/ownership"));
+    if (k != "SHARED" && k != "EXCLUSIVE") {
+      fail_profile(path, profile, "<ownership/kind> must be SHARED or EXCLUSIVE, got '" + k + "'");
+    }
+    qos.exclusive = k == "EXCLUSIVE";
+  }
+  if (const auto* strength = q->FirstChildElement("ownershipStrength")) {
+    only_known(strength, {"value"}, path, profile, "qos/ownershipStrength");
+    qos.strength = static_cast<int>(
+        integer_of(required_child(strength, "value", path, profile, "qos/ownershipStrength"), path, profile,
+                   "ownershipStrength/value", 0, 2147483647LL));
+  }
+  if (const auto* deadline = q->FirstChildElement("deadline")) {
+    only_known(deadline, {"period"}, path, profile, "qos/deadline");
+    const auto* period = required_child(deadline, "period", path, profile, "qos/deadline");
+    only_known(period, {"sec", "nanosec"}, path, profile, "qos/deadline/period");
+    long long ns = 0;
+    if (const auto* sec = period->FirstChildElement("sec")) {
+      ns += integer_of(sec, path, profile, "deadline/period/sec", 0, 1LL << 31) * 1'000'000'000LL;
+    }
+    if (const auto* nsec = period->FirstChildElement("nanosec")) {
+      ns += integer_of(nsec, path, profile, "deadline/period/nanosec", 0, 999'999'999LL);
+    }
+    qos.deadline_ns = ns;
+  }
+  if (const auto* mode = q->FirstChildElement("publishMode")) {
+    only_known(mode, {"kind"}, path, profile, "qos/publishMode");
+    const std::string k = text_of(required_child(mode, "kind", path, profile, "qos/publishMode"));
+    if (k != "SYNCHRONOUS" && k != "ASYNCHRONOUS") {
+      fail_profile(path, profile, "<publishMode/kind> must be SYNCHRONOUS or ASYNCHRONOUS, got '" + k + "'");
+    }
+  }
+}
+
 EndpointQos parse_endpoint(const tinyxml2::XMLElement* element, bool writer, const std::string& path,
                            const std::string& profile) {
   EndpointQos qos;
@@ -80,84 +164,8 @@ EndpointQos parse_endpoint(const tinyxml2::XMLElement* element, bool writer, con
                    "DYNAMIC_REUSABLE, got '" + k + "'");
     }
   }
-  if (const auto* topic = element->FirstChildElement("topic")) {
-    only_known(topic, {"historyQos"}, path, profile, "topic");
-    if (const auto* history = topic->FirstChildElement("historyQos")) {
-      only_known(history, {"kind", "depth"}, path, profile, "topic/historyQos");
-      if (const auto* kind = history->FirstChildElement("kind")) {
-        const std::string k = text_of(kind);
-        if (k != "KEEP_LAST" && k != "KEEP_ALL") {
-          fail_profile(path, profile, "<historyQos/kind> must be KEEP_LAST or KEEP_ALL, got '" + k + "'");
-        }
-        qos.keep_all = k == "KEEP_ALL";
-      }
-      if (const auto* depth = history->FirstChildElement("depth")) {
-        qos.depth = static_cast<int>(integer_of(depth, path, profile, "historyQos/depth", 1, 1 << 20));
-      }
-    }
-  }
-  if (const auto* q = element->FirstChildElement("qos")) {
-    // data_sharing: Fast DDS's own local delivery path (shared history pools); no wire effect and
-    // nothing to translate: between vendors samples go over the transport anyway (docs/interop.md).
-    std::set<std::string> known{"reliability", "durability", "ownership", "deadline", "data_sharing"};
-    if (writer) {
-      known.insert("ownershipStrength");
-      known.insert("publishMode");  // Fast DDS's sender-thread choice; no wire effect (docs/interop.md)
-    }
-    only_known(q, known, path, profile, "qos");
-    if (const auto* reliability = q->FirstChildElement("reliability")) {
-      only_known(reliability, {"kind"}, path, profile, "qos/reliability");
-      const std::string k = text_of(required_child(reliability, "kind", path, profile, "qos/reliability"));
-      if (k != "RELIABLE" && k != "BEST_EFFORT") {
-        fail_profile(path, profile, "<reliability/kind> must be RELIABLE or BEST_EFFORT, got '" + k + "'");
-      }
-      qos.reliable = k == "RELIABLE";
-    }
-    if (const auto* durability = q->FirstChildElement("durability")) {
-      only_known(durability, {"kind"}, path, profile, "qos/durability");
-      const std::string k = text_of(required_child(durability, "kind", path, profile, "qos/durability"));
-      if (k != "VOLATILE" && k != "TRANSIENT_LOCAL") {
-        fail_profile(path, profile,
-                     "<durability/kind> must be VOLATILE or TRANSIENT_LOCAL (TRANSIENT/PERSISTENT need a durability "
-                     "service Cyclone 0.10 does not have), got '" + k + "'");
-      }
-      qos.transient_local = k == "TRANSIENT_LOCAL";
-    }
-    if (const auto* ownership = q->FirstChildElement("ownership")) {
-      only_known(ownership, {"kind"}, path, profile, "qos/ownership");
-      const std::string k = text_of(required_child(ownership, "kind", path, profile, "qos/ownership"));
-      if (k != "SHARED" && k != "EXCLUSIVE") {
-        fail_profile(path, profile, "<ownership/kind> must be SHARED or EXCLUSIVE, got '" + k + "'");
-      }
-      qos.exclusive = k == "EXCLUSIVE";
-    }
-    if (const auto* strength = q->FirstChildElement("ownershipStrength")) {
-      only_known(strength, {"value"}, path, profile, "qos/ownershipStrength");
-      qos.strength = static_cast<int>(
-          integer_of(required_child(strength, "value", path, profile, "qos/ownershipStrength"), path, profile,
-                     "ownershipStrength/value", 0, 2147483647LL));
-    }
-    if (const auto* deadline = q->FirstChildElement("deadline")) {
-      only_known(deadline, {"period"}, path, profile, "qos/deadline");
-      const auto* period = required_child(deadline, "period", path, profile, "qos/deadline");
-      only_known(period, {"sec", "nanosec"}, path, profile, "qos/deadline/period");
-      long long ns = 0;
-      if (const auto* sec = period->FirstChildElement("sec")) {
-        ns += integer_of(sec, path, profile, "deadline/period/sec", 0, 1LL << 31) * 1'000'000'000LL;
-      }
-      if (const auto* nsec = period->FirstChildElement("nanosec")) {
-        ns += integer_of(nsec, path, profile, "deadline/period/nanosec", 0, 999'999'999LL);
-      }
-      qos.deadline_ns = ns;
-    }
-    if (const auto* mode = q->FirstChildElement("publishMode")) {
-      only_known(mode, {"kind"}, path, profile, "qos/publishMode");
-      const std::string k = text_of(required_child(mode, "kind", path, profile, "qos/publishMode"));
-      if (k != "SYNCHRONOUS" && k != "ASYNCHRONOUS") {
-        fail_profile(path, profile, "<publishMode/kind> must be SYNCHRONOUS or ASYNCHRONOUS, got '" + k + "'");
-      }
-    }
-  }
+  if (const auto* topic = element->FirstChildElement("topic")) parse_topic(topic, qos, path, profile);
+  if (const auto* q = element->FirstChildElement("qos")) parse_qos(q, writer, qos, path, profile);
   return qos;
 }
 

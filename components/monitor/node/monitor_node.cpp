@@ -388,10 +388,10 @@ void MonitorNode::write_status_locked(const char* state, bool log) {
                metrics_.iae_mean()(2), metrics_.iae_mean()(3), status["latency_us"]["p99"].get<double>());
 }
 
-nlohmann::json MonitorNode::run() {
+// Records rows until the plant's final figures say the run is over (or the watch ends, or a stop).
+MonitorNode::Recording MonitorNode::record() {
+  Recording r;
   std::optional<std::int64_t> final_seen_ns;
-  std::uint64_t periods = 0;
-  bool complete = false;
   for (;;) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
     std::lock_guard<std::mutex> lock(mutex_);
@@ -404,15 +404,15 @@ nlohmann::json MonitorNode::run() {
     }
     write_live_locked();
     if (final_) {
-      periods = final_->periods;
+      r.periods = final_->periods;
       if (!final_seen_ns) final_seen_ns = dds::monotonic_ns();
-      if (next_row_ >= periods) {
-        complete = true;
+      if (next_row_ >= r.periods) {
+        r.complete = true;
         break;
       }
       if (static_cast<double>(dds::monotonic_ns() - *final_seen_ns) > options_.final_timeout_s * 1e9) {
-        drain_locked(true, periods);  // whatever never arrived is counted as lost
-        complete = true;
+        drain_locked(true, r.periods);  // whatever never arrived is counted as lost
+        r.complete = true;
         break;
       }
     }
@@ -420,14 +420,19 @@ nlohmann::json MonitorNode::run() {
         static_cast<double>(dds::monotonic_ns() - last_state_arrival_ns_) > options_.final_timeout_s * 1e9) {
       spdlog::warn("scara_monitor: no state for {} s: the deployment has gone; ending the watch", options_.final_timeout_s);
       drain_locked(false, rows_seen_);
-      periods = next_row_;
+      r.periods = next_row_;
       break;
     }
     if (dds::stop_requested()) {
-      periods = next_row_;
+      r.periods = next_row_;
       break;
     }
   }
+  return r;
+}
+
+nlohmann::json MonitorNode::run() {
+  const Recording recording = record();
   std::lock_guard<std::mutex> lock(mutex_);
   if (!trace_->failed()) {
     try {
@@ -443,6 +448,15 @@ nlohmann::json MonitorNode::run() {
                   "rejected_commands, loop_latency_us, ...) are missing and null in the report", next_row_);
   }
 
+  nlohmann::json report = report_locked(recording);
+  write_outputs_locked(report);
+  write_status_locked("done", false);
+  return report;
+}
+
+nlohmann::json MonitorNode::report_locked(const Recording& recording) {
+  const std::uint64_t periods = recording.periods;
+  const bool complete = recording.complete;
   nlohmann::json report = make_report(options_.run, metrics_, static_cast<std::int64_t>(periods));
   const PlantFigures f = final_.value_or(PlantFigures{});
   // Complete: this monitor (with the rows it resumed) saw every period from 0 on.
@@ -510,7 +524,11 @@ nlohmann::json MonitorNode::run() {
                                                     : nlohmann::json(nullptr)},
                             {"state_gaps", timing_.states().missing()},
                             {"reference_gaps", timing_.references().missing()}};
-  // Each CSV on its own: one that cannot be written does not keep the other or the report out.
+  return report;
+}
+
+// Each CSV on its own: one that cannot be written does not keep the other or the report out.
+void MonitorNode::write_outputs_locked(const nlohmann::json& report) {
   try {
     write_histogram_csv(options_.out_dir + "/latency_histogram.csv", timing_.latency());
   } catch (const std::exception& error) {
@@ -532,8 +550,6 @@ nlohmann::json MonitorNode::run() {
     write_report(options_.fallback_dir + "/report.json", report);  // throws naming that path
     spdlog::info("scara_monitor: wrote {}/report.json", options_.fallback_dir);
   }
-  write_status_locked("done", false);
-  return report;
 }
 
 }  // namespace scara::monitor_node

@@ -85,6 +85,13 @@ class MonitorNode {
  private:
   template <typename Sample>
   class Listener;
+  struct Recording {
+    std::uint64_t periods = 0;
+    bool complete = false;  // the run's end was seen (every period recorded or counted lost)
+  };
+  Recording record();
+  nlohmann::json report_locked(const Recording& recording);
+  void write_outputs_locked(const nlohmann::json& report);
 
   static constexpr int kAnswersPerRow = 4;
   struct Answer {

@@ -1,4 +1,5 @@
 // scara_plant: the simulated SCARA arm on DDS; owns the clock of the distributed loop.
+// Built on the node skeleton (scara/dds/node_main.hpp): configure → activate → run → stop.
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "plant_node.hpp"
+#include "scara/dds/node_main.hpp"
 #include "scara/dds/realtime.hpp"
 #include "scara/dds/signals.hpp"
 
@@ -50,184 +52,191 @@ void write_status(const std::string& path, const scara::plant_node::LiveFigures&
   }
 }
 
+struct PlantCli {
+  scara::dds::CommonOptions common;
+  scara::plant_node::Options node;
+  double duration_s = 0.0, wake_early_us = 0.0;
+  int fifo_priority = 0, cpu = -1;
+  bool lock_memory = true, keep_cpu_awake = false;
+  std::string status_file;
+};
+
+void add_plant_options(CLI::App& app, PlantCli& o) {
+  scara::dds::add_common_options(app, o.common, {true, true, true});
+  auto& n = o.node;
+  app.add_option("--duration", o.duration_s, "simulated seconds (default: the scenario's)")->check(CLI::PositiveNumber);
+  app.add_option("--deadline-fraction", n.deadline_fraction,
+                 "realtime: a command must arrive within this fraction of the period")
+      ->check(CLI::Range(0.05, 0.99));
+  app.add_option("--lockstep-timeout", n.lockstep_timeout_s, "lockstep: seconds to wait for one command")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--discovery-timeout", n.discovery_timeout_s, "seconds to wait for the other nodes")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--expect-state-readers", n.expect_state_readers, "state readers to wait for")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--expect-metrics-readers", n.expect_metrics_readers, "metrics readers to wait for")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--expect-command-writers", n.expect_command_writers, "command writers to wait for")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--accept-controller", n.accepted_controller_ids,
+                 "controller ids whose commands are applied (default: the config's)");
+  app.add_option("--active-controller", n.initial_active_id,
+                 "the controller id that is active at period 0 (default: the first accepted id)");
+  app.add_option("--failover-after", n.failover_after_periods,
+                 "promote a standby after this many periods unanswered by the active (default: the scenario's)")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--launched-controllers", n.launched_controller_ids,
+                 "lockstep: the controller ids launched with the plant, waited for every period (default: the active)")
+      ->delimiter(',');
+  app.add_option("--standby-eligible-after", n.standby_eligible_after,
+                 "a standby serves a period only after this many answers (default: the scenario's)")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--wake-early-us", o.wake_early_us,
+                 "realtime: sleep until this many microseconds before each release, then spin to it (0: sleep only)")
+      ->check(CLI::Range(0.0, 500.0));
+  app.add_option("--slip-after-periods", n.slip_after_periods,
+                 "realtime: when the plant wakes this many periods after its release, re-anchor the schedule "
+                 "instead of running the overdue periods back to back (0: never)")
+      ->check(CLI::Range(0, 1000000));
+  app.add_flag("--keep-cpu-awake", o.keep_cpu_awake,
+               "realtime: a SCHED_IDLE thread spins on the plant's CPU for the run so that it never goes idle "
+               "(scara::dds::KeepCpuAwake)");
+  app.add_option("--status-file", o.status_file, "write the live status (JSON) here every 200 ms and at the end");
+  app.add_option("--rt-priority", o.fifo_priority, "SCHED_FIFO priority of the loop (0: none)")->check(CLI::Range(0, 99));
+  app.add_option("--cpu", o.cpu, "pin the loop thread to this CPU (-1: none)");
+  app.add_flag("!--no-mlock", o.lock_memory, "do not mlockall");
+}
+
+// Rewrites the status file every 200 ms while the loop runs, from its own thread (never the loop's).
+class StatusThread {
+ public:
+  StatusThread(const scara::plant_node::PlantNode& node, std::string path, double period_s)
+      : node_(node), path_(std::move(path)), period_s_(period_s), thread_([this] { loop(); }) {}
+  ~StatusThread() {
+    done_.store(true);
+    thread_.join();
+  }
+  // The final status, from the run's figures.
+  void write_final(const scara::plant_node::RunFigures& f) const {
+    scara::plant_node::LiveFigures last = node_.live();
+    last.periods = static_cast<std::int64_t>(f.periods);
+    last.sim_time_s = f.sim_time_s;
+    last.deadline_misses = f.deadline_misses;
+    last.active_id = f.final_active_id;
+    last.served_by_standby = f.served_by_standby;
+    last.events = f.events;
+    write_status(path_, last, period_s_, true,
+                 fmt::format(", \"promotion_requests\": {}, \"interrupted\": {}", f.promotion_requests,
+                             f.interrupted ? "true" : "false"));
+  }
+
+ private:
+  void loop() {
+    while (!done_.load()) {
+      write_status(path_, node_.live(), period_s_, false, "");
+      for (int i = 0; i < 20 && !done_.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  const scara::plant_node::PlantNode& node_;
+  std::string path_;
+  double period_s_;
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
+void log_figures(const scara::plant_node::RunFigures& f, double lockstep_timeout_s) {
+  for (const auto& e : f.events) {
+    spdlog::info("scara_plant: {} at period {}: controller {} -> {}, torque step {:.3g}, {} missed periods{}",
+                 e.kind == EventKind::kSwap ? "swap" : "failover", e.period, e.from, e.to, e.torque_step,
+                 e.missed_periods,
+                 e.kind == EventKind::kFailover ? fmt::format(", takeover {:.3f} ms", static_cast<double>(e.takeover_ns) / 1e6)
+                                                : std::string());
+  }
+  spdlog::info("scara_plant: {} periods, {} deadline misses, rejected: {} non-finite, {} stale/duplicate, "
+               "{} unknown controller, {} late, {} out of range; latency p50 {:.1f} us p99 {:.1f} us max {:.1f} us",
+               f.periods, f.deadline_misses, f.rejected.non_finite, f.rejected.stale, f.rejected.unknown_controller,
+               f.rejected.late, f.rejected.out_of_range, static_cast<double>(f.latency.p50_ns) / 1e3,
+               static_cast<double>(f.latency.p99_ns) / 1e3, static_cast<double>(f.latency.max_ns) / 1e3);
+  if (f.release_slips > 0) {
+    spdlog::warn("scara_plant: the plant woke late {} time(s); its schedule slipped by {} periods in all "
+                 "(re-anchored, not run back to back)",
+                 f.release_slips, f.slipped_periods);
+  }
+  if (f.held_periods + f.ramped_periods > 0) {
+    spdlog::warn("scara_plant: command loss: {} periods held, {} ramped towards zero (hold {}, ramp {})",
+                 f.held_periods, f.ramped_periods, f.command_loss.hold_periods, f.command_loss.ramp_periods);
+  }
+  if (f.controller_silent) {
+    spdlog::error("scara_plant: {} time(s) a launched controller left a period unanswered for {} s (lockstep "
+                  "watchdog); the loop went on without it",
+                  f.watchdog_expiries, lockstep_timeout_s);
+  }
+}
+
+// The exit code the figures call for (docs/loop-decisions.md), logged.
+int exit_code(const scara::plant_node::RunFigures& f, double period_s) {
+  if (f.diverged) {
+    spdlog::error("scara_plant: state diverged at t = {:.3f} s: stopped safely, no further torque applied",
+                  f.diverged_at_s);
+    return scara::dds::kExitSafeStop;
+  }
+  if (f.command_loss_stop_period >= 0) {
+    spdlog::error("scara_plant: SAFE STOP at period {} (t = {:.3f} s): no accepted command for {} periods; torque "
+                  "off and brakes closed, latched for the rest of the run",
+                  f.command_loss_stop_period, static_cast<double>(f.command_loss_stop_period) * period_s,
+                  f.command_loss.hold_periods + f.command_loss.ramp_periods);
+    return scara::dds::kExitSafeStop;
+  }
+  if (f.controller_silent) return scara::dds::kExitWatchdog;
+  if (f.interrupted) spdlog::warn("scara_plant: stopped by signal after {} periods", f.periods);
+  return scara::dds::kExitOk;
+}
+
+int run_plant(PlantCli& o) {
+  const scara::dds::NodeConfiguration c = scara::dds::configure(o.common);  // configure
+  auto& options = o.node;
+  options.clock = c.realtime ? scara::plant_node::ClockMode::kRealtime : scara::plant_node::ClockMode::kLockstep;
+  options.duration_s = o.duration_s > 0.0 ? o.duration_s : c.scenario.duration_s;
+  options.domain = c.domain;
+  options.wake_early_s = o.wake_early_us * 1e-6;
+  options.faults = c.faults;
+  scara::plant_node::PlantNode node(c.scenario, c.config, options);  // activate: entities, then peers
+  scara::dds::ShutdownGuard shutdown;  // bounds the teardown below (docs/deployment.md)
+  spdlog::info("scara_plant: domain {}, clock {}, {} s, waiting for peers", options.domain, o.common.clock,
+               options.duration_s);
+  if (!node.wait_for_peers()) {
+    if (scara::dds::stop_requested()) return shutdown.done(scara::dds::kExitOk);
+    spdlog::error("scara_plant: the controller, trajgen and monitor did not all appear within {} s (domain {})",
+                  options.discovery_timeout_s, options.domain);
+    return shutdown.done(scara::dds::kExitNoPeers);
+  }
+  if (c.realtime) {
+    for (const auto& line : scara::dds::apply_realtime_hygiene({o.lock_memory, o.fifo_priority, o.cpu})) {
+      spdlog::info("scara_plant: {}", line);
+    }
+  }
+  std::unique_ptr<scara::dds::KeepCpuAwake> awake;  // for the run only, not during discovery
+  if (c.realtime && o.keep_cpu_awake) {
+    awake = std::make_unique<scara::dds::KeepCpuAwake>();
+    spdlog::info("scara_plant: {}", awake->outcome());
+  }
+  spdlog::info("scara_plant: peers matched, starting the loop");
+  scara::plant_node::RunFigures f;
+  {
+    StatusThread status(node, o.status_file, c.scenario.control_period_s);
+    f = node.run();  // run
+    status.write_final(f);
+  }
+  log_figures(f, options.lockstep_timeout_s);
+  return shutdown.done(exit_code(f, c.scenario.control_period_s));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"SCARA plant node: publishes the joint state, applies torque commands"};
-  std::string scenario_path;
-  std::string dds_config = "deploy/dds/topics.yaml";
-  std::string clock = "lockstep";
-  std::string disturbance = "on";
-  double duration_s = 0.0;
-  int domain = -1;
-  int fifo_priority = 0;
-  int cpu = -1;
-  bool lock_memory = true;
-  scara::plant_node::Options options;
-  app.add_option("--scenario", scenario_path, "scenario file (.yaml)")->required()->check(CLI::ExistingFile);
-  app.add_option("--dds-config", dds_config, "topics/QoS/domain config (deploy/dds/topics.yaml)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--domain", domain, "DDS domain id (default: the config's)")->check(CLI::Range(0, 232));
-  app.add_option("--clock", clock, "lockstep or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
-  app.add_option("--duration", duration_s, "simulated seconds (default: the scenario's)")->check(CLI::PositiveNumber);
-  app.add_option("--disturbance", disturbance, "on or off")->check(CLI::IsMember({"on", "off"}));
-  app.add_option("--deadline-fraction", options.deadline_fraction,
-                 "realtime: a command must arrive within this fraction of the period")
-      ->check(CLI::Range(0.05, 0.99));
-  app.add_option("--lockstep-timeout", options.lockstep_timeout_s, "lockstep: seconds to wait for one command")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--discovery-timeout", options.discovery_timeout_s, "seconds to wait for the other nodes")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--expect-state-readers", options.expect_state_readers, "state readers to wait for")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--expect-metrics-readers", options.expect_metrics_readers, "metrics readers to wait for")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--expect-command-writers", options.expect_command_writers, "command writers to wait for")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--accept-controller", options.accepted_controller_ids,
-                 "controller ids whose commands are applied (default: the config's)");
-  app.add_option("--active-controller", options.initial_active_id,
-                 "the controller id that is active at period 0 (default: the first accepted id)");
-  app.add_option("--failover-after", options.failover_after_periods,
-                 "promote a standby after this many periods unanswered by the active (default: the config's)")
-      ->check(CLI::Range(1, 1000));
-  app.add_option("--launched-controllers", options.launched_controller_ids,
-                 "lockstep: the controller ids launched with the plant, waited for every period (default: the active)")
-      ->delimiter(',');
-  std::vector<std::string> fault_specs;
-  app.add_option("--fault", fault_specs,
-                 "the run's injected faults (silent:ID@P+N, nan:ID@P+N, drop-state@P+N, drop-reference@P+N): in "
-                 "lockstep the plant does not wait for the answers they suppress");
-  app.add_option("--standby-eligible-after", options.standby_eligible_after,
-                 "a standby serves a period only after this many answers (default: the config's)")
-      ->check(CLI::Range(1, 1000000));
-  std::string status_file;
-  double wake_early_us = 0.0;
-  app.add_option("--wake-early-us", wake_early_us,
-                 "realtime: sleep until this many microseconds before each release, then spin to it (0: sleep only)")
-      ->check(CLI::Range(0.0, 500.0));
-  app.add_option("--slip-after-periods", options.slip_after_periods,
-                 "realtime: when the plant wakes this many periods after its release, re-anchor the schedule "
-                 "instead of running the overdue periods back to back (0: never)")
-      ->check(CLI::Range(0, 1000000));
-  bool keep_cpu_awake = false;
-  app.add_flag("--keep-cpu-awake", keep_cpu_awake,
-               "realtime: a SCHED_IDLE thread spins on the plant's CPU for the run so that it never goes idle "
-               "(scara::dds::KeepCpuAwake)");
-  app.add_option("--status-file", status_file, "write the live status (JSON) here every 200 ms and at the end");
-  app.add_option("--rt-priority", fifo_priority, "SCHED_FIFO priority of the loop (0: none)")->check(CLI::Range(0, 99));
-  app.add_option("--cpu", cpu, "pin the loop thread to this CPU (-1: none)");
-  app.add_flag("!--no-mlock", lock_memory, "do not mlockall");
-  std::vector<std::string> overrides;
-  app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
+  PlantCli options;
+  add_plant_options(app, options);
   CLI11_PARSE(app, argc, argv);
-
-  scara::dds::install_stop_signals();
-  try {
-    const scara::dds::DdsConfig config = scara::dds::load_dds_config(dds_config);
-    scara::Scenario scenario = scara::load_scenario_file(scenario_path, scara::parse_overrides(overrides));
-    if (disturbance == "off") scara::disable_disturbance(scenario);
-    options.clock = clock == "realtime" ? scara::plant_node::ClockMode::kRealtime
-                                        : scara::plant_node::ClockMode::kLockstep;
-    options.duration_s = duration_s > 0.0 ? duration_s : scenario.duration_s;
-    options.domain = scara::dds::resolve_domain(domain, config);
-    options.wake_early_s = wake_early_us * 1e-6;
-    options.faults = scara::loop::FaultSchedule::parse(fault_specs);
-
-    scara::plant_node::PlantNode node(scenario, config, options);
-    scara::dds::ShutdownGuard shutdown;  // bounds the teardown below (docs/deployment.md)
-    spdlog::info("scara_plant: domain {}, clock {}, {} s, waiting for peers", options.domain, clock, options.duration_s);
-    if (!node.wait_for_peers()) {
-      if (scara::dds::stop_requested()) return shutdown.done(0);
-      spdlog::error("scara_plant: the controller, trajgen and monitor did not all appear within {} s (domain {})",
-                    options.discovery_timeout_s, options.domain);
-      return shutdown.done(4);
-    }
-    if (clock == "realtime") {
-      for (const auto& line : scara::dds::apply_realtime_hygiene({lock_memory, fifo_priority, cpu})) {
-        spdlog::info("scara_plant: {}", line);
-      }
-    }
-    // For the run only, not during discovery.
-    std::unique_ptr<scara::dds::KeepCpuAwake> awake;
-    if (clock == "realtime" && keep_cpu_awake) {
-      awake = std::make_unique<scara::dds::KeepCpuAwake>();
-      spdlog::info("scara_plant: {}", awake->outcome());
-    }
-    spdlog::info("scara_plant: peers matched, starting the loop");
-    const double period_s = scenario.control_period_s;
-    std::atomic<bool> loop_done{false};
-    std::thread status_thread([&] {
-      while (!loop_done.load()) {
-        write_status(status_file, node.live(), period_s, false, "");
-        for (int i = 0; i < 20 && !loop_done.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      }
-    });
-    scara::plant_node::RunFigures f;
-    try {
-      f = node.run();
-    } catch (...) {
-      loop_done.store(true);
-      status_thread.join();
-      throw;
-    }
-    loop_done.store(true);
-    status_thread.join();
-    {
-      scara::plant_node::LiveFigures last = node.live();
-      last.periods = static_cast<std::int64_t>(f.periods);
-      last.sim_time_s = f.sim_time_s;
-      last.deadline_misses = f.deadline_misses;
-      last.active_id = f.final_active_id;
-      last.served_by_standby = f.served_by_standby;
-      last.events = f.events;
-      write_status(status_file, last, period_s, true,
-                   fmt::format(", \"promotion_requests\": {}, \"interrupted\": {}", f.promotion_requests,
-                               f.interrupted ? "true" : "false"));
-    }
-    for (const auto& e : f.events) {
-      spdlog::info("scara_plant: {} at period {}: controller {} -> {}, torque step {:.3g}, {} missed periods{}",
-                   e.kind == EventKind::kSwap ? "swap" : "failover", e.period, e.from, e.to, e.torque_step,
-                   e.missed_periods,
-                   e.kind == EventKind::kFailover ? fmt::format(", takeover {:.3f} ms", static_cast<double>(e.takeover_ns) / 1e6)
-                                                  : std::string());
-    }
-    spdlog::info("scara_plant: {} periods, {} deadline misses, rejected: {} non-finite, {} stale/duplicate, "
-                 "{} unknown controller, {} late, {} out of range; latency p50 {:.1f} us p99 {:.1f} us max {:.1f} us",
-                 f.periods, f.deadline_misses, f.rejected.non_finite, f.rejected.stale, f.rejected.unknown_controller,
-                 f.rejected.late, f.rejected.out_of_range, static_cast<double>(f.latency.p50_ns) / 1e3,
-                 static_cast<double>(f.latency.p99_ns) / 1e3, static_cast<double>(f.latency.max_ns) / 1e3);
-    if (f.release_slips > 0) {
-      spdlog::warn("scara_plant: the plant woke late {} time(s); its schedule slipped by {} periods in all "
-                   "(re-anchored, not run back to back)",
-                   f.release_slips, f.slipped_periods);
-    }
-    if (f.held_periods + f.ramped_periods > 0) {
-      spdlog::warn("scara_plant: command loss: {} periods held, {} ramped towards zero (hold {}, ramp {})",
-                   f.held_periods, f.ramped_periods, f.command_loss.hold_periods, f.command_loss.ramp_periods);
-    }
-    if (f.controller_silent) {
-      spdlog::error("scara_plant: {} time(s) a launched controller left a period unanswered for {} s (lockstep "
-                    "watchdog); the loop went on without it",
-                    f.watchdog_expiries, options.lockstep_timeout_s);
-    }
-    if (f.diverged) {
-      spdlog::error("scara_plant: state diverged at t = {:.3f} s: stopped safely, no further torque applied",
-                    f.diverged_at_s);
-      return shutdown.done(3);
-    }
-    if (f.command_loss_stop_period >= 0) {
-      spdlog::error("scara_plant: SAFE STOP at period {} (t = {:.3f} s): no accepted command for {} periods; torque "
-                    "off and brakes closed, latched for the rest of the run",
-                    f.command_loss_stop_period, static_cast<double>(f.command_loss_stop_period) * period_s,
-                    f.command_loss.hold_periods + f.command_loss.ramp_periods);
-      return shutdown.done(3);
-    }
-    if (f.controller_silent) return shutdown.done(5);
-    if (f.interrupted) spdlog::warn("scara_plant: stopped by signal after {} periods", f.periods);
-    return shutdown.done(0);
-  } catch (const std::exception& error) {
-    spdlog::error("scara_plant: {}", error.what());
-    return 2;
-  }
+  return scara::dds::run_node("scara_plant", [&] { return run_plant(options); });
 }

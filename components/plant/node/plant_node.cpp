@@ -247,7 +247,7 @@ bool PlantNode::wait_for_peers() {
       [&] {
         return dds::matched_readers(state_writer_) >= options_.expect_state_readers &&
                dds::matched_readers(metrics_writer_) >= options_.expect_metrics_readers &&
-               dds::matched_readers(decision_writer_) >= options_.expect_metrics_readers &&
+               dds::matched_readers(decision_writer_) >= (options_.expect_metrics_readers > 0 ? 1 : 0) &&
                dds::matched_writers(command_reader_) >= options_.expect_command_writers &&
                dds::matched_writers(monitor_reader_) >= (options_.expect_metrics_readers > 0 ? 1 : 0);
       },
