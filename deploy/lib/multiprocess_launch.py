@@ -88,6 +88,10 @@ def parse_rest(rest):
             parser.error(f"--swap-at: expected T:KIND with KIND dsc|fadsc, got '{text}'")
         swaps.append((float(match.group(1)), match.group(2)))
     options.swaps = sorted(swaps)
+    for spec in options.fault:  # the nodes check it too; refuse it here before anything starts
+        if not re.fullmatch(r"(silent|nan):\d+@\d+\+0*[1-9]\d*|(drop-state|drop-reference)@\d+\+0*[1-9]\d*", spec):
+            parser.error(f"--fault '{spec}': expected silent:ID@P+N, nan:ID@P+N, drop-state@P+N or "
+                         f"drop-reference@P+N (P >= 0, N >= 1)")
     if options.settle < 1:
         parser.error("--settle: must be >= 1")
     return options
