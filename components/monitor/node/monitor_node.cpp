@@ -195,7 +195,8 @@ void MonitorNode::on_sample(const msg::TorqueCommand& sample) {
   if (sample.state_seq() < next_row_) return;
   Row& row = row_locked(sample.state_seq());
   for (int i = 0; i < row.answer_count; ++i) {
-    if (row.answers[static_cast<std::size_t>(i)].id == sample.controller_id()) return;  // duplicate
+    const Answer& seen = row.answers[static_cast<std::size_t>(i)];
+    if (seen.id == sample.controller_id() && seen.torque == torque_of(sample)) return;  // duplicate
   }
   if (row.answer_count == kAnswersPerRow) return;
   Answer& answer = row.answers[static_cast<std::size_t>(row.answer_count++)];
@@ -261,10 +262,11 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
     if (row.has_decision) {
       held_torque_ = row.applied;  // the plant's word for what it applied in this period
       recorded_active_ = row.active_id;
+      // The weight norm of the answer the plant applied: same id and the very torque applied (a
+      // rogue writing under an accepted id with a stale state_seq never matches both).
       for (int i = 0; i < row.answer_count; ++i) {
-        if (row.answers[static_cast<std::size_t>(i)].id == row.applied_id) {
-          last_weight_norm_ = row.answers[static_cast<std::size_t>(i)].adaptive_weight_norm;
-        }
+        const Answer& answer = row.answers[static_cast<std::size_t>(i)];
+        if (answer.id == row.applied_id && answer.torque == row.applied) last_weight_norm_ = answer.adaptive_weight_norm;
       }
     } else {
       ++missing_decision_;  // lost: the trace repeats the previous torque for it

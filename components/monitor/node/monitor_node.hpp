@@ -93,7 +93,7 @@ class MonitorNode {
   nlohmann::json report_locked(const Recording& recording);
   void write_outputs_locked(const nlohmann::json& report);
 
-  static constexpr int kAnswersPerRow = 4;
+  static constexpr int kAnswersPerRow = 8;  // per row: answers by (id, torque); a rogue may add some
   struct Answer {
     std::int32_t id = -1;
     JointVector torque = JointVector::Zero();
