@@ -258,7 +258,14 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
     const bool state_settled = row.has_state || newest_state_seq_ > k;
     const bool reference_settled = row.has_reference || newest_reference_seq_ > k;
     const bool decision_settled = row.has_decision || newest_decision_seq_ > k;
-    if (!force && !(state_settled && reference_settled && decision_settled)) return;
+    // The applied answer's own copy (for its weight norm) may arrive after the decision: wait for
+    // it until two later decisions show it is not coming (lost, or a rogue's), never longer.
+    bool answer_settled = !row.has_decision || row.applied_id < 0 || newest_decision_seq_ > k + 2;
+    for (int i = 0; i < row.answer_count && !answer_settled; ++i) {
+      const Answer& answer = row.answers[static_cast<std::size_t>(i)];
+      answer_settled = answer.id == row.applied_id && answer.torque == row.applied;
+    }
+    if (!force && !(state_settled && reference_settled && decision_settled && answer_settled)) return;
     if (row.has_decision) {
       held_torque_ = row.applied;  // the plant's word for what it applied in this period
       recorded_active_ = row.active_id;
