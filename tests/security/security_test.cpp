@@ -203,9 +203,12 @@ TEST_F(Security, SelfSignedCommandPermissionIsRefusedByTheDeployment) {
   const auto [readers, writers] = rogue_matches(dir + "/rogue.log");
   EXPECT_EQ(readers, 0) << read_file(dir + "/rogue.log");
   EXPECT_EQ(writers, 0) << read_file(dir + "/rogue.log");
-  // Every deployment participant that met it says why it refused it.
-  const std::string plant = read_file(dir + "/dds/plant.log");
-  EXPECT_NE(plant.find("Remote participant PermissionsCA differs from local"), std::string::npos) << plant;
+  // The deployment participants that met it say why they refused it. Which of them met it within
+  // a one-second run depends on discovery timing (the plant alone missed it in some CI runs), so
+  // the reason must be in at least one of their logs.
+  std::string logs;
+  for (const char* node : {"plant", "controller", "trajgen", "monitor"}) logs += read_file(dir + "/dds/" + node + ".log");
+  EXPECT_NE(logs.find("Remote participant PermissionsCA differs from local"), std::string::npos) << logs;
 }
 
 TEST_F(Security, ForgedCertificateIsRefusedWithALogLine) {
