@@ -1,7 +1,12 @@
 #include "observer.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <thread>
+
+#include "scara/dds/clock.hpp"
+#include "scara/dds/signals.hpp"
 
 namespace scara::cyclone_observer {
 
@@ -37,15 +42,16 @@ Observer::Observer(const dds::DdsConfig& config, const cyclone::QosProfiles& pro
   const cyclone::EndpointQos& metrics_qos = profiles.reader(config_.metrics.reader_profile);
   participant_ = std::make_unique<cyclone::Participant>(options_.domain, "scara_cyclone_observer");
   auto& p = *participant_;
-  p.reader(p.topic(config_.state, &scara_msg_JointState_desc), deep, &available<scara_msg_JointState>, this, "state");
+  state_topic_ = p.topic(config_.state, &scara_msg_JointState_desc);
+  state_qos_ = deep;
   p.reader(p.topic(config_.reference, &scara_msg_JointReference_desc), deep, &available<scara_msg_JointReference>,
            this, "reference");
   p.reader(p.topic(config_.command, &scara_msg_TorqueCommand_desc), deep, &available<scara_msg_TorqueCommand>, this,
            "command");
   p.reader(p.topic(config_.controller_status, &scara_msg_ControllerStatus_desc), status_qos,
            &available<scara_msg_ControllerStatus>, this, "controller status");
-  p.reader(p.topic(config_.metrics, &scara_msg_Metrics_desc), metrics_qos, &available<scara_msg_Metrics>, this,
-           "metrics");
+  metrics_reader_ = p.reader(p.topic(config_.metrics, &scara_msg_Metrics_desc), metrics_qos,
+                             &available<scara_msg_Metrics>, this, "metrics");
   p.reader(p.topic(config_.monitor_status, &scara_msg_MonitorStatus_desc),
            profiles.reader(config_.monitor_status.reader_profile), &available<scara_msg_MonitorStatus>, this,
            "monitor status");
@@ -59,6 +65,23 @@ Observer::Observer(const dds::DdsConfig& config, const cyclone::QosProfiles& pro
 }
 
 Observer::~Observer() { participant_.reset(); }
+
+bool Observer::subscribe_to_state(double timeout_s) {
+  // Cyclone learns the plant's writers from its discovery data in the order the plant created
+  // them (the state writer before the metrics writer): once the metrics reader has matched here,
+  // the state writer is known, and a state reader created now accepts the plant's samples from
+  // the first. The plant's own match of that reader (it waits for it before period 0) can come
+  // earlier than Cyclone's; a reader created at once could then miss the start of a fast
+  // lockstep run and get only the writer's history (seen: the last 256 of 2000 states).
+  const std::int64_t give_up = dds::monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+  bool matched = false;
+  while (!(matched = cyclone::matched_writers(metrics_reader_) > 0) && dds::monotonic_ns() < give_up &&
+         !dds::stop_requested()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  participant_->reader(state_topic_, state_qos_, &available<scara_msg_JointState>, this, "state");
+  return matched;
+}
 
 StreamStats& Observer::stream_locked(const std::string& topic, dds_instance_handle_t writer) {
   auto& writers = streams_[topic];

@@ -56,10 +56,16 @@ class Observer {
   Observer(const Observer&) = delete;
   Observer& operator=(const Observer&) = delete;
 
+  // Creates the state reader once the plant's writers are known here (the metrics reader has
+  // matched), or after timeout_s. False: created on the timeout.
+  bool subscribe_to_state(double timeout_s);
   bool final_seen() const;
   nlohmann::json summary() const;
 
  private:
+  dds_entity_t metrics_reader_ = 0;
+  dds_entity_t state_topic_ = 0;
+  cyclone::EndpointQos state_qos_;
   template <typename Sample>
   static void available(dds_entity_t reader, void* self);
 

@@ -54,6 +54,9 @@ int main(int argc, char** argv) {
     nlohmann::json summary;
     {
       scara::cyclone_observer::Observer observer(config, profiles, options);
+      if (!observer.subscribe_to_state(30.0)) {
+        spdlog::warn("scara_cyclone_observer: no plant metrics writer matched within 30 s; reading the state anyway");
+      }
       spdlog::info("scara_cyclone_observer: domain {}, reading every topic", options.domain);
       std::int64_t final_at_ns = -1;
       while (!scara::dds::stop_requested()) {
