@@ -42,6 +42,19 @@ TEST(Arbiter, TheFirstAcceptedIdIsActiveAndItsAnswerIsApplied) {
   EXPECT_EQ(d.received_ns, 10);
 }
 
+TEST(Arbiter, TheAppliedAnswersDiagnosticsComeWithTheDecision) {
+  Arbiter arbiter(params(1));
+  arbiter.open_period(0, 0);
+  arbiter.offer({2, 0, tau(2), 5, 7.5});
+  arbiter.offer({1, 0, tau(1), 6, 3.25});
+  EXPECT_EQ(arbiter.close_period().adaptive_weight_norm, 3.25) << "the active's, not the standby's";
+  arbiter.open_period(1, 0);
+  arbiter.offer({2, 1, tau(2), 5, 7.5});
+  EXPECT_EQ(arbiter.close_period().adaptive_weight_norm, 7.5) << "the serving standby's";
+  arbiter.open_period(2, 0);
+  EXPECT_EQ(arbiter.close_period().adaptive_weight_norm, 0.0) << "none applied";
+}
+
 TEST(Arbiter, ScreensUnknownNonFiniteAndOutOfRange) {
   Arbiter arbiter(params());
   arbiter.open_period(0, 0);

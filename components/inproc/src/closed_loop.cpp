@@ -44,7 +44,8 @@ LoopResult run_closed_loop(ScaraPlant& plant, std::span<const LoopController> co
     arbiter.open_period(k, 0);
     for (const LoopController& c : controllers) {
       if (k < c.first_period || !faults.runs(c.id, k)) continue;
-      loop::Answer answer{c.id, static_cast<std::uint64_t>(k), c.controller->update(t, state, reference), 0};
+      loop::Answer answer{c.id, static_cast<std::uint64_t>(k), c.controller->update(t, state, reference), 0,
+                          c.controller->adaptive_weight_norm()};
       if (faults.non_finite(c.id, k)) answer.torque.setConstant(std::numeric_limits<double>::quiet_NaN());
       arbiter.offer(answer);
     }
@@ -52,6 +53,7 @@ LoopResult run_closed_loop(ScaraPlant& plant, std::span<const LoopController> co
     const loop::CommandLossPolicy::Output applied =
         command_loss.on_period(k, decision.controller_id >= 0 ? &decision.torque : nullptr);
     arbiter.applied(applied.torque);
+    if (applied.mode == loop::CommandMode::kApplied) result.adaptive_weight_norm = decision.adaptive_weight_norm;
     result.metrics.add(state.position - reference.position, period_s);
     result.periods = k + 1;
     if (observer) {

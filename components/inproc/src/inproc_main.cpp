@@ -162,7 +162,7 @@ int run(const Options& o) {
   nlohmann::json report = decisions_report(scara::make_report(run, result.metrics, result.periods), result, scenario);
   report["diverged"] = result.diverged;
   if (result.diverged) report["diverged_at_s"] = result.diverged_at_s;
-  report["adaptive_weight_norm"] = owned.front()->adaptive_weight_norm();
+  report["adaptive_weight_norm"] = result.adaptive_weight_norm;
   report["plant_solver_fallbacks"] = plant.fallback_steps();
   report["faults"] = decisions.faults.specs();
   scara::write_report(o.out + "/report.json", report);

@@ -169,6 +169,7 @@ Verdict Arbiter::offer(const Answer& answer) noexcept {
   slot.answered_period = open_;
   slot.torque = answer.torque;
   slot.received_ns = answer.received_ns;
+  slot.adaptive_weight_norm = answer.adaptive_weight_norm;
   ++slot.answers;
   if (closed_ && is_active) {
     ++rejected_.late;
@@ -201,6 +202,7 @@ PeriodDecision Arbiter::close_period() noexcept {
     decision.from_standby = applied != active_index;
     decision.torque = slot.torque;
     decision.received_ns = slot.received_ns;
+    decision.adaptive_weight_norm = slot.adaptive_weight_norm;
     consecutive_ = 0;
     if (decision.from_standby) ++served_by_standby_;
   } else {

@@ -179,8 +179,8 @@ void MonitorNode::on_sample(const msg::JointReference& sample) {
 }
 
 void MonitorNode::on_sample(const msg::TorqueCommand& sample) {
-  // The same acceptance as the plant's (minus timing): a command from an unknown controller or
-  // with a non-finite torque never appears in the trace; the first valid answer per state wins.
+  // Commands only feed the compute-time figures and the live view: what was applied is the
+  // plant's LoopDecision. The same acceptance as the plant's (minus timing).
   const auto& ids = config_.accepted_controller_ids;
   if (std::find(ids.begin(), ids.end(), sample.controller_id()) == ids.end()) return;
   if (!msg::torque_is_finite(sample)) return;
@@ -192,18 +192,6 @@ void MonitorNode::on_sample(const msg::TorqueCommand& sample) {
     newest_command_seq_ = static_cast<std::int64_t>(sample.state_seq());
     active_controller_id_ = sample.controller_id();
   }
-  if (sample.state_seq() < next_row_) return;
-  Row& row = row_locked(sample.state_seq());
-  for (int i = 0; i < row.answer_count; ++i) {
-    const Answer& seen = row.answers[static_cast<std::size_t>(i)];
-    if (seen.id == sample.controller_id() && seen.torque == torque_of(sample)) return;  // duplicate
-  }
-  if (row.answer_count == kAnswersPerRow) return;
-  Answer& answer = row.answers[static_cast<std::size_t>(row.answer_count++)];
-  answer.id = sample.controller_id();
-  answer.torque = torque_of(sample);
-  answer.adaptive_weight_norm = sample.adaptive_weight_norm();
-  row.has_command = true;
 }
 
 void MonitorNode::on_sample(const msg::LoopDecision& sample) {
@@ -214,7 +202,7 @@ void MonitorNode::on_sample(const msg::LoopDecision& sample) {
   row.has_decision = true;
   row.applied_id = sample.controller_id();
   row.active_id = sample.active_controller_id();
-  row.mode = sample.mode();
+  row.adaptive_weight_norm = sample.adaptive_weight_norm();
   for (int j = 0; j < kJointCount; ++j) row.applied(j) = sample.torque()[j];
 }
 
@@ -258,23 +246,11 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
     const bool state_settled = row.has_state || newest_state_seq_ > k;
     const bool reference_settled = row.has_reference || newest_reference_seq_ > k;
     const bool decision_settled = row.has_decision || newest_decision_seq_ > k;
-    // The applied answer's own copy (for its weight norm) may arrive after the decision: wait for
-    // it until two later decisions show it is not coming (lost, or a rogue's), never longer.
-    bool answer_settled = !row.has_decision || row.applied_id < 0 || newest_decision_seq_ > k + 2;
-    for (int i = 0; i < row.answer_count && !answer_settled; ++i) {
-      const Answer& answer = row.answers[static_cast<std::size_t>(i)];
-      answer_settled = answer.id == row.applied_id && answer.torque == row.applied;
-    }
-    if (!force && !(state_settled && reference_settled && decision_settled && answer_settled)) return;
+    if (!force && !(state_settled && reference_settled && decision_settled)) return;
     if (row.has_decision) {
       held_torque_ = row.applied;  // the plant's word for what it applied in this period
       recorded_active_ = row.active_id;
-      // The weight norm of the answer the plant applied: same id and the very torque applied (a
-      // rogue writing under an accepted id with a stale state_seq never matches both).
-      for (int i = 0; i < row.answer_count; ++i) {
-        const Answer& answer = row.answers[static_cast<std::size_t>(i)];
-        if (answer.id == row.applied_id && answer.torque == row.applied) last_weight_norm_ = answer.adaptive_weight_norm;
-      }
+      if (row.applied_id >= 0) last_weight_norm_ = row.adaptive_weight_norm;  // the applied answer's
     } else {
       ++missing_decision_;  // lost: the trace repeats the previous torque for it
     }

@@ -93,20 +93,15 @@ class MonitorNode {
   nlohmann::json report_locked(const Recording& recording);
   void write_outputs_locked(const nlohmann::json& report);
 
-  static constexpr int kAnswersPerRow = 8;  // per row: answers by (id, torque); a rogue may add some
-  struct Answer {
-    std::int32_t id = -1;
-    JointVector torque = JointVector::Zero();
-    double adaptive_weight_norm = 0.0;
-  };
   struct Row {
-    bool has_state = false, has_reference = false, has_command = false, has_decision = false;
-    JointVector applied = JointVector::Zero();  // LoopDecision k: the torque the plant applied
-    std::int32_t applied_id = -1, active_id = -1, mode = 0;
+    bool has_state = false, has_reference = false, has_decision = false;
+    // LoopDecision k: the torque the plant applied, whose answer it was (-1: none), the active
+    // after k, and the applied answer's adaptive weight norm.
+    JointVector applied = JointVector::Zero();
+    std::int32_t applied_id = -1, active_id = -1;
+    double adaptive_weight_norm = 0.0;
     JointVector position = JointVector::Zero();
     JointVector desired = JointVector::Zero();
-    std::array<Answer, kAnswersPerRow> answers{};
-    int answer_count = 0;
   };
   std::int32_t active_for_locked(std::uint64_t k) const;  // before any decision: the arbitration samples
   void write_live_locked();

@@ -41,6 +41,7 @@ void to_msg(std::int64_t period, double sim_time_s, std::int64_t send_time_ns, c
   out.mode(static_cast<std::int32_t>(applied.mode));
   out.from_standby(from_answer && decision.from_standby);
   out.active_controller_id(active_id);
+  out.adaptive_weight_norm(from_answer ? decision.adaptive_weight_norm : 0.0);
   for (int j = 0; j < kJointCount; ++j) out.torque()[j] = applied.torque(j);
 }
 

@@ -169,7 +169,7 @@ PlantNode::~PlantNode() {
 // or NaNs never reaches the loop); the arbiter applies the rest when the loop drains the ring.
 void PlantNode::on_command(const msg::TorqueCommand& command) noexcept {
   const loop::Answer answer{static_cast<std::int32_t>(command.controller_id()), command.state_seq(),
-                            torque_of(command), dds::monotonic_ns()};
+                            torque_of(command), dds::monotonic_ns(), command.adaptive_weight_norm()};
   switch (loop::screen(arbiter_.parameters(), answer)) {
     case loop::Verdict::kUnknownController: rejected_unknown_.fetch_add(1, std::memory_order_relaxed); return;
     case loop::Verdict::kNonFinite: rejected_non_finite_.fetch_add(1, std::memory_order_relaxed); return;

@@ -60,6 +60,7 @@ struct LoopResult {
   std::int64_t periods = 0;
   bool diverged = false;
   double diverged_at_s = 0.0;
+  double adaptive_weight_norm = 0.0;  ///< of the last answer applied (as the monitor reports over DDS)
   // The decisions (the same figures scara_plant reports).
   std::uint64_t deadline_misses = 0;  ///< periods with no accepted answer
   std::uint64_t max_consecutive_misses = 0;

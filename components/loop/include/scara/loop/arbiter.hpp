@@ -64,6 +64,7 @@ struct Answer {
   std::uint64_t state_seq = 0;             ///< the period it answers
   JointVector torque = JointVector::Zero();
   std::int64_t received_ns = 0;            ///< when it arrived (the caller's clock; 0 in-process)
+  double adaptive_weight_norm = 0.0;       ///< the controller's diagnostics, carried along; no rule reads it
 };
 
 /// The rules that need no loop state (unknown id, non-finite, out of range); safe to call from
@@ -95,6 +96,7 @@ struct PeriodDecision {
   bool from_standby = false;
   JointVector torque = JointVector::Zero();  ///< that answer (zero when none)
   std::int64_t received_ns = -1;
+  double adaptive_weight_norm = 0.0;  ///< that answer's (0 when none)
 };
 
 class Arbiter {
@@ -147,6 +149,7 @@ class Arbiter {
     std::int64_t answered_period = -1;  // the newest period it answered
     JointVector torque = JointVector::Zero();
     std::int64_t received_ns = 0;
+    double adaptive_weight_norm = 0.0;
   };
   static constexpr std::size_t kSendRing = 4096;
 
