@@ -18,19 +18,28 @@ namespace {
 
 constexpr std::int64_t kPeriods = 4000;  // 4 s at 1 kHz
 
-// The deployment's realtime CPU for the plant (deploy/placement.yaml: CPU 1 on this machine).
-int plant_cpu() {
+// The CPU the plant runs on: the first of its own affinity (deploy/placement.yaml pins it), read
+// from the plant's pid rather than assumed, so the hog lands where the plant is.
+int plant_cpu(pid_t plant) {
   cpu_set_t set;
   CPU_ZERO(&set);
-  return ::sched_getaffinity(0, sizeof set, &set) == 0 && CPU_ISSET(1, &set) ? 1 : 0;
+  if (::sched_getaffinity(plant, sizeof set, &set) != 0) return -1;
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (CPU_ISSET(cpu, &set)) return cpu;
+  }
+  return -1;
 }
 
 // A busy loop at SCHED_FIFO 90 pinned to `cpu` for `ms`: above every process of the deployment,
 // so whatever runs on that CPU (the plant and the active controller) does not run meanwhile; the
-// plant wakes ~ms late and its schedule slips. Its own process group; returns its exit status.
+// plant wakes ~ms late and its schedule slips. It checks that it really is FIFO 90 on that CPU
+// before it spins (exit 3 otherwise). Its own process group; returns its exit status.
 int hog_cpu(int cpu, int ms) {
-  const std::string code = "import os,time\nos.sched_setaffinity(0,{" + std::to_string(cpu) +
+  const std::string c = std::to_string(cpu);
+  const std::string code = "import os,sys,time\nos.sched_setaffinity(0,{" + c +
                            "})\nos.sched_setscheduler(0,os.SCHED_FIFO,os.sched_param(90))\n"
+                           "if os.sched_getscheduler(0)!=os.SCHED_FIFO or os.sched_getaffinity(0)!={" + c +
+                           "}: sys.exit(3)\n"
                            "end=time.monotonic()+" + std::to_string(ms / 1000.0) + "\nwhile time.monotonic()<end: pass\n";
   Child hog({"python3", "-c", code}, "");
   return hog.wait(30);
@@ -68,7 +77,9 @@ Run stalled_run(const std::string& name, int domain, Stall stall, bool secure) {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     EXPECT_EQ(::kill(plant, SIGCONT), 0);
   } else {
-    EXPECT_EQ(hog_cpu(plant_cpu(), 300), 0);
+    const int cpu = plant_cpu(pids["plant"].get<pid_t>());
+    EXPECT_GE(cpu, 0) << "the plant's affinity";
+    EXPECT_EQ(hog_cpu(cpu, 300), 0);
   }
   r.code = dds.wait(150);
   EXPECT_NE(r.code, -1) << "the launcher hung";
