@@ -57,26 +57,26 @@ TEST(InprocFaults, OneControllerNoFaultEqualsTheSingleControllerLoop) {
                                             scenario.control_period_s, 3000);
   const LoopRun n = run_loop({"fadsc"}, {}, 3000);
   EXPECT_EQ(single.metrics.iae(), n.result.metrics.iae());
-  EXPECT_EQ(n.result.deadline_misses, 0u);
+  EXPECT_EQ(n.result.decisions.misses, 0u);
 }
 
 TEST(InprocFaults, StandbyDoesNotChangeTheRunUntilItServes) {
   const LoopRun one = run_loop({"fadsc"}, {}, 3000);
   const LoopRun two = run_loop({"fadsc", "dsc"}, {}, 3000);
   EXPECT_EQ(one.result.metrics.iae(), two.result.metrics.iae());
-  EXPECT_EQ(two.result.served_by_standby, 0u);
+  EXPECT_EQ(two.result.decisions.served_by_standby, 0u);
 }
 
 TEST(InprocFaults, SilentActiveStandbyServesFromTheFirstPeriodAndTakesOverAfterF) {
   const LoopRun r = run_loop({"fadsc", "fadsc"}, {"silent:1@2000+50"}, 2600);
   EXPECT_EQ(r.applied_id[1999], 1);
   for (int k = 2000; k < 2005; ++k) EXPECT_EQ(r.applied_id[static_cast<std::size_t>(k)], 2) << k;
-  ASSERT_EQ(r.result.events.size(), 1u);
-  EXPECT_EQ(r.result.events[0].kind, loop::EventKind::kFailover);
-  EXPECT_EQ(r.result.events[0].period, 2005);
+  ASSERT_EQ(r.result.decisions.events.size(), 1u);
+  EXPECT_EQ(r.result.decisions.events[0].kind, loop::EventKind::kFailover);
+  EXPECT_EQ(r.result.decisions.events[0].period, 2005);
   EXPECT_EQ(r.applied_id[2100], 2) << "the resumed controller stays a standby";
-  EXPECT_EQ(r.result.final_active_id, 2);
-  EXPECT_EQ(r.result.deadline_misses, 0u);
+  EXPECT_EQ(r.result.decisions.final_active_id, 2);
+  EXPECT_EQ(r.result.decisions.misses, 0u);
 }
 
 TEST(InprocFaults, SilentOnlyControllerHoldThenRampThenLatchedStop) {
@@ -96,35 +96,35 @@ TEST(InprocFaults, SilentOnlyControllerHoldThenRampThenLatchedStop) {
     EXPECT_EQ(r.mode[k], loop::CommandMode::kStopped) << k;
     EXPECT_EQ(r.torque[k], JointVector::Zero()) << k;
   }
-  EXPECT_EQ(r.result.command_loss_stop_period, 2000 + H + R);
-  EXPECT_EQ(r.result.deadline_misses, 500u);
+  EXPECT_EQ(r.result.decisions.stop_period, 2000 + H + R);
+  EXPECT_EQ(r.result.decisions.misses, 500u);
   EXPECT_FALSE(r.result.diverged) << "the brakes hold the arm: it does not fall";
 }
 
 TEST(InprocFaults, NonFiniteAnswersAreRejectedAndTheStandbyServes) {
   const LoopRun r = run_loop({"fadsc", "fadsc"}, {"nan:1@3000+20"}, 3200);
-  EXPECT_EQ(r.result.rejected.non_finite, 20u);
+  EXPECT_EQ(r.result.decisions.rejected.non_finite, 20u);
   EXPECT_EQ(r.applied_id[3000], 2);
-  ASSERT_EQ(r.result.events.size(), 1u);
-  EXPECT_EQ(r.result.events[0].period, 3005);
+  ASSERT_EQ(r.result.decisions.events.size(), 1u);
+  EXPECT_EQ(r.result.decisions.events[0].period, 3005);
   EXPECT_TRUE(r.torque[3010].allFinite());
 }
 
 TEST(InprocFaults, DroppedStatesLeaveThePeriodsUnanswered) {
   const LoopRun r = run_loop({"fadsc"}, {"drop-state@3000+5"}, 3100);
-  EXPECT_EQ(r.result.deadline_misses, 5u);
+  EXPECT_EQ(r.result.decisions.misses, 5u);
   for (int k = 3000; k < 3005; ++k) EXPECT_EQ(r.mode[static_cast<std::size_t>(k)], loop::CommandMode::kHeld);
   EXPECT_EQ(r.mode[3005], loop::CommandMode::kApplied);
 }
 
 TEST(InprocFaults, SwapInProcessTakesEffectAtJoinPlusSettle) {
   const LoopRun r = run_loop({"fadsc"}, {}, 3000, 1000, "dsc", 500);
-  ASSERT_EQ(r.result.events.size(), 1u);
-  EXPECT_EQ(r.result.events[0].kind, loop::EventKind::kSwap);
-  EXPECT_EQ(r.result.events[0].period, 1500);
+  ASSERT_EQ(r.result.decisions.events.size(), 1u);
+  EXPECT_EQ(r.result.decisions.events[0].kind, loop::EventKind::kSwap);
+  EXPECT_EQ(r.result.decisions.events[0].period, 1500);
   EXPECT_EQ(r.applied_id[1499], 1);
   EXPECT_EQ(r.applied_id[1500], 2);
-  EXPECT_EQ(r.result.final_active_id, 2);
+  EXPECT_EQ(r.result.decisions.final_active_id, 2);
 }
 
 }  // namespace

@@ -52,10 +52,10 @@ TEST(DefaultScenario, EachOfTheThreeChangesIsNeeded) {
   const LoopResult diverging = test::run_scenario(no_drive, "fadsc", 1);
   // Its commands leave loop.command_torque_bound within a few periods: rejected, so the
   // command-loss policy stops the arm safely (docs/loop-decisions.md) before the state diverges.
-  EXPECT_TRUE(diverging.diverged || diverging.command_loss_stop_period >= 0);
-  EXPECT_GT(diverging.rejected.out_of_range, 0u);
+  EXPECT_TRUE(diverging.diverged || diverging.decisions.stop_period >= 0);
+  EXPECT_GT(diverging.decisions.rejected.out_of_range, 0u);
   const double stopped_at = diverging.diverged ? diverging.diverged_at_s
-                                               : static_cast<double>(diverging.command_loss_stop_period) * 1e-3;
+                                               : static_cast<double>(diverging.decisions.stop_period) * 1e-3;
   EXPECT_LT(stopped_at, 0.1);
 
   Scenario strong_leakage = base;  // change 2 undone

@@ -69,18 +69,7 @@ LoopResult run_closed_loop(ScaraPlant& plant, std::span<const LoopController> co
     }
   }
   arbiter.finish();
-  result.deadline_misses = arbiter.misses();
-  result.max_consecutive_misses = arbiter.max_consecutive_misses();
-  result.served_by_standby = arbiter.served_by_standby();
-  result.promotion_requests = arbiter.promotion_requests();
-  result.final_active_id = arbiter.active();
-  result.rejected = arbiter.rejections();
-  for (int i = 0; i < arbiter.event_count(); ++i) result.events.push_back(arbiter.event(i));
-  result.held_periods = command_loss.held_periods();
-  result.ramped_periods = command_loss.ramped_periods();
-  result.stopped_periods = command_loss.stopped_periods();
-  result.waiting_periods = command_loss.waiting_periods();
-  result.command_loss_stop_period = command_loss.stop_period();
+  result.decisions = loop::record_of(arbiter, command_loss);
   return result;
 }
 

@@ -63,17 +63,17 @@ void print_summary(const scara::RunDescription& run, const scara::LoopResult& re
               run.scenario.c_str(), run.controller.c_str(), run.trajectory, run.disturbance ? "on" : "off",
               run.clock.c_str(), static_cast<long long>(result.periods));
   if (result.diverged) std::printf("  DIVERGED at t = %.3f s (plant state left its bounds)\n", result.diverged_at_s);
-  if (result.deadline_misses > 0) {
+  const scara::loop::DecisionRecord& d = result.decisions;
+  if (d.misses > 0) {
     std::printf("  %llu periods without an accepted command (held %llu, ramped %llu)\n",
-                static_cast<unsigned long long>(result.deadline_misses),
-                static_cast<unsigned long long>(result.held_periods),
-                static_cast<unsigned long long>(result.ramped_periods));
+                static_cast<unsigned long long>(d.misses), static_cast<unsigned long long>(d.held_periods),
+                static_cast<unsigned long long>(d.ramped_periods));
   }
-  if (result.command_loss_stop_period >= 0) {
+  if (d.stop_period >= 0) {
     std::printf("  SAFE STOP (command loss) latched at period %lld: torque off from there on\n",
-                static_cast<long long>(result.command_loss_stop_period));
+                static_cast<long long>(d.stop_period));
   }
-  for (const auto& e : result.events) {
+  for (const auto& e : d.events) {
     std::printf("  %s at period %lld: id %d -> id %d, torque step %.4g\n",
                 e.kind == scara::loop::EventKind::kSwap ? "swap" : "failover", static_cast<long long>(e.period),
                 e.from, e.to, e.torque_step);
@@ -86,29 +86,13 @@ void print_summary(const scara::RunDescription& run, const scara::LoopResult& re
   std::printf("  wrote %s/report.json and %s/trace.csv\n", out_dir.c_str(), out_dir.c_str());
 }
 
-nlohmann::json decisions_report(nlohmann::json report, const scara::LoopResult& result,
-                                const scara::Scenario& scenario) {
-  scara::DecisionFigures figures;
-  figures.deadline_misses = result.deadline_misses;
-  figures.served_by_standby = result.served_by_standby;
-  figures.promotion_requests = result.promotion_requests;
-  figures.final_active_id = result.final_active_id;
-  figures.events = result.events;
-  figures.command_loss = scenario.loop.command_loss;
-  figures.held_periods = result.held_periods;
-  figures.ramped_periods = result.ramped_periods;
-  figures.stopped_periods = result.stopped_periods;
-  figures.waiting_periods = result.waiting_periods;
-  figures.stop_period = result.command_loss_stop_period;
-  report["deadline_misses"] = result.deadline_misses;
-  report["rejected_commands"] = {{"non_finite", result.rejected.non_finite},
-                                 {"stale_or_duplicate", result.rejected.stale},
-                                 {"unknown_controller", result.rejected.unknown_controller},
-                                 {"late", result.rejected.late},
-                                 {"out_of_range", result.rejected.out_of_range}};
-  report["arbitration"] = scara::arbitration_json(figures, scenario.control_period_s, false);
-  report["command_loss"] = scara::command_loss_json(figures, scenario.control_period_s);
-  report["safe_stop"] = result.diverged || result.command_loss_stop_period >= 0;
+nlohmann::json decisions_report(nlohmann::json report, const scara::LoopResult& result, double period_s) {
+  const scara::loop::DecisionRecord& d = result.decisions;
+  report["deadline_misses"] = d.misses;
+  report["rejected_commands"] = scara::rejected_commands_json(d.rejected);
+  report["arbitration"] = scara::arbitration_json(d, period_s, false);
+  report["command_loss"] = scara::command_loss_json(d, period_s);
+  report["safe_stop"] = result.diverged || d.stop_period >= 0;
   return report;
 }
 
@@ -159,7 +143,7 @@ int run(const Options& o) {
   trace.flush();
 
   const scara::RunDescription run{scenario.name, o.controller, o.trajectory, "inproc", o.disturbance == "on"};
-  nlohmann::json report = decisions_report(scara::make_report(run, result.metrics, result.periods), result, scenario);
+  nlohmann::json report = decisions_report(scara::make_report(run, result.metrics, result.periods), result, period_s);
   report["diverged"] = result.diverged;
   if (result.diverged) report["diverged_at_s"] = result.diverged_at_s;
   report["adaptive_weight_norm"] = result.adaptive_weight_norm;
@@ -167,7 +151,7 @@ int run(const Options& o) {
   report["faults"] = decisions.faults.specs();
   scara::write_report(o.out + "/report.json", report);
   if (!o.quiet) print_summary(run, result, o.out);
-  return result.diverged || result.command_loss_stop_period >= 0 ? 3 : 0;
+  return result.diverged || result.decisions.stop_period >= 0 ? 3 : 0;
 }
 
 }  // namespace

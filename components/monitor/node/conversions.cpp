@@ -35,15 +35,7 @@ PlantFigures from_msg(const msg::Metrics& m) noexcept {
   PlantFigures f;
   f.clock_mode = m.clock_mode();
   f.periods = m.periods();
-  f.deadline_misses = m.deadline_misses();
-  f.max_consecutive_misses = m.max_consecutive_misses();
-  f.last_miss_period = m.last_miss_period();
   f.answered_after_longest_gap = m.answered_after_longest_gap();
-  f.rejected_non_finite = m.rejected_non_finite();
-  f.rejected_stale = m.rejected_stale();
-  f.rejected_unknown_controller = m.rejected_unknown_controller();
-  f.rejected_late = m.rejected_late();
-  f.rejected_out_of_range = m.rejected_out_of_range();
   f.release_slips = m.release_slips();
   f.slipped_periods = m.slipped_periods();
   f.diverged = m.diverged();
@@ -52,8 +44,12 @@ PlantFigures from_msg(const msg::Metrics& m) noexcept {
   f.plant_solver_fallbacks = m.plant_solver_fallbacks();
   f.latency_samples = m.latency_samples();
   f.latency_ns = {m.latency_p50_ns(), m.latency_p90_ns(), m.latency_p99_ns(), m.latency_p999_ns(), m.latency_max_ns()};
-  DecisionFigures& d = f.decisions;
-  d.deadline_misses = m.deadline_misses();
+  loop::DecisionRecord& d = f.decisions;
+  d.misses = m.deadline_misses();
+  d.max_consecutive_misses = m.max_consecutive_misses();
+  d.last_miss_period = m.last_miss_period();
+  d.rejected = {m.rejected_unknown_controller(), m.rejected_non_finite(), m.rejected_out_of_range(), m.rejected_stale(),
+                m.rejected_late()};
   d.served_by_standby = m.served_by_standby();
   d.promotion_requests = m.promotion_requests();
   d.final_active_id = m.final_active_id();

@@ -426,7 +426,7 @@ nlohmann::json MonitorNode::run() {
       record_trace_failure_locked(error);
     }
   }
-  if (final_) timing_.finish(final_->periods, final_->deadline_misses);
+  if (final_) timing_.finish(final_->periods, final_->decisions.misses);
   if (!final_ && !options_.watch) {
     spdlog::error("scara_monitor: stopped before the plant's final report arrived (plant killed or gone?): "
                   "report.json has the {} periods this monitor recorded; the plant's figures (deadline_misses, "
@@ -457,10 +457,10 @@ nlohmann::json MonitorNode::report_locked(const Recording& recording) {
   report["safe_stop"] = plant_figure(f.safe_stop);
   report["plant_solver_fallbacks"] = plant_figure(f.plant_solver_fallbacks);
   report["adaptive_weight_norm"] = last_weight_norm_;
-  report["deadline_misses"] = plant_figure(f.deadline_misses);
+  report["deadline_misses"] = plant_figure(f.decisions.misses);
   report["deadline_miss_detail"] =
-      plant_figure(nlohmann::json{{"max_consecutive", f.max_consecutive_misses},
-                                  {"last_period", f.last_miss_period},
+      plant_figure(nlohmann::json{{"max_consecutive", f.decisions.max_consecutive_misses},
+                                  {"last_period", f.decisions.last_miss_period},
                                   {"answered_after_longest_gap", f.answered_after_longest_gap}});
   report["lost_samples"] = missing_state_ + missing_reference_ + missing_decision_;
   report["lost_samples_detail"] = {{"state", missing_state_}, {"reference", missing_reference_},
@@ -468,11 +468,7 @@ nlohmann::json MonitorNode::report_locked(const Recording& recording) {
                                    {"first_missing_state", first_missing_state_}};
   report["release_slips"] =
       plant_figure(nlohmann::json{{"count", f.release_slips}, {"slipped_periods", f.slipped_periods}});
-  report["rejected_commands"] = plant_figure(nlohmann::json{{"non_finite", f.rejected_non_finite},
-                                                            {"stale_or_duplicate", f.rejected_stale},
-                                                            {"unknown_controller", f.rejected_unknown_controller},
-                                                            {"late", f.rejected_late},
-                                                            {"out_of_range", f.rejected_out_of_range}});
+  report["rejected_commands"] = plant_figure(rejected_commands_json(f.decisions.rejected));
   // The plant's own record of its decisions (over DDS, in the final Metrics); null without it.
   report["arbitration"] = plant_figure(arbitration_json(f.decisions, period_s_, f.clock_mode == 2));
   report["command_loss"] = plant_figure(command_loss_json(f.decisions, period_s_));

@@ -38,12 +38,7 @@ namespace scara::monitor_node {
 struct PlantFigures {
   int clock_mode = 0;
   std::uint64_t periods = 0;
-  std::uint64_t deadline_misses = 0;
-  std::uint64_t max_consecutive_misses = 0;
-  std::int64_t last_miss_period = -1;
   std::uint64_t answered_after_longest_gap = 0;
-  std::uint64_t rejected_non_finite = 0, rejected_stale = 0, rejected_unknown_controller = 0, rejected_late = 0;
-  std::uint64_t rejected_out_of_range = 0;
   std::uint64_t release_slips = 0, slipped_periods = 0;
   bool diverged = false;
   double diverged_at_s = 0.0;
@@ -51,7 +46,7 @@ struct PlantFigures {
   std::uint64_t plant_solver_fallbacks = 0;
   std::uint64_t latency_samples = 0;
   std::array<std::int64_t, 5> latency_ns{};  // p50, p90, p99, p99.9, max
-  DecisionFigures decisions;                 // arbitration events, command loss
+  loop::DecisionRecord decisions;            // misses, rejections, arbitration events, command loss
   std::uint64_t lockstep_watchdog_expiries = 0;
 };
 

@@ -15,7 +15,7 @@
 
 namespace scara {
 
-nlohmann::json arbitration_json(const DecisionFigures& f, double period_s, bool wall_clock) {
+nlohmann::json arbitration_json(const loop::DecisionRecord& f, double period_s, bool wall_clock) {
   nlohmann::json events = nlohmann::json::array();
   for (const loop::ArbitrationEvent& e : f.events) {
     events.push_back({{"kind", e.kind == loop::EventKind::kSwap ? "swap" : "failover"},
@@ -36,7 +36,15 @@ nlohmann::json arbitration_json(const DecisionFigures& f, double period_s, bool 
           {"events", events}};
 }
 
-nlohmann::json command_loss_json(const DecisionFigures& f, double period_s) {
+nlohmann::json rejected_commands_json(const loop::RejectionCounts& r) {
+  return {{"non_finite", r.non_finite},
+          {"stale_or_duplicate", r.stale},
+          {"unknown_controller", r.unknown_controller},
+          {"late", r.late},
+          {"out_of_range", r.out_of_range}};
+}
+
+nlohmann::json command_loss_json(const loop::DecisionRecord& f, double period_s) {
   const bool stopped = f.stop_period >= 0;
   const int budget = f.command_loss.hold_periods + f.command_loss.ramp_periods;
   return {{"hold_periods", f.command_loss.hold_periods},

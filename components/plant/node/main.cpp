@@ -121,12 +121,12 @@ class StatusThread {
     scara::plant_node::LiveFigures last = node_.live();
     last.periods = static_cast<std::int64_t>(f.periods);
     last.sim_time_s = f.sim_time_s;
-    last.deadline_misses = f.deadline_misses;
-    last.active_id = f.final_active_id;
-    last.served_by_standby = f.served_by_standby;
-    last.events = f.events;
+    last.deadline_misses = f.decisions.misses;
+    last.active_id = f.decisions.final_active_id;
+    last.served_by_standby = f.decisions.served_by_standby;
+    last.events = f.decisions.events;
     write_status(path_, last, period_s_, true,
-                 fmt::format(", \"promotion_requests\": {}, \"interrupted\": {}", f.promotion_requests,
+                 fmt::format(", \"promotion_requests\": {}, \"interrupted\": {}", f.decisions.promotion_requests,
                              f.interrupted ? "true" : "false"));
   }
 
@@ -145,7 +145,7 @@ class StatusThread {
 };
 
 void log_figures(const scara::plant_node::RunFigures& f, double lockstep_timeout_s) {
-  for (const auto& e : f.events) {
+  for (const auto& e : f.decisions.events) {
     spdlog::info("scara_plant: {} at period {}: controller {} -> {}, torque step {:.3g}, {} missed periods{}",
                  e.kind == EventKind::kSwap ? "swap" : "failover", e.period, e.from, e.to, e.torque_step,
                  e.missed_periods,
@@ -154,17 +154,18 @@ void log_figures(const scara::plant_node::RunFigures& f, double lockstep_timeout
   }
   spdlog::info("scara_plant: {} periods, {} deadline misses, rejected: {} non-finite, {} stale/duplicate, "
                "{} unknown controller, {} late, {} out of range; latency p50 {:.1f} us p99 {:.1f} us max {:.1f} us",
-               f.periods, f.deadline_misses, f.rejected.non_finite, f.rejected.stale, f.rejected.unknown_controller,
-               f.rejected.late, f.rejected.out_of_range, static_cast<double>(f.latency.p50_ns) / 1e3,
+               f.periods, f.decisions.misses, f.decisions.rejected.non_finite, f.decisions.rejected.stale,
+               f.decisions.rejected.unknown_controller, f.decisions.rejected.late, f.decisions.rejected.out_of_range, static_cast<double>(f.latency.p50_ns) / 1e3,
                static_cast<double>(f.latency.p99_ns) / 1e3, static_cast<double>(f.latency.max_ns) / 1e3);
   if (f.release_slips > 0) {
     spdlog::warn("scara_plant: the plant woke late {} time(s); its schedule slipped by {} periods in all "
                  "(re-anchored, not run back to back)",
                  f.release_slips, f.slipped_periods);
   }
-  if (f.held_periods + f.ramped_periods > 0) {
+  if (f.decisions.held_periods + f.decisions.ramped_periods > 0) {
     spdlog::warn("scara_plant: command loss: {} periods held, {} ramped towards zero (hold {}, ramp {})",
-                 f.held_periods, f.ramped_periods, f.command_loss.hold_periods, f.command_loss.ramp_periods);
+                 f.decisions.held_periods, f.decisions.ramped_periods, f.decisions.command_loss.hold_periods,
+                 f.decisions.command_loss.ramp_periods);
   }
   if (f.controller_silent) {
     spdlog::error("scara_plant: {} time(s) a launched controller left a period unanswered for {} s (lockstep "
@@ -180,11 +181,11 @@ int exit_code(const scara::plant_node::RunFigures& f, double period_s) {
                   f.diverged_at_s);
     return scara::dds::kExitSafeStop;
   }
-  if (f.command_loss_stop_period >= 0) {
+  if (f.decisions.stop_period >= 0) {
     spdlog::error("scara_plant: SAFE STOP at period {} (t = {:.3f} s): no accepted command for {} periods; torque "
                   "off and brakes closed, latched for the rest of the run",
-                  f.command_loss_stop_period, static_cast<double>(f.command_loss_stop_period) * period_s,
-                  f.command_loss.hold_periods + f.command_loss.ramp_periods);
+                  f.decisions.stop_period, static_cast<double>(f.decisions.stop_period) * period_s,
+                  f.decisions.command_loss.hold_periods + f.decisions.command_loss.ramp_periods);
     return scara::dds::kExitSafeStop;
   }
   if (f.controller_silent) return scara::dds::kExitWatchdog;

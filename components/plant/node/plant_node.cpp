@@ -124,17 +124,9 @@ PlantNode::PlantNode(const Scenario& scenario, const dds::DdsConfig& config, Opt
       plant_(scenario.plant),
       arbiter_(arbiter_parameters(options_, scenario_)),
       command_loss_(scenario_.loop.command_loss),
+      lockstep_wait_(arbiter_.parameters(), options_.launched_controller_ids),
       periods_(period_count(options_.duration_s, scenario_.control_period_s)),
       realtime_(options_.clock == ClockMode::kRealtime) {
-  for (const std::int32_t id : options_.launched_controller_ids) {
-    if (!arbiter_.accepts(id)) {
-      throw std::invalid_argument("--launched-controllers: id " + std::to_string(id) + " is not an accepted id");
-    }
-  }
-  const auto& ids = arbiter_.parameters().controller_ids;
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    for (const std::int32_t id : options_.launched_controller_ids) launched_[i] = launched_[i] || id == ids[i];
-  }
   latency_ns_.assign(static_cast<std::size_t>(periods_), -1);
 
   listener_ = std::make_unique<CommandListener>(*this);
@@ -190,13 +182,10 @@ void PlantNode::on_command(const msg::TorqueCommand& command) noexcept {
 void PlantNode::drain_answers() noexcept {
   const std::uint64_t head = ring_head_.load(std::memory_order_acquire);
   std::uint64_t tail = ring_tail_.load(std::memory_order_relaxed);
-  const auto& ids = arbiter_.parameters().controller_ids;
   for (; tail < head; ++tail) {
     const loop::Answer& answer = ring_[tail % kRing];
     arbiter_.offer(answer);
-    for (std::size_t i = 0; i < ids.size(); ++i) {
-      if (ids[i] == answer.controller_id) dead_[i] = false;  // it answers again: wait for it again
-    }
+    lockstep_wait_.heard_from(answer.controller_id);
   }
   ring_tail_.store(tail, std::memory_order_release);
 }
@@ -269,19 +258,9 @@ bool PlantNode::wait_for_monitor(std::uint64_t period) noexcept {
   return true;
 }
 
-bool PlantNode::lockstep_expects(std::int32_t id, std::int64_t period) const noexcept {
-  const auto& ids = arbiter_.parameters().controller_ids;
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    if (ids[i] != id) continue;
-    return (launched_[i] || arbiter_.registered(id)) && !dead_[i] && options_.faults.delivers_valid_answer(id, period);
-  }
-  return false;
-}
-
 // Realtime: until the active has answered or the deadline. Lockstep: until every expected
-// controller has answered; at the watchdog the missing ones count as dead until they answer again.
-void PlantNode::wait_for_answers(std::int64_t period, std::int64_t deadline_ns, RunFigures& figures) noexcept {
-  const auto& ids = arbiter_.parameters().controller_ids;
+// controller has answered (loop::LockstepWait); at the watchdog the missing ones count as dead.
+void PlantNode::wait_for_answers(std::int64_t deadline_ns, RunFigures& figures) noexcept {
   for (;;) {
     const std::uint32_t seen = wake_.load(std::memory_order_acquire);
     drain_answers();
@@ -290,11 +269,9 @@ void PlantNode::wait_for_answers(std::int64_t period, std::int64_t deadline_ns, 
     if (realtime_) {
       done = arbiter_.answered(arbiter_.active()) || now >= deadline_ns;
     } else {
-      for (const std::int32_t id : ids) done = done && (!lockstep_expects(id, period) || arbiter_.answered(id));
+      done = lockstep_wait_.complete(arbiter_, options_.faults);
       if (!done && now >= deadline_ns) {
-        for (std::size_t i = 0; i < ids.size(); ++i) {
-          if (lockstep_expects(ids[i], period) && !arbiter_.answered(ids[i])) dead_[i] = true;
-        }
+        lockstep_wait_.expire(arbiter_, options_.faults);
         ++figures.watchdog_expiries;
         figures.controller_silent = true;
         done = true;
@@ -356,7 +333,7 @@ RunFigures PlantNode::run() {
     if (arbiter_.open_period(k, send_ns)) publish_arbitration(arbiter_.active(), before, static_cast<std::uint64_t>(k), 1);
     const std::int32_t opened_with = arbiter_.active();
     publish_state(k, send_ns, wake_late_ns);
-    wait_for_answers(k, realtime_ ? schedule.deadline_ns(k, options_.deadline_fraction) : send_ns + watchdog_ns, figures);
+    wait_for_answers(realtime_ ? schedule.deadline_ns(k, options_.deadline_fraction) : send_ns + watchdog_ns, figures);
     if (!realtime_ && dds::stop_requested()) {
       figures.interrupted = true;
       break;
@@ -396,26 +373,15 @@ void PlantNode::finish(RunFigures& figures) {
   drain_answers();
   arbiter_.finish();
   copy_new_events();
-  figures.final_active_id = arbiter_.active();
-  figures.promotion_requests = promotion_requests_.load();
-  for (int i = 0; i < arbiter_.event_count(); ++i) figures.events.push_back(arbiter_.event(i));
-  figures.deadline_misses = arbiter_.misses();
-  figures.max_consecutive_misses = arbiter_.max_consecutive_misses();
-  figures.last_miss_period = arbiter_.last_miss_period();
-  figures.longest_gap_end = arbiter_.longest_gap_end();
-  figures.served_by_standby = arbiter_.served_by_standby();
+  figures.decisions = loop::record_of(arbiter_, command_loss_);
+  figures.decisions.promotion_requests = promotion_requests_.load();  // every request the listener took
+  // The listener screened these before they reached the arbiter; a full ring counts as stale.
+  loop::RejectionCounts& rejected = figures.decisions.rejected;
+  rejected.non_finite += rejected_non_finite_.load();
+  rejected.unknown_controller += rejected_unknown_.load();
+  rejected.out_of_range += rejected_out_of_range_.load();
+  rejected.stale += ring_overflows_.load();
   figures.plant_solver_fallbacks = static_cast<std::uint64_t>(plant_.fallback_steps());
-  figures.rejected.non_finite = rejected_non_finite_.load() + arbiter_.rejections().non_finite;
-  figures.rejected.stale = arbiter_.rejections().stale + ring_overflows_.load();
-  figures.rejected.unknown_controller = rejected_unknown_.load() + arbiter_.rejections().unknown_controller;
-  figures.rejected.late = arbiter_.rejections().late;
-  figures.rejected.out_of_range = rejected_out_of_range_.load() + arbiter_.rejections().out_of_range;
-  figures.command_loss = command_loss_.parameters();
-  figures.held_periods = command_loss_.held_periods();
-  figures.ramped_periods = command_loss_.ramped_periods();
-  figures.stopped_periods = command_loss_.stopped_periods();
-  figures.waiting_periods = command_loss_.waiting_periods();
-  figures.command_loss_stop_period = command_loss_.stop_period();
   if (command_loss_.stopped()) figures.safe_stop = true;
   std::vector<std::int64_t> latencies;
   latencies.reserve(static_cast<std::size_t>(figures.periods));
@@ -423,8 +389,8 @@ void PlantNode::finish(RunFigures& figures) {
     if (latency_ns_[k] >= 0) latencies.push_back(latency_ns_[k]);
   }
   figures.latency = summarize_latency(latencies);
-  if (figures.longest_gap_end >= 0) {
-    for (auto k = static_cast<std::uint64_t>(figures.longest_gap_end) + 1; k < figures.periods; ++k) {
+  if (figures.decisions.longest_gap_end >= 0) {
+    for (auto k = static_cast<std::uint64_t>(figures.decisions.longest_gap_end) + 1; k < figures.periods; ++k) {
       if (latency_ns_[k] >= 0) ++figures.answered_after_longest_gap;
     }
   }

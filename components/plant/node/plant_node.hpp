@@ -32,7 +32,9 @@
 #include "scara/dds/participant.hpp"
 #include "scara/loop/arbiter.hpp"
 #include "scara/loop/command_loss.hpp"
+#include "scara/loop/decision_record.hpp"
 #include "scara/loop/fault_schedule.hpp"
+#include "scara/loop/lockstep_wait.hpp"
 #include "scara/plant/plant.hpp"
 #include "scara/scenario/scenario.hpp"
 #include "scara_msgs.h"
@@ -64,14 +66,6 @@ struct Options {
 using loop::ArbitrationEvent;
 using loop::EventKind;
 
-struct RejectCounts {
-  std::uint64_t non_finite = 0;
-  std::uint64_t stale = 0;
-  std::uint64_t unknown_controller = 0;
-  std::uint64_t out_of_range = 0;  // finite, but some |torque| > loop.command_torque_bound
-  std::uint64_t late = 0;
-};
-
 struct LatencySummary {
   std::uint64_t samples = 0;
   std::int64_t p50_ns = 0, p90_ns = 0, p99_ns = 0, p999_ns = 0, max_ns = 0;
@@ -82,12 +76,8 @@ struct RunFigures {
   ClockMode clock = ClockMode::kLockstep;
   std::uint64_t periods = 0;
   double sim_time_s = 0.0;
-  std::uint64_t deadline_misses = 0;
-  std::uint64_t max_consecutive_misses = 0;
-  std::int64_t last_miss_period = -1;
-  std::int64_t longest_gap_end = -1;          // period of the last miss of the longest run
+  loop::DecisionRecord decisions;             // the arbiter's and the command-loss policy's figures
   std::uint64_t answered_after_longest_gap = 0;
-  RejectCounts rejected;
   bool diverged = false;
   double diverged_at_s = 0.0;
   bool safe_stop = false;
@@ -97,15 +87,7 @@ struct RunFigures {
   bool interrupted = false;      // stopped by a signal before the last period
   bool controller_silent = false;  // lockstep watchdog fired
   std::uint64_t watchdog_expiries = 0;
-  // The command-loss policy.
-  loop::CommandLossParameters command_loss;
-  std::uint64_t held_periods = 0, ramped_periods = 0, stopped_periods = 0, waiting_periods = 0;
-  std::int64_t command_loss_stop_period = -1;
   LatencySummary latency;
-  std::uint64_t served_by_standby = 0;  // periods applied from a standby's answer
-  std::uint64_t promotion_requests = 0;
-  std::int32_t final_active_id = -1;
-  std::vector<ArbitrationEvent> events;
 };
 
 // What the status thread of scara_plant reads while the loop runs (atomics, no lock).
@@ -146,8 +128,7 @@ class PlantNode {
   // Loop thread only, below.
   void drain_answers() noexcept;                                   // ring → arbiter
   bool wait_for_monitor(std::uint64_t period) noexcept;            // lockstep flow control
-  void wait_for_answers(std::int64_t period, std::int64_t deadline_ns, RunFigures& figures) noexcept;
-  bool lockstep_expects(std::int32_t id, std::int64_t period) const noexcept;
+  void wait_for_answers(std::int64_t deadline_ns, RunFigures& figures) noexcept;
   void publish_state(std::int64_t period, std::int64_t send_ns, std::int64_t wake_late_ns) noexcept;
   void publish_decision(std::int64_t period, const loop::PeriodDecision& decision,
                         const loop::CommandLossPolicy::Output& applied) noexcept;
@@ -161,6 +142,7 @@ class PlantNode {
   ScaraPlant plant_;
   loop::Arbiter arbiter_;
   loop::CommandLossPolicy command_loss_;
+  loop::LockstepWait lockstep_wait_;
   std::int64_t periods_ = 0;
   bool realtime_ = false;
 
@@ -175,8 +157,6 @@ class PlantNode {
   std::atomic<std::uint64_t> promotion_requests_{0};
   std::atomic<std::uint64_t> rejected_non_finite_{0}, rejected_unknown_{0}, rejected_out_of_range_{0},
       ring_overflows_{0};
-  // Loop only: lockstep liveness, per accepted-id index.
-  std::array<bool, loop::kMaxControllers> launched_{}, dead_{};
   // Events for the status thread: copied from the arbiter by the loop, published by the count.
   std::array<ArbitrationEvent, loop::kMaxEvents> events_{};
   std::atomic<int> event_count_{0};

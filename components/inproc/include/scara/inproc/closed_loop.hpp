@@ -23,6 +23,7 @@
 #include "scara/controller/tracking_controller.hpp"
 #include "scara/loop/arbiter.hpp"
 #include "scara/loop/command_loss.hpp"
+#include "scara/loop/decision_record.hpp"
 #include "scara/loop/fault_schedule.hpp"
 #include "scara/monitor/tracking_metrics.hpp"
 #include "scara/plant/plant.hpp"
@@ -61,16 +62,7 @@ struct LoopResult {
   bool diverged = false;
   double diverged_at_s = 0.0;
   double adaptive_weight_norm = 0.0;  ///< of the last answer applied (as the monitor reports over DDS)
-  // The decisions (the same figures scara_plant reports).
-  std::uint64_t deadline_misses = 0;  ///< periods with no accepted answer
-  std::uint64_t max_consecutive_misses = 0;
-  std::uint64_t served_by_standby = 0;
-  std::uint64_t promotion_requests = 0;
-  std::int32_t final_active_id = -1;
-  loop::RejectionCounts rejected;
-  std::vector<loop::ArbitrationEvent> events;
-  std::uint64_t held_periods = 0, ramped_periods = 0, stopped_periods = 0, waiting_periods = 0;
-  std::int64_t command_loss_stop_period = -1;  ///< the latched stop's first period; −1: none
+  loop::DecisionRecord decisions;  ///< the same record scara_plant publishes
 };
 
 std::int64_t period_count(double duration_s, double period_s);

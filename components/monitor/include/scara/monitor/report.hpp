@@ -13,8 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scara/common/types.hpp"
-#include "scara/loop/arbiter.hpp"
-#include "scara/loop/command_loss.hpp"
+#include "scara/loop/decision_record.hpp"
 #include "scara/monitor/latency_histogram.hpp"
 #include "scara/monitor/timing_monitor.hpp"
 #include "scara/monitor/tracking_metrics.hpp"
@@ -32,25 +31,16 @@ struct RunDescription {
 nlohmann::json make_report(const RunDescription& run, const TrackingMetrics& metrics,
                            std::int64_t periods);
 
-/// What the loop decided over a run (the plant's final Metrics over DDS, LoopResult in-process):
-/// the same figures, so report.json's "arbitration" and "command_loss" have one writer.
-struct DecisionFigures {
-  std::uint64_t deadline_misses = 0;
-  std::uint64_t served_by_standby = 0;
-  std::uint64_t promotion_requests = 0;
-  std::int32_t final_active_id = -1;
-  std::vector<loop::ArbitrationEvent> events;
-  loop::CommandLossParameters command_loss;
-  std::uint64_t held_periods = 0, ramped_periods = 0, stopped_periods = 0, waiting_periods = 0;
-  std::int64_t stop_period = -1;  ///< the latched command-loss stop; −1: none
-};
 /// report.json "arbitration": {"final_active_id", "served_by_standby", "promotion_requests",
 /// "events": [{"kind", "period", "t_s", "from", "to", "torque_step", "last_from_period",
 /// "first_served_period", "missed_periods", "takeover_ms"}]} (takeover_ms null in-process).
-nlohmann::json arbitration_json(const DecisionFigures& figures, double period_s, bool wall_clock);
+nlohmann::json arbitration_json(const loop::DecisionRecord& record, double period_s, bool wall_clock);
+/// report.json "rejected_commands": {"non_finite", "stale_or_duplicate", "unknown_controller", "late",
+/// "out_of_range"}.
+nlohmann::json rejected_commands_json(const loop::RejectionCounts& rejected);
 /// report.json "command_loss": {"hold_periods", "ramp_periods", "held_periods", "ramped_periods",
 /// "stopped_periods", "safe_stop", "safe_stop_period", "safe_stop_t_s", "reason"} (null when no stop).
-nlohmann::json command_loss_json(const DecisionFigures& figures, double period_s);
+nlohmann::json command_loss_json(const loop::DecisionRecord& record, double period_s);
 
 // Writes `report` to `path` atomically (temporary file, then rename). Throws std::runtime_error
 // naming the path when it cannot be written.

@@ -1,0 +1,42 @@
+#pragma once
+/// Lockstep's answer to "may period k close?": not a wall-clock timeout but the answers themselves,
+/// so a lockstep run over DDS makes exactly the in-process loop's decisions.
+///
+/// Period k may close once every controller *expected* for k has an accepted answer to k in the
+/// arbiter. Expected: launched with the plant or registered by an earlier accepted answer, not
+/// found dead, and the fault schedule lets it deliver a valid answer to k. A controller is dead
+/// when the watchdog expired while the loop waited for it (expire()); it is expected again as soon
+/// as anything arrives from it (heard_from()). Pure: the watchdog's time is the caller's.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "scara/loop/arbiter.hpp"
+#include "scara/loop/fault_schedule.hpp"
+
+namespace scara::loop {
+
+class LockstepWait {
+ public:
+  /// `launched`: the ids started with the plant. Throws std::invalid_argument for an id the arbiter
+  /// does not accept, naming it.
+  LockstepWait(const ArbiterParameters& parameters, const std::vector<std::int32_t>& launched);
+
+  /// Is controller `id` expected to answer `period`?
+  bool expects(const Arbiter& arbiter, const FaultSchedule& faults, std::int32_t id, std::int64_t period) const noexcept;
+  /// May the open period close: has every expected controller answered it?
+  bool complete(const Arbiter& arbiter, const FaultSchedule& faults) const noexcept;
+  /// The watchdog expired: every expected controller that has not answered is dead. Returns how many.
+  int expire(const Arbiter& arbiter, const FaultSchedule& faults) noexcept;
+  /// Something arrived from `id`: it is expected again.
+  void heard_from(std::int32_t id) noexcept;
+  bool dead(std::int32_t id) const noexcept;
+
+ private:
+  int index_of(std::int32_t id) const noexcept;
+  std::vector<std::int32_t> ids_;
+  std::array<bool, kMaxControllers> launched_{}, dead_{};
+};
+
+}  // namespace scara::loop
