@@ -8,15 +8,9 @@ if(NOT TARGET scara_plant)
 endif()
 
 function(scara_fault_test name timeout)
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main ${ARGN})
-  target_compile_definitions(${name} PRIVATE SCARA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             SCARA_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  scara_set_warnings(${name})
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       PROPERTIES TIMEOUT ${timeout} LABELS fault RUN_SERIAL TRUE DISCOVERY_TIMEOUT 30)
-  add_dependencies(${name} scara_plant scara_controller scara_trajgen scara_monitor scara_inproc
-                   scara_rogue_commander)
+  scara_add_test(${name} SOURCES ${name}.cpp LIBS nlohmann_json::nlohmann_json ${ARGN} LABELS fault TIMEOUT ${timeout}
+                 SERIAL DEPENDS scara_plant scara_controller scara_trajgen scara_monitor scara_inproc
+                 scara_rogue_commander)
 endfunction()
 
 # SIGKILL / SIGSTOP of every process (domains 150..161) and the rogue flood (162).

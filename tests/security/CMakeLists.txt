@@ -10,14 +10,7 @@ if(NOT SCARA_OPENSSL)
   return()
 endif()
 
-add_executable(security_test security_test.cpp)
-target_link_libraries(security_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+# SERIAL as tests/dds: four processes and a real-time loop each on 2 shared cores.
+scara_add_test(security_test SOURCES security_test.cpp LIBS nlohmann_json::nlohmann_json LABELS security TIMEOUT 180
+               SERIAL DEPENDS scara_plant scara_controller scara_trajgen scara_monitor scara_inproc scara_rogue_commander)
 target_include_directories(security_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../dds)
-target_compile_definitions(security_test PRIVATE SCARA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                  SCARA_BINARY_DIR="${PROJECT_BINARY_DIR}")
-scara_set_warnings(security_test)
-# RUN_SERIAL as tests/dds: four processes and a real-time loop each on 2 shared cores.
-gtest_discover_tests(security_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                     PROPERTIES TIMEOUT 180 LABELS security RUN_SERIAL TRUE DISCOVERY_TIMEOUT 30)
-add_dependencies(security_test scara_plant scara_controller scara_trajgen scara_monitor scara_inproc
-                 scara_rogue_commander)

@@ -23,9 +23,10 @@ set_target_properties(scara_msgs_cyclone PROPERTIES LINKER_LANGUAGE C)
 set(SCARA_DDS_COMMON_DIR ${PROJECT_SOURCE_DIR}/components/dds_common)
 add_library(scara_cyclone_support cyclone_dds.cpp ${SCARA_DDS_COMMON_DIR}/src/config.cpp
                                   ${SCARA_DDS_COMMON_DIR}/src/clock.cpp ${SCARA_DDS_COMMON_DIR}/src/signals.cpp
-                                  ${SCARA_DDS_COMMON_DIR}/src/realtime.cpp)
+                                  ${SCARA_DDS_COMMON_DIR}/src/realtime.cpp ${SCARA_DDS_COMMON_DIR}/src/node_main.cpp)
 target_include_directories(scara_cyclone_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${SCARA_DDS_COMMON_DIR}/include)
-target_link_libraries(scara_cyclone_support PUBLIC scara_msgs_cyclone PRIVATE yaml-cpp tinyxml2::tinyxml2)
+target_link_libraries(scara_cyclone_support PUBLIC scara_msgs_cyclone scara::scenario scara::loop_core CLI11::CLI11
+                                             spdlog::spdlog PRIVATE yaml-cpp tinyxml2::tinyxml2)
 # Issue 4's hot swap by plant arbitration (PromotionRequest/ArbitrationStatus topics) is on its way
 # to the dds branch; the Cyclone side takes part where the IDL has it (SCARA_HAVE_ARBITRATION).
 file(READ ${PROJECT_SOURCE_DIR}/idl/scara_msgs.idl SCARA_IDL_TEXT)

@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cyclone_controller.hpp"
+#include "scara/dds/node_main.hpp"
 #include "scara/dds/signals.hpp"
 
 namespace {
@@ -76,6 +77,10 @@ void serve(scara::cyclone_controller::CycloneControllerNode& node, const Cyclone
 }
 
 int run_controller(CycloneCli& o) {
+  struct sigaction action{};  // SIGUSR1 promotes a standby (--role standby)
+  action.sa_handler = on_promote;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGUSR1, &action, nullptr);
   scara::cyclone::require_cyclone_config();  // before anything else: no participant without it
   const scara::dds::DdsConfig config = scara::dds::load_dds_config(o.dds_config);
   const scara::cyclone::QosProfiles profiles(o.qos_profiles.empty() ? scara::cyclone::default_profiles_path(o.dds_config)
@@ -99,10 +104,9 @@ int run_controller(CycloneCli& o) {
                node.exclusive_ownership() ? "EXCLUSIVE" : "SHARED", options.domain);
   if (node.start()) {
     serve(node, o);
-  } else if (!scara::dds::stop_requested()) {
-    spdlog::error("scara_cyclone_controller: the plant and monitor did not read our commands within {} s "
-                  "(domain {})", options.discovery_timeout_s, options.domain);
-    rc = 4;
+  } else {
+    rc = scara::dds::peers_missing("scara_cyclone_controller", "the plant and monitor did not read our commands",
+                                   options.discovery_timeout_s, options.domain);
   }
   if (!o.summary_path.empty()) {
     std::ofstream out(o.summary_path, std::ios::trunc);
@@ -115,19 +119,8 @@ int run_controller(CycloneCli& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"SCARA controller node on Cyclone DDS: answers every joint state with a torque command"};
-  CycloneCli options;
-  add_options(app, options);
-  CLI11_PARSE(app, argc, argv);
-  scara::dds::install_stop_signals();
-  struct sigaction action{};
-  action.sa_handler = on_promote;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGUSR1, &action, nullptr);
-  try {
-    return run_controller(options);
-  } catch (const std::exception& error) {
-    spdlog::error("scara_cyclone_controller: {}", error.what());
-    return 2;
-  }
+  return scara::dds::node_main<CycloneCli>(argc, argv, "scara_cyclone_controller",
+                                           "SCARA controller node on Cyclone DDS: answers every joint state with a "
+                                           "torque command",
+                                           add_options, run_controller);
 }

@@ -127,9 +127,9 @@ void CycloneControllerNode::on_state(const scara_msg_JointState& state) {
 void CycloneControllerNode::on_reference(const scara_msg_JointReference& reference) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto k = static_cast<std::int64_t>(reference.seq);
+  // The parked state stays where it is while it is answered (answered() only clears the flag).
   if (const scara_msg_JointState* parked = pairing_.on_reference(k, from_msg(reference))) {
-    const scara_msg_JointState state = *parked;
-    answer_locked(state, pairing_.reference(k));
+    answer_locked(*parked, pairing_.reference(k));
   }
 }
 

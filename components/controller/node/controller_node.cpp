@@ -122,9 +122,9 @@ void ControllerNode::on_reference(const msg::JointReference& reference) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto k = static_cast<std::int64_t>(reference.seq());
   if (options_.faults.reference_dropped(k)) return;  // injected: this reference never reached us
+  // The parked state stays where it is while it is answered (answered() only clears the flag).
   if (const msg::JointState* parked = pairing_.on_reference(k, from_msg(reference))) {
-    const msg::JointState state = *parked;
-    answer_locked(state, pairing_.reference(k));
+    answer_locked(*parked, pairing_.reference(k));
   }
 }
 

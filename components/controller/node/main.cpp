@@ -43,10 +43,8 @@ int run_controller(ControllerCli& o) {
   spdlog::info("scara_controller: {} id {} on domain {}, waiting for the plant and monitor", options.kind,
                options.controller_id, options.domain);
   if (!node.start()) {
-    if (scara::dds::stop_requested()) return shutdown.done(scara::dds::kExitOk);
-    spdlog::error("scara_controller: the plant and monitor did not read our commands within {} s (domain {})",
-                  options.discovery_timeout_s, options.domain);
-    return shutdown.done(scara::dds::kExitNoPeers);
+    return shutdown.done(scara::dds::peers_missing("scara_controller", "the plant and monitor did not read our commands",
+                                                   options.discovery_timeout_s, options.domain));
   }
   spdlog::info("scara_controller: ready");
   if (o.promote_after > 0) {
@@ -66,9 +64,7 @@ int run_controller(ControllerCli& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"SCARA controller node: answers every joint state with a torque command"};
-  ControllerCli options;
-  add_controller_options(app, options);
-  CLI11_PARSE(app, argc, argv);
-  return scara::dds::run_node("scara_controller", [&] { return run_controller(options); });
+  return scara::dds::node_main<ControllerCli>(argc, argv, "scara_controller",
+                                              "SCARA controller node: answers every joint state with a torque command",
+                                              add_controller_options, run_controller);
 }

@@ -50,4 +50,10 @@ int run_node(const char* name, const std::function<int()>& body) {
   }
 }
 
+int peers_missing(const char* name, const std::string& what, double timeout_s, int domain) {
+  if (stop_requested()) return kExitOk;
+  spdlog::error("{}: {} within {} s (domain {})", name, what, timeout_s, domain);
+  return kExitNoPeers;
+}
+
 }  // namespace scara::dds

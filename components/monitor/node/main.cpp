@@ -70,9 +70,7 @@ int run_monitor(MonitorCli& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"SCARA monitor node: tracking metrics, trace and report of the distributed loop"};
-  MonitorCli options;
-  add_monitor_options(app, options);
-  CLI11_PARSE(app, argc, argv);
-  return scara::dds::run_node("scara_monitor", [&] { return run_monitor(options); });
+  return scara::dds::node_main<MonitorCli>(argc, argv, "scara_monitor",
+                                           "SCARA monitor node: tracking metrics, trace and report of the distributed loop",
+                                           add_monitor_options, run_monitor);
 }

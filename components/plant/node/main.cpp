@@ -206,10 +206,8 @@ int run_plant(PlantCli& o) {
   spdlog::info("scara_plant: domain {}, clock {}, {} s, waiting for peers", options.domain, o.common.clock,
                options.duration_s);
   if (!node.wait_for_peers()) {
-    if (scara::dds::stop_requested()) return shutdown.done(scara::dds::kExitOk);
-    spdlog::error("scara_plant: the controller, trajgen and monitor did not all appear within {} s (domain {})",
-                  options.discovery_timeout_s, options.domain);
-    return shutdown.done(scara::dds::kExitNoPeers);
+    return shutdown.done(scara::dds::peers_missing("scara_plant", "the controller, trajgen and monitor did not all appear",
+                                                   options.discovery_timeout_s, options.domain));
   }
   if (c.realtime) {
     for (const auto& line : scara::dds::apply_realtime_hygiene({o.lock_memory, o.fifo_priority, o.cpu})) {
@@ -235,9 +233,7 @@ int run_plant(PlantCli& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"SCARA plant node: publishes the joint state, applies torque commands"};
-  PlantCli options;
-  add_plant_options(app, options);
-  CLI11_PARSE(app, argc, argv);
-  return scara::dds::run_node("scara_plant", [&] { return run_plant(options); });
+  return scara::dds::node_main<PlantCli>(argc, argv, "scara_plant",
+                                         "SCARA plant node: publishes the joint state, applies torque commands",
+                                         add_plant_options, run_plant);
 }

@@ -35,10 +35,8 @@ int run_trajgen(TrajgenCli& o) {
   spdlog::info("scara_trajgen: trajectory {} on domain {}, lookahead {}, waiting for readers", options.trajectory,
                options.domain, c.config.reference_lookahead);
   if (!node.start()) {
-    if (scara::dds::stop_requested()) return shutdown.done(scara::dds::kExitOk);
-    spdlog::error("scara_trajgen: the controller and monitor did not subscribe within {} s (domain {})",
-                  options.discovery_timeout_s, options.domain);
-    return shutdown.done(scara::dds::kExitNoPeers);
+    return shutdown.done(scara::dds::peers_missing("scara_trajgen", "the controller and monitor did not subscribe",
+                                                   options.discovery_timeout_s, options.domain));
   }
   spdlog::info("scara_trajgen: ready");
   scara::dds::wait_for_stop();
@@ -49,9 +47,7 @@ int run_trajgen(TrajgenCli& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"SCARA trajectory generator node: publishes the joint reference"};
-  TrajgenCli options;
-  add_trajgen_options(app, options);
-  CLI11_PARSE(app, argc, argv);
-  return scara::dds::run_node("scara_trajgen", [&] { return run_trajgen(options); });
+  return scara::dds::node_main<TrajgenCli>(argc, argv, "scara_trajgen",
+                                           "SCARA trajectory generator node: publishes the joint reference",
+                                           add_trajgen_options, run_trajgen);
 }

@@ -47,7 +47,8 @@ class StateReferencePairing {
 
   const JointReference& reference(std::int64_t k) const noexcept { return ring_[static_cast<std::size_t>(k) % kRing].reference; }
 
-  /// State k has been answered (or will never be): older parked states are dropped.
+  /// State k has been answered (or will never be): older parked states are dropped. It only clears
+  /// the parked flag, so the state on_reference() returned stays valid while it is answered.
   void answered(std::int64_t k) noexcept {
     if (k > last_answered_) last_answered_ = k;
     if (parked_ && parked_period_ <= k) parked_ = false;

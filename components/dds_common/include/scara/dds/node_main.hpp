@@ -73,4 +73,21 @@ NodeConfiguration configure(const CommonOptions& options);
 /// node and kExitBadInput. Call it before any thread exists (signals are blocked in new threads).
 int run_node(const char* name, const std::function<int()>& body);
 
+/// The whole of a node's main: parse the command line into `Cli` (add_options declares it), then
+/// run_node(name, run). CLI11 prints --help and refuses a bad option itself.
+template <typename Cli>
+int node_main(int argc, char** argv, const char* name, const char* description,
+              void (*add_options)(CLI::App&, Cli&), int (*run)(Cli&)) {
+  CLI::App app{description};
+  Cli cli;
+  add_options(app, cli);
+  CLI11_PARSE(app, argc, argv);
+  return run_node(name, [&] { return run(cli); });
+}
+
+/// Activation failed: the peers did not appear. kExitOk when a stop was asked for meanwhile (not an
+/// error); otherwise logs "<name>: <what> within <timeout> s (domain <domain>)" and returns
+/// kExitNoPeers.
+int peers_missing(const char* name, const std::string& what, double timeout_s, int domain);
+
 }  // namespace scara::dds
