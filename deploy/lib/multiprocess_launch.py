@@ -28,7 +28,7 @@ Options beyond deploy/launch's common ones (given after them, they arrive here i
   --fault SPEC                  inject a fault by period (repeatable): silent:ID@P+N, nan:ID@P+N,
                                 drop-state@P+N, drop-reference@P+N (docs/loop-decisions.md); every
                                 node gets the schedule, in lockstep the run equals --inproc's
-  --failover-after N            the plant promotes a standby after N unanswered periods (config: 3)
+  --failover-after N            the plant promotes a standby after N unanswered periods (default: the scenario's loop.failover_after_periods, 5)
   --deadline-fraction F         realtime: a command must arrive within F of the period (plant)
   --expect-command-writers N    the plant waits for N command writers (tests add a rogue)
   --rt-priority P, --cpu C      optional SCHED_FIFO priority / CPU of the plant's loop
