@@ -259,8 +259,11 @@ class Proc:
             except ProcessLookupError:
                 pass
 
-    def stop(self, grace=5.0):
-        """SIGTERM (and SIGCONT, for a stopped one), then SIGKILL after `grace`. Returns the exit code."""
+    def stop(self, grace=5.0, kill_the_rest=None):
+        """SIGTERM (and SIGCONT, for a stopped one), then SIGKILL after `grace`. Returns the exit code.
+        A process still there `grace` after SIGKILL cannot run to die: a thread of equal or higher
+        SCHED_FIFO priority holds its CPU (docs/dds.md "Sender threads below the loop"); then
+        `kill_the_rest()` SIGKILLs every other process of the run, the holder among them."""
         if self.poll() is None:
             self.expected = True
             self.signal(signal.SIGTERM)
@@ -270,7 +273,14 @@ class Proc:
                 self.code = self.popen.wait(timeout=grace)
             except subprocess.TimeoutExpired:
                 self.signal(signal.SIGKILL)
-                self.code = self.popen.wait()
+                try:
+                    self.code = self.popen.wait(timeout=grace)
+                except subprocess.TimeoutExpired:
+                    print(f"deploy/launch: {self.label()} still runs {grace:g} s after SIGKILL (its CPU is held); "
+                          f"killing every process of the run", file=sys.stderr, flush=True)
+                    if kill_the_rest is not None:
+                        kill_the_rest()
+                    self.code = self.popen.wait()
                 print(f"deploy/launch: {self.label()} ignored SIGTERM; killed", file=sys.stderr, flush=True)
         self.log.close()
         return self.code
@@ -575,7 +585,7 @@ def main(args, rest, repo):
                 except subprocess.TimeoutExpired:
                     pass
             was_running = proc.poll() is None
-            code = proc.stop()
+            code = proc.stop(kill_the_rest=lambda: [p.signal(signal.SIGKILL) for p in order])
             if proc.name in codes:
                 continue
             if not was_running:

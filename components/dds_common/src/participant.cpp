@@ -1,5 +1,7 @@
 #include "scara/dds/participant.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <sys/stat.h>
 
 #include <chrono>
@@ -15,7 +17,10 @@
 #include <fastdds/dds/log/OStreamConsumer.hpp>
 #include <fastrtps/rtps/attributes/PropertyPolicy.h>
 
+#include <spdlog/spdlog.h>
+
 #include "scara/dds/clock.hpp"
+#include "scara/dds/sender_threads.hpp"
 #include "scara/dds/signals.hpp"
 
 namespace scara::dds {
@@ -42,6 +47,27 @@ class SecurityLogConsumer : public OStreamConsumer {
  protected:
   std::ostream& get_stream(const Log::Entry&) override { return std::cout; }
 };
+
+int realtime_priority_of_this_thread() {
+  int policy = SCHED_OTHER;
+  sched_param parameter{};
+  if (::pthread_getschedparam(::pthread_self(), &policy, &parameter) != 0) return 0;
+  return policy == SCHED_FIFO || policy == SCHED_RR ? parameter.sched_priority : 0;
+}
+
+// Says where the participant's sender threads run (scara/dds/sender_threads.hpp): the log line is
+// the evidence that a real-time node cannot be starved by one of them.
+void report_sender_threads(const std::string& name) {
+  const int priority = realtime_priority_of_this_thread();
+  if (demoted_sender_threads() > 0) {
+    spdlog::info("{}: {} Fast DDS sender thread(s) at SCHED_FIFO {}, one below the node's other threads (docs/dds.md)",
+                 name, demoted_sender_threads(), sender_thread_priority(priority));
+  } else if (priority > 0) {
+    spdlog::warn("{}: real-time, but none of the {} Fast DDS sender thread(s) seen was moved below the loop; a "
+                 "spinning sender can starve this CPU (docs/dds.md \"Sender threads below the loop\")",
+                 name, seen_sender_threads());
+  }
+}
 
 bool profile_is_secure(DomainParticipantFactory* factory, const std::string& profile) {
   DomainParticipantQos qos;
@@ -86,6 +112,7 @@ Participant::Participant(const DdsConfig& config, int domain, std::string name)
                    config.participant_profile + "' of '" + profiles + "'" +
                    (secure ? " (DDS Security: the reason is the SECURITY line above)" : ""));
   }
+  report_sender_threads(name_);
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
