@@ -5,13 +5,8 @@
 # Realtime: plant and active controller share CPU 1 under SCHED_FIFO. The loop's critical path
 # is a strict hand-off (state -> controller -> command -> plant); a thread woken on the same CPU
 # runs as soon as the waker blocks, while waking a thread on the other, sleeping vCPU costs tens
-# of microseconds here (measured: bench/run, docs/benchmarks.md "What costs the time").
-# Standby reserves: CPU 0 at SCHED_FIFO 40 (above monitor and trajgen, below the loop). On CPU 1
-# under --secure, plant, active and standby together used all of CPU 1 (every sample they send or
-# receive is signed and encrypted): the plant woke late hundreds of times per 9 s run and the
-# monitor lost thousands of samples (docs/dds.md "Sender threads below the loop"). A standby only
-# matters once promoted; its commands then cross CPUs, which costs tens of microseconds of a 1 ms
-# period.
+# of microseconds here (measured: bench/run, docs/benchmarks.md "What costs the time"). The
+# standby reserves share CPU 1 at a lower FIFO priority.
 # Monitor and trajgen: CPU 0, SCHED_FIFO 10 (issue 13). On CPU 1 at SCHED_OTHER they only ran when
 # both FIFO processes (which spin before each release) let them, and under --secure every sample
 # they receive costs a session-key derivation in Fast DDS 2.9.1 (AESGCMGMAC compute_sessionkey ->
@@ -40,7 +35,7 @@
 realtime:
   plant:      {cpus: [1], fifo_priority: 50, wake_early_us: 100, keep_awake: false}
   controller: {cpus: [1], fifo_priority: 50}
-  standby:    {cpus: [0], fifo_priority: 40}
+  standby:    {cpus: [1], fifo_priority: 40}
   trajgen:    {cpus: [0], fifo_priority: 10}
   monitor:    {cpus: [0], fifo_priority: 10}
 lockstep:
