@@ -5,8 +5,13 @@
 # Realtime: plant and active controller share CPU 1 under SCHED_FIFO. The loop's critical path
 # is a strict hand-off (state -> controller -> command -> plant); a thread woken on the same CPU
 # runs as soon as the waker blocks, while waking a thread on the other, sleeping vCPU costs tens
-# of microseconds here (measured: bench/run, docs/benchmarks.md "What costs the time"). The
-# standby reserves share CPU 1 at a lower FIFO priority.
+# of microseconds here (measured: bench/run, docs/benchmarks.md "What costs the time").
+# Standbys: CPU 0 at SCHED_FIFO 40 (above monitor and trajgen, below the loop). The placement
+# follows the role, not the process: when the plant makes a standby active, deploy/launch moves
+# it (every thread) to the controller's CPU and priority, and the demoted active to the
+# standby's (placement.move). Under --secure, plant, active and standby on CPU 1 together left it
+# no headroom (docs/dds.md): after a 300 ms stall the plant slipped again and again and the
+# monitor lost samples.
 # Monitor and trajgen: CPU 0, SCHED_FIFO 10 (issue 13). On CPU 1 at SCHED_OTHER they only ran when
 # both FIFO processes (which spin before each release) let them, and under --secure every sample
 # they receive costs a session-key derivation in Fast DDS 2.9.1 (AESGCMGMAC compute_sessionkey ->
@@ -35,7 +40,7 @@
 realtime:
   plant:      {cpus: [1], fifo_priority: 50, wake_early_us: 100, keep_awake: false}
   controller: {cpus: [1], fifo_priority: 50}
-  standby:    {cpus: [1], fifo_priority: 40}
+  standby:    {cpus: [0], fifo_priority: 40}
   trajgen:    {cpus: [0], fifo_priority: 10}
   monitor:    {cpus: [0], fifo_priority: 10}
 lockstep:

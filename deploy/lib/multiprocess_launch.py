@@ -458,6 +458,7 @@ def main(args, rest, repo):
                  if options.standby else "")
               + f"; pids in {out}/pids.json", flush=True)
 
+        placed_active = ids[0]  # whose process has the active controller's placement
         deadline = time.monotonic() + options.discovery_timeout + 3.0 * duration + 60.0
         next_status = time.monotonic() + options.status_interval
         while True:
@@ -500,6 +501,20 @@ def main(args, rest, repo):
                     swap_queue.append({"at": 0.0, "to": request["to"], "source": "deploy/swap",
                                        "settle": int(request.get("settle", options.settle)),
                                        "reply": path.replace(".request.json", ".done.json")})
+            # The plant decides who is active; the placement follows: a promoted standby moves to
+            # the active controller's CPU and priority, a demoted active to the standby's
+            # (deploy/placement.yaml).
+            active = live.get("active_controller")
+            if active is not None and active != placed_active:
+                for proc in controllers:
+                    if proc.poll() is None and proc.id in (active, placed_active):
+                        to_role = "controller" if proc.id == active else "standby"
+                        moved = placement.move(proc.pid, roles, "standby" if to_role == "controller" else "controller",
+                                               to_role)
+                        if moved:
+                            print(f"deploy/launch: {proc.label()} is now {'active' if proc.id == active else 'a standby'}: "
+                                  f"{moved}", flush=True)
+                placed_active = active
             # Hot swap state machine: start the new standby, wait until the plant made it active
             # (it asks for promotion itself once settled), then stop the old one.
             if current_swap is None and swap_queue and swap_queue[0]["at"] <= sim and live:
@@ -514,7 +529,7 @@ def main(args, rest, repo):
                     current_swap["proc"] = start(f"controller-{new_id}-{len(controllers)}",
                                                  controller_command(current_swap["to"], new_id,
                                                                     current_swap["settle"]),
-                                                 current_swap["to"], new_id)
+                                                 current_swap["to"], new_id, standby=True)
                     print(f"deploy/launch: swap at sim {sim:.3f} s: controller id {new_id} ({current_swap['to']}) "
                           f"joins as standby, settles for {current_swap['settle']} periods, then takes over "
                           f"from id {old_id}", flush=True)

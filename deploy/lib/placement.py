@@ -151,6 +151,36 @@ def resolve(path, clock):
     return roles
 
 
+def move(pid, roles, from_role, to_role):
+    """Re-places a running process, every thread of it, from `from_role`'s placement to `to_role`'s
+    (a standby the plant made active, or the active it demoted): its CPUs become the new role's,
+    and each SCHED_FIFO thread at or below the old role's priority moves by the difference of the
+    two priorities, so Fast DDS's sender threads stay one below the rest
+    (scara/dds/sender_threads.hpp); a thread above it (the shutdown watchdog) keeps its own. Returns a
+    line for the log, or None when the two roles are placed alike or the process is gone."""
+    if roles is None:
+        return None
+    (from_cpus, from_priority), (to_cpus, to_priority) = roles[from_role][:2], roles[to_role][:2]
+    if tuple(from_cpus) == tuple(to_cpus) and from_priority == to_priority:
+        return None
+    try:
+        tids = [int(t) for t in os.listdir(f"/proc/{pid}/task")]
+    except OSError:
+        return None
+    for tid in tids:
+        try:
+            os.sched_setaffinity(tid, to_cpus)
+            priority = os.sched_getparam(tid).sched_priority
+            if to_priority > 0 and os.sched_getscheduler(tid) == os.SCHED_FIFO and priority <= from_priority:
+                os.sched_setscheduler(tid, os.SCHED_FIFO,
+                                      os.sched_param(max(1, priority - from_priority + to_priority)))
+        except (ProcessLookupError, PermissionError):
+            continue  # a thread that ended meanwhile
+    return (f"CPU {'+'.join(map(str, to_cpus))}" + (f" FIFO {to_priority}" if to_priority else "")
+            + f" (as {from_role}: CPU {'+'.join(map(str, from_cpus))}"
+            + (f" FIFO {from_priority}" if from_priority else "") + ")")
+
+
 def describe(roles):
     text = ", ".join(f"{role} CPU {'+'.join(map(str, roles[role][0]))}"
                      + (f" FIFO {roles[role][1]}" if roles[role][1] else "") for role in ROLES)
