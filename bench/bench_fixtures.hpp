@@ -51,7 +51,7 @@ inline const std::vector<Sample>& recorded_samples() {
     std::vector<Sample> out;
     out.reserve(static_cast<std::size_t>(periods / 10 + 1));
     const LoopResult result =
-        run_closed_loop(plant, *controller, trajectory, scenario.initial_state, scenario.control_period_s, periods,
+        run_closed_loop(plant, *controller, trajectory, scenario, periods,
                         [&](const LoopSample& s) {
                           if (s.period % 10 == 0) out.push_back(Sample{*s.state, *s.reference, *s.torque});
                         });

@@ -186,8 +186,7 @@ void run_closed_loop_case(benchmark::State& state, const char* kind) {
   bool diverged = false;
   AllocationProbe probe;
   for (auto _ : state) {
-    const scara::LoopResult result = scara::run_closed_loop(plant, *controller, trajectory, scenario.initial_state,
-                                                            scenario.control_period_s, periods);
+    const scara::LoopResult result = scara::run_closed_loop(plant, *controller, trajectory, scenario, periods);
     diverged = diverged || result.diverged;
     benchmark::DoNotOptimize(result);
   }

@@ -77,8 +77,7 @@ int main(int argc, char** argv) {
     scara::ScaraPlant plant(scenario.plant);
     auto controller = scara::make_controller(what.substr(5), scenario);
     const scara::TrajectoryGenerator trajectory = scara::make_trajectory(1, scenario);
-    const scara::LoopResult result = scara::run_closed_loop(plant, *controller, trajectory, scenario.initial_state,
-                                                            scenario.control_period_s, count);
+    const scara::LoopResult result = scara::run_closed_loop(plant, *controller, trajectory, scenario, count);
     g_sink = result.metrics.mape()(0);
     if (result.diverged) {
       std::fprintf(stderr, "the loop diverged\n");

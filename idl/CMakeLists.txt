@@ -22,6 +22,5 @@ add_library(scara_msgs_fastdds ${SCARA_IDL_OUT}/scara_msgs.cxx ${SCARA_IDL_OUT}/
 add_library(scara::msgs_fastdds ALIAS scara_msgs_fastdds)
 # The generated code is not ours: its include dir is SYSTEM so its warnings stay out of our builds.
 target_include_directories(scara_msgs_fastdds SYSTEM PUBLIC ${SCARA_IDL_OUT})
-target_include_directories(scara_msgs_fastdds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)  # command_checks.hpp
 target_link_libraries(scara_msgs_fastdds PUBLIC fastrtps fastcdr)
 set_target_properties(scara_msgs_fastdds PROPERTIES POSITION_INDEPENDENT_CODE ON)

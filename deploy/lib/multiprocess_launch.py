@@ -28,7 +28,8 @@ Options beyond deploy/launch's common ones (given after them, they arrive here i
   --fault SPEC                  inject a fault by period (repeatable): silent:ID@P+N, nan:ID@P+N,
                                 drop-state@P+N, drop-reference@P+N (docs/loop-decisions.md); every
                                 node gets the schedule, in lockstep the run equals --inproc's
-  --failover-after N            the plant promotes a standby after N unanswered periods (default: the scenario's loop.failover_after_periods, 5)
+  --failover-after N            the plant promotes a standby after N unanswered periods: the same as
+                                --set loop.failover_after_periods=N (default: the scenario's, 5)
   --deadline-fraction F         realtime: a command must arrive within F of the period (plant)
   --expect-command-writers N    the plant waits for N command writers (tests add a rogue)
   --rt-priority P, --cpu C      optional SCHED_FIFO priority / CPU of the plant's loop
@@ -344,6 +345,8 @@ def main(args, rest, repo):
     overrides = []
     for override in getattr(args, "set", None) or []:
         overrides += ["--set", override]  # every node loads the same scenario
+    if options.failover_after is not None:  # a scenario value like any other: the same in every node
+        overrides += ["--set", f"loop.failover_after_periods={options.failover_after}"]
     faults = []
     for spec in options.fault:
         faults += ["--fault", spec]  # every node knows the schedule; each applies what concerns it
@@ -373,8 +376,6 @@ def main(args, rest, repo):
         monitor_cmd += ["--duration", repr(args.duration)]  # its live view's period count
     if options.deadline_fraction is not None:
         plant_cmd += ["--deadline-fraction", repr(options.deadline_fraction)]
-    if options.failover_after is not None:
-        plant_cmd += ["--failover-after", str(options.failover_after)]
     if options.rt_priority is not None:
         plant_cmd += ["--rt-priority", str(options.rt_priority)]
     if options.cpu is not None:

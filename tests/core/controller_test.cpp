@@ -53,8 +53,8 @@ TEST(Dsc, TracksBothTrajectoriesWithTheExactModelAndNoDisturbance) {
     auto controller = make_controller("dsc", scenario);
     const TrajectoryGenerator reference = make_trajectory(trajectory, scenario);
     TrackingMetrics late;
-    run_closed_loop(plant, *controller, reference, scenario.initial_state, kPeriod, 10000, [&](const LoopSample& s) {
-      if (s.time_s >= 5.0) late.add(s.state->position - s.reference->position, kPeriod);
+    run_closed_loop(plant, *controller, reference, scenario, 10000, [&](const LoopSample& s) {
+      if (s.time_s >= 5.0) late.add(s.state->position - s.reference->position, scenario.control_period_s);
     });
     EXPECT_LT(late.mape().maxCoeff(), 0.02) << "trajectory " << trajectory;
   }

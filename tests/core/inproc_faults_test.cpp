@@ -33,15 +33,12 @@ LoopRun run_loop(const std::vector<std::string>& kinds, const std::vector<std::s
     controllers.push_back({static_cast<std::int32_t>(controllers.size() + 1), owned.back().get(), swap_join,
                            swap_join + settle});
   }
-  std::vector<std::int32_t> ids;
-  for (const auto& c : controllers) ids.push_back(c.id);
-  const LoopDecisions decisions{make_arbiter_parameters(scenario, ids, 1), scenario.loop.command_loss,
-                                loop::FaultSchedule::parse(faults)};
+  const LoopDecisions decisions = make_loop_decisions(scenario, controllers, loop::FaultSchedule::parse(faults));
   ScaraPlant plant(scenario.plant);
   const TrajectoryGenerator trajectory = make_trajectory(1, scenario);
   LoopRun r;
-  r.result = run_closed_loop(plant, controllers, decisions, trajectory, scenario.initial_state,
-                             scenario.control_period_s, periods, [&](const LoopSample& s) {
+  r.result = run_closed_loop(plant, controllers, decisions, trajectory, scenario.initial_state, scenario.control_period_s,
+                             periods, [&](const LoopSample& s) {
                                r.torque.push_back(*s.torque);
                                r.applied_id.push_back(s.controller_id);
                                r.mode.push_back(s.mode);
@@ -53,8 +50,7 @@ TEST(InprocFaults, OneControllerNoFaultEqualsTheSingleControllerLoop) {
   const Scenario scenario = load_scenario_file(SCARA_SOURCE_DIR "/deploy/scenarios/default.yaml");
   auto controller = make_controller("fadsc", scenario);
   ScaraPlant plant(scenario.plant);
-  const LoopResult single = run_closed_loop(plant, *controller, make_trajectory(1, scenario), scenario.initial_state,
-                                            scenario.control_period_s, 3000);
+  const LoopResult single = run_closed_loop(plant, *controller, make_trajectory(1, scenario), scenario, 3000);
   const LoopRun n = run_loop({"fadsc"}, {}, 3000);
   EXPECT_EQ(single.metrics.iae(), n.result.metrics.iae());
   EXPECT_EQ(n.result.decisions.misses, 0u);

@@ -55,7 +55,7 @@ TEST(DefaultScenario, EachOfTheThreeChangesIsNeeded) {
   EXPECT_TRUE(diverging.diverged || diverging.decisions.stop_period >= 0);
   EXPECT_GT(diverging.decisions.rejected.out_of_range, 0u);
   const double stopped_at = diverging.diverged ? diverging.diverged_at_s
-                                               : static_cast<double>(diverging.decisions.stop_period) * 1e-3;
+                                               : static_cast<double>(diverging.decisions.stop_period) * no_drive.control_period_s;
   EXPECT_LT(stopped_at, 0.1);
 
   Scenario strong_leakage = base;  // change 2 undone

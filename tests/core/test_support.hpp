@@ -21,7 +21,7 @@ inline LoopResult run_scenario(const Scenario& scenario, const std::string& cont
   auto controller = make_controller(controller_kind, scenario);
   const TrajectoryGenerator reference = make_trajectory(trajectory, scenario);
   const double duration = duration_s > 0.0 ? duration_s : scenario.duration_s;
-  return run_closed_loop(plant, *controller, reference, scenario.initial_state, scenario.control_period_s,
+  return run_closed_loop(plant, *controller, reference, scenario,
                          period_count(duration, scenario.control_period_s));
 }
 

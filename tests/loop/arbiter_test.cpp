@@ -32,6 +32,16 @@ PeriodDecision period(Arbiter& arbiter, std::int64_t k, const std::vector<std::i
   return decision;
 }
 
+// Who handed over to whom, from which period, and the from side's last period.
+void expect_event(const ArbitrationEvent& e, EventKind kind, std::int64_t period, std::int32_t from, std::int32_t to,
+                  std::int64_t last_from_period) {
+  EXPECT_EQ(e.kind, kind);
+  EXPECT_EQ(e.period, period);
+  EXPECT_EQ(e.from, from);
+  EXPECT_EQ(e.to, to);
+  EXPECT_EQ(e.last_from_period, last_from_period);
+}
+
 TEST(Arbiter, TheFirstAcceptedIdIsActiveAndItsAnswerIsApplied) {
   Arbiter arbiter(params());
   EXPECT_EQ(arbiter.active(), 1);
@@ -132,16 +142,24 @@ TEST(Arbiter, FailoverAfterFUnansweredPeriodsWithItsFigures) {
   EXPECT_EQ(arbiter.active(), 2);
   ASSERT_EQ(arbiter.event_count(), 1);
   const ArbitrationEvent& e = arbiter.event(0);
-  EXPECT_EQ(e.kind, EventKind::kFailover);
-  EXPECT_EQ(e.period, 15);
-  EXPECT_EQ(e.from, 1);
-  EXPECT_EQ(e.to, 2);
-  EXPECT_EQ(e.last_from_period, 9);
+  expect_event(e, EventKind::kFailover, 15, 1, 2, 9);
   EXPECT_EQ(e.first_served_period, 11);
   EXPECT_EQ(e.missed_periods, 1u);
   EXPECT_EQ(e.takeover_ns, (1000 * 11 + 20) - 1000 * 10) << "state of period 10 sent -> standby's answer to 11";
   EXPECT_NEAR(e.torque_step, 0.001, 1e-12) << "2.013 -> 2.014";
   EXPECT_FALSE(period(arbiter, 15, {2, 1}).from_standby);
+}
+
+TEST(Arbiter, ATakeoverAfterAnActiveThatNeverAnsweredIsTimedFromPeriodZeroHoweverLongTheSilence) {
+  // The standby may serve only after 6000 answers: the active's silence lasts 6000 periods, longer
+  // than any ring of send times; the takeover is still timed from the state of period 0.
+  Arbiter arbiter(params(6000, 5));
+  for (int k = 0; k < 6010 && arbiter.event_count() == 0; ++k) period(arbiter, k, {2});
+  ASSERT_EQ(arbiter.event_count(), 1);
+  const ArbitrationEvent& e = arbiter.event(0);
+  EXPECT_EQ(e.kind, EventKind::kFailover);
+  EXPECT_EQ(e.last_from_period, -1);
+  EXPECT_EQ(e.takeover_ns, (1000 * e.first_served_period + 20) - 0) << "state 0 sent at 0 -> standby's first served";
 }
 
 TEST(Arbiter, NoFailoverWithoutAServingStandby) {
@@ -202,11 +220,7 @@ TEST(Arbiter, PromotionSwapsAtTheNextPeriodOnlyIfTheRequestedAnsweredTheLastOne)
   for (int k = 3; k < 12; ++k) period(arbiter, k, k == 4 ? std::vector<std::int32_t>{} : std::vector<std::int32_t>{3});
   ASSERT_EQ(arbiter.event_count(), 1);
   const ArbitrationEvent& e = arbiter.event(0);
-  EXPECT_EQ(e.kind, EventKind::kSwap);
-  EXPECT_EQ(e.period, 2);
-  EXPECT_EQ(e.from, 1);
-  EXPECT_EQ(e.to, 3);
-  EXPECT_EQ(e.last_from_period, 1);
+  expect_event(e, EventKind::kSwap, 2, 1, 3, 1);
   EXPECT_DOUBLE_EQ(e.torque_step, 30.0);
   EXPECT_EQ(e.missed_periods, 1u) << "the miss at 4 is in [2, 12)";
   EXPECT_EQ(arbiter.promotion_requests(), 2u);

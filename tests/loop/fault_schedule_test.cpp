@@ -38,6 +38,21 @@ TEST(FaultSchedule, BadSpecsNameTheSpecAndTheRule) {
   }
 }
 
+TEST(FaultSchedule, AFaultOnAControllerTheRunDoesNotHaveIsRefusedByName) {
+  const FaultSchedule schedule = FaultSchedule::parse({"drop-state@5+1", "silent:2@10+5", "nan:0@3+1"});
+  EXPECT_NO_THROW(schedule.check_controllers({0, 1, 2}));
+  try {
+    schedule.check_controllers({1, 2});
+    ADD_FAILURE() << "nan:0 was accepted for ids 1, 2";
+  } catch (const std::invalid_argument& error) {
+    const std::string what = error.what();
+    EXPECT_NE(what.find("'nan:0@3+1'"), std::string::npos) << what;
+    EXPECT_NE(what.find("no controller id 0"), std::string::npos) << what;
+    EXPECT_NE(what.find("ids: 1, 2"), std::string::npos) << what;
+  }
+  EXPECT_NO_THROW(FaultSchedule::parse({"drop-reference@1+1"}).check_controllers({}));
+}
+
 TEST(FaultSchedule, AnswersWhoRunsAndWhoDeliversAValidAnswer) {
   const FaultSchedule schedule = FaultSchedule::parse({"silent:1@10+2", "nan:2@20+1", "drop-state@30+1",
                                                        "drop-reference@40+1"});

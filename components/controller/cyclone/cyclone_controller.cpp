@@ -219,7 +219,7 @@ nlohmann::json CycloneControllerNode::summary() const {
                       {"updates", updates_},
                       {"commands_sent", commands_sent_},
                       {"reference_waits", pairing_.reference_waits()},
-                      {"pairing_.last_answered()state", pairing_.last_answered()},
+                      {"last_answered_state", pairing_.last_answered()},
                       {"first_written_state", first_written_},
                       {"last_written_state", last_written_},
                       {"adaptive_weight_norm", controller_->adaptive_weight_norm()}};

@@ -1,7 +1,5 @@
 #include "scara/dds/participant.hpp"
 
-#include <pthread.h>
-#include <sched.h>
 #include <sys/stat.h>
 
 #include <chrono>
@@ -20,6 +18,7 @@
 #include <spdlog/spdlog.h>
 
 #include "scara/dds/clock.hpp"
+#include "scara/dds/realtime.hpp"
 #include "scara/dds/sender_threads.hpp"
 #include "scara/dds/signals.hpp"
 
@@ -47,13 +46,6 @@ class SecurityLogConsumer : public OStreamConsumer {
  protected:
   std::ostream& get_stream(const Log::Entry&) override { return std::cout; }
 };
-
-int realtime_priority_of_this_thread() {
-  int policy = SCHED_OTHER;
-  sched_param parameter{};
-  if (::pthread_getschedparam(::pthread_self(), &policy, &parameter) != 0) return 0;
-  return policy == SCHED_FIFO || policy == SCHED_RR ? parameter.sched_priority : 0;
-}
 
 // Says where the participant's sender threads run (scara/dds/sender_threads.hpp): the log line is
 // the evidence that a real-time node cannot be starved by one of them.

@@ -12,6 +12,13 @@
 
 namespace scara::dds {
 
+int realtime_priority_of_this_thread() noexcept {
+  int policy = SCHED_OTHER;
+  sched_param parameter{};
+  if (pthread_getschedparam(pthread_self(), &policy, &parameter) != 0) return 0;
+  return policy == SCHED_FIFO || policy == SCHED_RR ? parameter.sched_priority : 0;
+}
+
 std::vector<std::string> apply_realtime_hygiene(const RealtimeOptions& options) {
   std::vector<std::string> outcome;
   if (options.lock_memory) {

@@ -1,11 +1,16 @@
 #include "scara/dds/sender_threads.hpp"
 
+#include <unistd.h>
+
 #include <dlfcn.h>
 #include <pthread.h>
 #include <sched.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <cstring>
+
+#include "scara/dds/realtime.hpp"
 
 namespace scara::dds {
 namespace {
@@ -15,8 +20,15 @@ std::atomic<int> seen{0};
 
 using CreateThread = int (*)(pthread_t*, const pthread_attr_t*, void* (*)(void*), void*);
 
+// libc's pthread_create, looked up once (a function-local static: thread-safe, and ready even for
+// a library constructor that starts a thread). Without it no thread can start at all: say so.
 CreateThread libc_pthread_create() {
   static const auto create = reinterpret_cast<CreateThread>(::dlsym(RTLD_NEXT, "pthread_create"));
+  if (create == nullptr) {
+    static constexpr char kMessage[] = "scara sender_threads: dlsym(RTLD_NEXT, \"pthread_create\") found nothing\n";
+    [[maybe_unused]] const auto written = ::write(2, kMessage, sizeof kMessage - 1);
+    std::abort();
+  }
   return create;
 }
 
@@ -35,14 +47,6 @@ bool is_flow_controller_thread(void* (*start)(void*), void* argument) {
          std::strstr(vtable.dli_sname, "FlowControllerImpl") != nullptr;
 }
 
-// The creator's real-time priority, 0 when it is not real-time.
-int creator_realtime_priority() {
-  int policy = SCHED_OTHER;
-  sched_param parameter{};
-  if (::pthread_getschedparam(::pthread_self(), &policy, &parameter) != 0) return 0;
-  return policy == SCHED_FIFO || policy == SCHED_RR ? parameter.sched_priority : 0;
-}
-
 }  // namespace
 
 int demoted_sender_threads() noexcept { return demoted.load(); }
@@ -57,7 +61,7 @@ extern "C" int pthread_create(pthread_t* thread, const pthread_attr_t* attribute
   const int error = create(thread, attributes, start, argument);
   if (error != 0 || !sender) return error;
   ++scara::dds::seen;
-  if (const int creator = scara::dds::creator_realtime_priority(); creator > 0) {
+  if (const int creator = scara::dds::realtime_priority_of_this_thread(); creator > 0) {
     sched_param low{};
     low.sched_priority = scara::dds::sender_thread_priority(creator);
     if (::pthread_setschedparam(*thread, SCHED_FIFO, &low) == 0) ++scara::dds::demoted;

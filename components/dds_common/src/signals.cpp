@@ -12,6 +12,8 @@
 #include <ctime>
 #include <thread>
 
+#include "scara/dds/realtime.hpp"
+
 namespace scara::dds {
 namespace {
 std::atomic<bool> g_stop{false};
@@ -24,9 +26,8 @@ std::atomic<int> g_exit_code{kShutdownWatchdogExit};
 // runs at the highest FIFO priority: seen on this machine, an orphaned plant with a thread
 // spinning at FIFO 50 starved a same-priority watchdog for minutes (issue 13).
 void watchdog() {
-  int policy = 0;
-  sched_param param{};
-  if (pthread_getschedparam(pthread_self(), &policy, &param) == 0 && (policy == SCHED_FIFO || policy == SCHED_RR)) {
+  if (realtime_priority_of_this_thread() > 0) {
+    sched_param param{};
     param.sched_priority = sched_get_priority_max(SCHED_FIFO);
     pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);  // best effort: stays as it was if not permitted
   }

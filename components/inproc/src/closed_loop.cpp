@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "scara/scenario/factory.hpp"
+
 namespace scara {
 
 void apply_brakes(ScaraPlant& plant, loop::CommandMode mode) noexcept {
@@ -73,15 +75,23 @@ LoopResult run_closed_loop(ScaraPlant& plant, std::span<const LoopController> co
   return result;
 }
 
+LoopDecisions make_loop_decisions(const Scenario& scenario, std::span<const LoopController> controllers,
+                                  loop::FaultSchedule faults) {
+  if (controllers.empty()) throw std::invalid_argument("the loop needs at least one controller");
+  std::vector<std::int32_t> ids;
+  for (const LoopController& c : controllers) ids.push_back(c.id);
+  faults.check_controllers(ids);
+  return LoopDecisions{make_arbiter_parameters(scenario, std::move(ids), controllers.front().id),
+                       scenario.loop.command_loss, std::move(faults)};
+}
+
 LoopResult run_closed_loop(ScaraPlant& plant, TrackingController& controller,
-                           const TrajectoryGenerator& trajectory, const JointState& initial_state,
-                           double period_s, std::int64_t periods,
+                           const TrajectoryGenerator& trajectory, const Scenario& scenario, std::int64_t periods,
                            const std::function<void(const LoopSample&)>& observer) {
-  LoopDecisions decisions;
-  decisions.arbiter.controller_ids = {1};
   const LoopController only{1, &controller, 0, -1};
-  return run_closed_loop(plant, std::span<const LoopController>(&only, 1), decisions, trajectory, initial_state,
-                         period_s, periods, observer);
+  const std::span<const LoopController> controllers(&only, 1);
+  return run_closed_loop(plant, controllers, make_loop_decisions(scenario, controllers), trajectory,
+                         scenario.initial_state, scenario.control_period_s, periods, observer);
 }
 
 }  // namespace scara

@@ -119,19 +119,8 @@ int run(const Options& o) {
     const auto join = static_cast<std::int64_t>(std::llround(swap.at_s / period_s));
     add(swap.kind, join, join + o.settle);
   }
-  std::vector<std::int32_t> ids;
-  for (const auto& c : controllers) ids.push_back(c.id);
-  scara::LoopDecisions decisions{scara::make_arbiter_parameters(scenario, ids, 1), scenario.loop.command_loss,
-                                 scara::loop::FaultSchedule::parse(o.faults)};
-  for (const auto& fault : decisions.faults.faults()) {
-    const bool per_controller = fault.kind == scara::loop::FaultKind::kSilent ||
-                                fault.kind == scara::loop::FaultKind::kNonFinite;
-    if (per_controller && fault.controller_id > static_cast<std::int32_t>(ids.size())) {
-      throw std::invalid_argument("--fault '" + scara::loop::to_string(fault) + "': there is no controller id " +
-                                  std::to_string(fault.controller_id) + " in this run (ids 1.." +
-                                  std::to_string(ids.size()) + ")");
-    }
-  }
+  const scara::LoopDecisions decisions =
+      scara::make_loop_decisions(scenario, controllers, scara::loop::FaultSchedule::parse(o.faults));
 
   std::filesystem::create_directories(o.out);
   scara::ScaraPlant plant(scenario.plant);

@@ -37,7 +37,7 @@ scara::LoopResult run(const scara::Scenario& scenario, const std::string& contro
   scara::ScaraPlant plant(scenario.plant);
   auto controller = scara::make_controller(controller_kind, scenario);
   const auto reference = scara::make_trajectory(trajectory, scenario);
-  return scara::run_closed_loop(plant, *controller, reference, scenario.initial_state, scenario.control_period_s,
+  return scara::run_closed_loop(plant, *controller, reference, scenario,
                                 scara::period_count(scenario.duration_s, scenario.control_period_s));
 }
 

@@ -54,7 +54,7 @@ Arbiter::Arbiter(ArbiterParameters parameters) : parameters_(std::move(parameter
 
 void Arbiter::reset() noexcept {
   slots_ = {};
-  send_ns_.fill(0);
+  open_send_ns_ = silence_send_ns_ = 0;
   event_count_ = 0;
   rejected_ = {};
   active_ = parameters_.initial_active;
@@ -118,7 +118,7 @@ bool Arbiter::open_period(std::int64_t period, std::int64_t state_send_ns) noexc
   closed_ = false;
   swapped_now_ = false;
   failover_now_ = false;
-  send_ns_[static_cast<std::size_t>(period) % kSendRing] = state_send_ns;
+  open_send_ns_ = state_send_ns;
   const int requested = index_of(requested_);
   if (requested >= 0 && requested_ != active_ && period > 0 &&
       slots_[static_cast<std::size_t>(requested)].answered_period == period - 1) {
@@ -221,7 +221,7 @@ PeriodDecision Arbiter::close_period() noexcept {
     silent_misses_ = 0;
     return decision;
   }
-  ++active_silent_;
+  if (++active_silent_ == 1) silence_send_ns_ = open_send_ns_;
   if (applied < 0) {
     ++silent_misses_;
     return decision;
@@ -247,8 +247,7 @@ PeriodDecision Arbiter::close_period() noexcept {
   failover_event_.last_from_period = last_active_period_;
   failover_event_.first_served_period = first_served_;
   failover_event_.missed_periods = silent_misses_;
-  const std::int64_t first_unanswered = last_active_period_ + 1;
-  failover_event_.takeover_ns = first_served_ns_ - send_ns_[static_cast<std::size_t>(first_unanswered) % kSendRing];
+  failover_event_.takeover_ns = first_served_ns_ - silence_send_ns_;
   failover_now_ = true;
   if (active_index >= 0) {
     Slot& demoted = slots_[static_cast<std::size_t>(active_index)];

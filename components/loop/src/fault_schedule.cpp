@@ -1,5 +1,6 @@
 #include "scara/loop/fault_schedule.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <stdexcept>
 
@@ -23,6 +24,17 @@ std::int64_t whole_number(const std::string& spec, const std::string& text, cons
 }
 
 }  // namespace
+
+void FaultSchedule::check_controllers(const std::vector<std::int32_t>& ids) const {
+  for (const Fault& fault : faults_) {
+    if (fault.kind != FaultKind::kSilent && fault.kind != FaultKind::kNonFinite) continue;
+    if (std::find(ids.begin(), ids.end(), fault.controller_id) != ids.end()) continue;
+    std::string known;
+    for (const std::int32_t id : ids) known += (known.empty() ? "" : ", ") + std::to_string(id);
+    throw std::invalid_argument("--fault '" + to_string(fault) + "': there is no controller id " +
+                                std::to_string(fault.controller_id) + " in this run (ids: " + known + ")");
+  }
+}
 
 Fault parse_fault(const std::string& spec) {
   Fault fault;

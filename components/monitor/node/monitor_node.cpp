@@ -14,9 +14,9 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "conversions.hpp"
-#include "scara/command_checks.hpp"
 #include "scara/dds/clock.hpp"
 #include "scara/dds/signals.hpp"
+#include "scara/scenario/factory.hpp"
 #include "scara_msgsPubSubTypes.h"
 
 namespace scara::monitor_node {
@@ -59,6 +59,7 @@ class MonitorNode::Listener : public DataReaderListener {
 MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config, Options options)
     : scenario_(scenario),
       config_(config),
+      screen_(make_arbiter_parameters(scenario, config.accepted_controller_ids, -1)),
       options_(std::move(options)),
       period_s_(scenario.control_period_s),
       timing_(timing_config(scenario_, config_, options_)) {
@@ -161,7 +162,6 @@ void MonitorNode::on_sample(const msg::JointState& sample) {
   newest_state_seq_ = std::max(newest_state_seq_, static_cast<std::int64_t>(sample.seq()));
   if (sample.seq() < next_row_) return;
   Row& row = row_locked(sample.seq());
-  if (row.has_state) ++duplicates_;
   row.has_state = true;
   row.position = position_of(sample);
 }
@@ -180,13 +180,12 @@ void MonitorNode::on_sample(const msg::JointReference& sample) {
 
 void MonitorNode::on_sample(const msg::TorqueCommand& sample) {
   // Commands only feed the compute-time figures and the live view: what was applied is the
-  // plant's LoopDecision. The same acceptance as the plant's (minus timing).
-  const auto& ids = config_.accepted_controller_ids;
-  if (std::find(ids.begin(), ids.end(), sample.controller_id()) == ids.end()) return;
-  if (!msg::torque_is_finite(sample)) return;
-  if (!msg::torque_is_within(sample, scenario_.loop.command_torque_bound)) return;  // the plant rejects it too
+  // plant's LoopDecision. The plant's own screen (unknown id, non-finite, out of range), minus timing.
+  loop::Answer answer;
+  answer.controller_id = sample.controller_id();
+  answer.torque = torque_of(sample);
+  if (loop::screen(screen_, answer) != loop::Verdict::kAccepted) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  ++commands_seen_;
   timing_.on_command(sample.controller_id(), compute_time_of(sample));
   if (static_cast<std::int64_t>(sample.state_seq()) > newest_command_seq_) {
     newest_command_seq_ = static_cast<std::int64_t>(sample.state_seq());
@@ -269,6 +268,7 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
     for (; next_row_ < limit; ++next_row_) {
       if (missing_state_++ == 0) first_missing_state_ = static_cast<std::int64_t>(next_row_);
       ++missing_reference_;
+      ++missing_decision_;  // a period never seen lost its decision too
     }
   }
 }

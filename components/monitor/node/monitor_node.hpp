@@ -27,6 +27,7 @@
 
 #include "scara/dds/config.hpp"
 #include "scara/dds/participant.hpp"
+#include "scara/loop/arbiter.hpp"
 #include "scara/monitor/report.hpp"
 #include "scara/monitor/timing_monitor.hpp"
 #include "scara/monitor/tracking_metrics.hpp"
@@ -118,6 +119,7 @@ class MonitorNode {
 
   Scenario scenario_;
   dds::DdsConfig config_;
+  loop::ArbiterParameters screen_;  // the plant's acceptance rules, for loop::screen
   Options options_;
   double period_s_;
 
@@ -137,7 +139,7 @@ class MonitorNode {
   JointVector held_torque_ = JointVector::Zero();
   double last_weight_norm_ = 0.0;
   TrackingMetrics metrics_;
-  std::uint64_t missing_state_ = 0, missing_reference_ = 0, missing_decision_ = 0, commands_seen_ = 0, duplicates_ = 0;
+  std::uint64_t missing_state_ = 0, missing_reference_ = 0, missing_decision_ = 0;
   std::int32_t recorded_active_ = -1;  // the plant's active after the newest recorded row
   std::int64_t first_missing_state_ = -1;
   std::optional<PlantFigures> final_;

@@ -82,15 +82,9 @@ void add_plant_options(CLI::App& app, PlantCli& o) {
                  "controller ids whose commands are applied (default: the config's)");
   app.add_option("--active-controller", n.initial_active_id,
                  "the controller id that is active at period 0 (default: the first accepted id)");
-  app.add_option("--failover-after", n.failover_after_periods,
-                 "promote a standby after this many periods unanswered by the active (default: the scenario's)")
-      ->check(CLI::Range(1, 1000));
   app.add_option("--launched-controllers", n.launched_controller_ids,
                  "lockstep: the controller ids launched with the plant, waited for every period (default: the active)")
       ->delimiter(',');
-  app.add_option("--standby-eligible-after", n.standby_eligible_after,
-                 "a standby serves a period only after this many answers (default: the scenario's)")
-      ->check(CLI::Range(1, 1000000));
   app.add_option("--wake-early-us", o.wake_early_us,
                  "realtime: sleep until this many microseconds before each release, then spin to it (0: sleep only)")
       ->check(CLI::Range(0.0, 500.0));

@@ -6,7 +6,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "conversions.hpp"
-#include "scara/command_checks.hpp"
 #include "scara/dds/clock.hpp"
 #include "scara/dds/signals.hpp"
 #include "scara/inproc/closed_loop.hpp"
@@ -103,16 +102,12 @@ Options resolved(Options options, const dds::DdsConfig& config, const Scenario& 
   if (options.accepted_controller_ids.empty()) options.accepted_controller_ids = config.accepted_controller_ids;
   if (options.initial_active_id < 0) options.initial_active_id = options.accepted_controller_ids.front();
   if (options.launched_controller_ids.empty()) options.launched_controller_ids = {options.initial_active_id};
+  options.faults.check_controllers(options.accepted_controller_ids);
   return options;
 }
 
 loop::ArbiterParameters arbiter_parameters(const Options& options, const Scenario& scenario) {
-  loop::ArbiterParameters p =
-      make_arbiter_parameters(scenario, options.accepted_controller_ids, options.initial_active_id);
-  if (options.failover_after_periods > 0) p.failover_after_periods = static_cast<std::uint64_t>(options.failover_after_periods);
-  if (options.standby_eligible_after > 0) p.standby_eligible_after = static_cast<std::uint64_t>(options.standby_eligible_after);
-  loop::validate(p);
-  return p;
+  return make_arbiter_parameters(scenario, options.accepted_controller_ids, options.initial_active_id);
 }
 
 }  // namespace

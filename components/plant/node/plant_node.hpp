@@ -55,8 +55,6 @@ struct Options {
   int expect_command_writers = 1;     // controller (tests add a rogue)
   std::vector<std::int32_t> accepted_controller_ids;
   std::int32_t initial_active_id = -1;  // -1: the first accepted id
-  int failover_after_periods = 0;       // 0: the scenario's loop.failover_after_periods
-  int standby_eligible_after = 0;       // a standby serves only after this many answers (0: the scenario's)
   std::vector<std::int32_t> launched_controller_ids;  // lockstep: the ids to wait for from period 0 (empty: the active)
   loop::FaultSchedule faults;           // lockstep: answers the schedule silences are not waited for
   double wake_early_s = 0.0;            // realtime: sleep until this long before each release, then spin

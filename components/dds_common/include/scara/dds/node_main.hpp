@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 
 #include "scara/dds/config.hpp"
+#include "scara/dds/signals.hpp"
 #include "scara/loop/fault_schedule.hpp"
 #include "scara/scenario/scenario.hpp"
 
@@ -28,12 +29,12 @@ namespace scara::dds {
 enum ExitCode : int {
   kExitOk = 0,
   kExitFailed = 1,         ///< deploy/launch: a process failed or the run was interrupted
-  kExitBadInput = 2,       ///< command line, scenario, topics.yaml or fault spec refused
+  kExitBadInput = kShutdownGuardErrorExit,  ///< command line, scenario, topics.yaml or fault spec refused
   kExitSafeStop = 3,       ///< divergence or a latched command-loss stop
   kExitNoPeers = 4,        ///< discovery timeout
   kExitWatchdog = 5,       ///< lockstep: a launched controller left a period unanswered
   kExitOutputFailed = 6,   ///< monitor: its output could not be written
-  kExitShutdownHung = 8,   ///< the shutdown guard ended a teardown that hung
+  kExitShutdownHung = kShutdownWatchdogExit,  ///< the shutdown guard ended a teardown that hung
 };
 
 /// The options every node shares.

@@ -18,6 +18,9 @@ struct RealtimeOptions {
 
 std::vector<std::string> apply_realtime_hygiene(const RealtimeOptions& options);
 
+/// The calling thread's real-time priority (SCHED_FIFO or SCHED_RR), 0 when it is not real-time.
+int realtime_priority_of_this_thread() noexcept;
+
 // Keeps the calling thread's CPU from going idle while it lives: a SCHED_IDLE thread on the same
 // CPUs (it inherits the creator's affinity) spins (with pause) and yields the CPU to any other runnable thread at once
 // (SCHED_IDLE runs only when nothing else wants the CPU, and every SCHED_FIFO or SCHED_OTHER

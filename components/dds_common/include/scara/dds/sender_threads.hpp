@@ -23,12 +23,14 @@
 // plant's repairs then waited behind everything on its CPU and the monitor lost samples.)
 // Every other thread is created exactly as asked.
 
+#include <algorithm>
+
 namespace scara::dds {
 
 /// The SCHED_FIFO priority a sender thread gets when its creator runs at real-time priority
 /// `creator_priority`: one below it, never below 1.
 constexpr int sender_thread_priority(int creator_priority) noexcept {
-  return creator_priority > 2 ? creator_priority - 1 : 1;
+  return std::max(1, creator_priority - 1);
 }
 
 /// How many sender threads this process has started below their creator so far.

@@ -9,8 +9,10 @@ namespace scara::dds {
 // still alive (a middleware thread that never returns from a join, a listener thread spinning).
 // Below the launcher's and the tests' 2 s bound; the node flushes what it owns before that.
 inline constexpr double kShutdownBudgetS = 1.5;
-// Exit status of a node the watchdog ended before it had decided its own.
+// Exit status of a node the watchdog ended before it had decided its own (node_main.hpp's
+// kExitShutdownHung); kShutdownGuardErrorExit is its kExitBadInput, what an exception leaves.
 inline constexpr int kShutdownWatchdogExit = 8;
+inline constexpr int kShutdownGuardErrorExit = 2;
 
 // Blocks SIGINT/SIGTERM in the calling thread (and so in every thread created later) and starts the
 // watchdog thread, the only one that takes them. Call it first in main, before any thread exists.
@@ -39,7 +41,7 @@ class ShutdownGuard {
   }
 
  private:
-  int code_ = 2;
+  int code_ = kShutdownGuardErrorExit;
 };
 
 }  // namespace scara::dds

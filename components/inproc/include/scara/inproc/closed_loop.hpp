@@ -27,6 +27,7 @@
 #include "scara/loop/fault_schedule.hpp"
 #include "scara/monitor/tracking_metrics.hpp"
 #include "scara/plant/plant.hpp"
+#include "scara/scenario/scenario.hpp"
 #include "scara/trajgen/trajectory.hpp"
 
 namespace scara {
@@ -78,10 +79,16 @@ LoopResult run_closed_loop(ScaraPlant& plant, std::span<const LoopController> co
                            const JointState& initial_state, double period_s, std::int64_t periods,
                            const std::function<void(const LoopSample&)>& observer = {});
 
-/// One controller (id 1), no faults, default decisions: the paper's loop.
+/// The scenario's `loop:` section (failover, standby eligibility, torque bound, command loss) for
+/// a run of `controllers` (standby priority in id order; the first is active at period 0), and
+/// `faults`, checked against their ids. Throws std::invalid_argument naming the input and the rule.
+LoopDecisions make_loop_decisions(const Scenario& scenario, std::span<const LoopController> controllers,
+                                  loop::FaultSchedule faults = {});
+
+/// One controller (id 1), no faults, the scenario's loop decisions, initial state and control
+/// period: the paper's loop.
 LoopResult run_closed_loop(ScaraPlant& plant, TrackingController& controller,
-                           const TrajectoryGenerator& trajectory, const JointState& initial_state,
-                           double period_s, std::int64_t periods,
+                           const TrajectoryGenerator& trajectory, const Scenario& scenario, std::int64_t periods,
                            const std::function<void(const LoopSample&)>& observer = {});
 
 }  // namespace scara

@@ -82,7 +82,7 @@ struct ArbitrationEvent {
   std::int64_t last_from_period = -1;     ///< the last period applied from `from`
   std::int64_t first_served_period = -1;  ///< failover: the first period a standby served
   std::uint64_t missed_periods = 0;       ///< swap: misses in the window; failover: misses since last_from_period
-  std::int64_t takeover_ns = -1;          ///< failover: state sent for last_from_period + 1 → the standby's answer received
+  std::int64_t takeover_ns = -1;          ///< failover: state of the first period of the active's silence sent → the standby's answer received
 };
 
 struct RejectionCounts {
@@ -151,7 +151,6 @@ class Arbiter {
     std::int64_t received_ns = 0;
     double adaptive_weight_norm = 0.0;
   };
-  static constexpr std::size_t kSendRing = 4096;
 
   int index_of(std::int32_t controller_id) const noexcept;
   bool eligible_index(int index) const noexcept;
@@ -159,7 +158,6 @@ class Arbiter {
 
   ArbiterParameters parameters_;
   std::array<Slot, kMaxControllers> slots_{};
-  std::array<std::int64_t, kSendRing> send_ns_{};
   std::array<ArbitrationEvent, kMaxEvents> events_{};
   int event_count_ = 0;
   RejectionCounts rejected_;
@@ -176,6 +174,8 @@ class Arbiter {
   JointVector last_applied_ = JointVector::Zero();
 
   std::uint64_t active_silent_ = 0;       // consecutive periods without the active's answer
+  std::int64_t open_send_ns_ = 0;         // when the open period's state was sent
+  std::int64_t silence_send_ns_ = 0;      // when the state of the first period of that silence was sent
   std::int64_t last_active_period_ = -1;  // the last period applied from the active
   std::int64_t first_served_ = -1;        // first standby-served period of the current silence
   std::int64_t first_served_ns_ = -1;

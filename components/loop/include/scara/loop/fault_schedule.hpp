@@ -46,6 +46,9 @@ class FaultSchedule {
   bool empty() const noexcept { return faults_.empty(); }
   const std::vector<Fault>& faults() const noexcept { return faults_; }
   std::vector<std::string> specs() const;
+  /// Throws std::invalid_argument quoting the first silent/nan fault whose controller id is not
+  /// one of `ids` (the run's controllers): such a fault would silently do nothing.
+  void check_controllers(const std::vector<std::int32_t>& ids) const;
 
   bool silent(std::int32_t controller_id, std::int64_t period) const noexcept;
   bool non_finite(std::int32_t controller_id, std::int64_t period) const noexcept;
