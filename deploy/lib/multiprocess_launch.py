@@ -163,21 +163,30 @@ def refresh_secure_profile(profile, base, repo):
           file=sys.stderr, flush=True)
 
 
-def secure_environments(env, security_dir, repo):
-    """--secure: each node's environment names its own secure profiles file (deploy/security/setup)."""
+def secure_environments(env, security_dir, repo, owned):
+    """--secure: each node's environment names its own secure profiles file (deploy/security/setup).
+    `owned`: the launcher's default folder (<build>/security), which it may make anew; a folder the
+    user named (--security-dir) is never replaced: it may hold choices (--protection, --domains,
+    --days) a plain `setup --force` would drop."""
     security_dir = os.path.abspath(security_dir)
     setup = os.path.join(repo, "deploy", "security", "setup")
     ca = os.path.join(security_dir, "ca", "ca.pem")
     topics = os.path.join(repo, "deploy", "dds", "topics.yaml")
+    template = os.path.join(repo, "deploy", "security", "governance.xml")
     if not os.path.isfile(ca):
         print(f"deploy/launch: --secure: no security material in {security_dir}; creating it with {setup}",
               file=sys.stderr)
         if subprocess.run([sys.executable, setup, security_dir]).returncode != 0:
             sys.exit(f"deploy/launch: --secure: {setup} {security_dir} failed")
-    elif os.path.getmtime(ca) < max(os.path.getmtime(setup), os.path.getmtime(topics)):
-        # The signed permissions name the topics: material older than the grants or the topic list
-        # would refuse a topic added since (e.g. scara/loop_decision). Made anew, never patched.
-        print(f"deploy/launch: --secure: {security_dir} predates {setup} or {topics}; creating it anew",
+    elif os.path.getmtime(ca) < max(os.path.getmtime(p) for p in (setup, topics, template)):
+        # The signed permissions name the topics and the signed governance comes from the template:
+        # material older than the grants, the topic list or the governance would refuse a topic
+        # added since (e.g. scara/loop_decision) or keep old rules. Made anew, never patched.
+        if not owned:
+            sys.exit(f"deploy/launch: --security-dir {security_dir}: its material is older than {setup}, {topics} "
+                     f"or {template} (the signed grants and governance would not match them); rerun "
+                     f"deploy/security/setup --force [your options] {security_dir}")
+        print(f"deploy/launch: --secure: {security_dir} predates {setup}, {topics} or {template}; creating it anew",
               file=sys.stderr)
         if subprocess.run([sys.executable, setup, "--force", security_dir]).returncode != 0:
             sys.exit(f"deploy/launch: --secure: {setup} --force {security_dir} failed")
@@ -236,6 +245,8 @@ def describe_exit(code):
 class Proc:
     """One child in its own process group (pgid == pid)."""
 
+    everyone = []  # every child of this launch, for the last resort in stop()
+
     def __init__(self, name, command, log_path, cwd, env, kind=None, controller_id=None, preexec=None):
         self.name, self.kind, self.id, self.log_path = name, kind, controller_id, log_path
         self.log = open(log_path, "w", encoding="utf-8")
@@ -247,6 +258,7 @@ class Proc:
         self.expected = False  # we asked it to stop
         self.reported = False
         self.started = time.monotonic()
+        Proc.everyone.append(self)
 
     def poll(self):
         if self.code is None:
@@ -260,11 +272,11 @@ class Proc:
             except ProcessLookupError:
                 pass
 
-    def stop(self, grace=5.0, kill_the_rest=None):
+    def stop(self, grace=5.0):
         """SIGTERM (and SIGCONT, for a stopped one), then SIGKILL after `grace`. Returns the exit code.
         A process still there `grace` after SIGKILL cannot run to die: a thread of equal or higher
         SCHED_FIFO priority holds its CPU (docs/dds.md "Sender threads below the loop"); then
-        `kill_the_rest()` SIGKILLs every other process of the run, the holder among them."""
+        every other process of the run is SIGKILLed too, the holder among them."""
         if self.poll() is None:
             self.expected = True
             self.signal(signal.SIGTERM)
@@ -279,8 +291,8 @@ class Proc:
                 except subprocess.TimeoutExpired:
                     print(f"deploy/launch: {self.label()} still runs {grace:g} s after SIGKILL (its CPU is held); "
                           f"killing every process of the run", file=sys.stderr, flush=True)
-                    if kill_the_rest is not None:
-                        kill_the_rest()
+                    for other in Proc.everyone:
+                        other.signal(signal.SIGKILL)
                     self.code = self.popen.wait()
                 print(f"deploy/launch: {self.label()} ignored SIGTERM; killed", file=sys.stderr, flush=True)
         self.log.close()
@@ -383,7 +395,8 @@ def main(args, rest, repo):
 
     node_env = {node: env for node in NODES}
     if options.secure:
-        node_env = secure_environments(env, options.security_dir or os.path.join(build_dir, "security"), repo)
+        node_env = secure_environments(env, options.security_dir or os.path.join(build_dir, "security"), repo,
+                                       owned=options.security_dir is None)
 
     placement_file = (None if options.placement == "none"
                       else os.path.abspath(options.placement or os.path.join(repo, "deploy", "placement.yaml")))
@@ -601,7 +614,7 @@ def main(args, rest, repo):
                 except subprocess.TimeoutExpired:
                     pass
             was_running = proc.poll() is None
-            code = proc.stop(kill_the_rest=lambda: [p.signal(signal.SIGKILL) for p in order])
+            code = proc.stop()
             if proc.name in codes:
                 continue
             if not was_running:

@@ -20,8 +20,10 @@
     (docs/security.md "Why the payload and not the submessage"). What NONE gives up: a local
     process able to write to the loopback/SHM ports can forge reliability traffic (a GAP that
     makes the monitor skip samples, ACKNACKs that cause repair traffic) or replay a recorded DATA
-    submessage; it still cannot make the plant apply a torque no controller computed (a replayed
-    command carries an old period and is rejected as stale).
+    submessage; without a key it cannot make the plant apply a torque no controller computed (a
+    replayed command carries an old period and is rejected as stale). The payload key is the
+    writer's and every matched reader holds it: the monitor, an authorised reader of commands,
+    could forge one; SIGN's receiver-specific MACs would stop that too (docs/security.md).
 -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-Security/20170801/omg_shared_ca_governance.xsd">

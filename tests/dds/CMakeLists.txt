@@ -19,7 +19,7 @@ scara_add_test(dds_monitor_test SOURCES monitor_test.cpp LIBS ${SCARA_DDS_TEST_L
 scara_add_test(deployment_test SOURCES deployment_test.cpp LIBS ${SCARA_DDS_TEST_LIBS} LABELS dds TIMEOUT 240 SERIAL
                DEPENDS ${SCARA_NODES} scara_inproc)
 # Faults injected by period: lockstep over DDS equals in-process to the last bit (domains 90..94).
-scara_add_test(lockstep_faults_test SOURCES lockstep_faults_test.cpp LIBS ${SCARA_DDS_TEST_LIBS} LABELS dds
+scara_add_test(lockstep_faults_test SOURCES lockstep_faults_test.cpp LIBS ${SCARA_DDS_TEST_LIBS} scara::monitor_report LABELS dds
                TIMEOUT 300 SERIAL DEPENDS ${SCARA_NODES} scara_inproc)
 # Fast DDS's sender threads start below a real-time creator (docs/dds.md); domain 220.
 scara_add_test(sender_threads_test SOURCES sender_threads_test.cpp LIBS scara::dds_common LABELS dds TIMEOUT 60)

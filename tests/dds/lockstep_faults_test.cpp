@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <sstream>
 
 #include "process.hpp"
+#include "scara/monitor/report.hpp"
 
 namespace scara::test {
 namespace {
@@ -14,6 +14,7 @@ namespace {
 struct Runs {
   nlohmann::json dds, in;
   std::string dds_trace, in_trace;
+  std::vector<TraceRow> dds_rows;  // dds_trace, parsed
 };
 
 Runs run_both(const std::string& name, int domain, const std::vector<std::string>& options) {
@@ -28,6 +29,7 @@ Runs run_both(const std::string& name, int domain, const std::vector<std::string
   runs.dds = read_json(dir + "/dds/report.json");
   runs.in_trace = read_file(dir + "/inproc/trace.csv");
   runs.dds_trace = read_file(dir + "/dds/trace.csv");
+  runs.dds_rows = read_trace(dir + "/dds/trace.csv");
   // The same run to the last bit.
   EXPECT_EQ(runs.dds["clock"], "lockstep");
   EXPECT_EQ(runs.dds["periods"], runs.in["periods"]);
@@ -51,25 +53,14 @@ Runs run_both(const std::string& name, int domain, const std::vector<std::string
   return runs;
 }
 
-// Row k of a trace: t, q1..4, qd1..4, tau1..4.
-std::vector<double> torque_row(const std::string& trace, int period) {
-  std::istringstream lines(trace);
-  std::string line;
-  std::getline(lines, line);  // header
-  for (int k = 0; std::getline(lines, line); ++k) {
-    if (k != period) continue;
-    std::vector<double> values;
-    std::stringstream cells(line);
-    for (std::string cell; std::getline(cells, cell, ',');) values.push_back(std::stod(cell));
-    return {values.begin() + 9, values.end()};
-  }
-  return {};
+// The torque the plant applied in period k, from the run's trace.csv (scara::read_trace).
+JointVector torque_row(const std::vector<TraceRow>& trace, int period) {
+  return period < static_cast<int>(trace.size()) ? trace[static_cast<std::size_t>(period)].tau
+                                                 : JointVector::Constant(std::nan(""));
 }
 
-double max_abs_torque(const std::string& trace, int period) {
-  double worst = 0.0;
-  for (const double tau : torque_row(trace, period)) worst = std::max(worst, std::abs(tau));
-  return worst;
+double max_abs_torque(const std::vector<TraceRow>& trace, int period) {
+  return torque_row(trace, period).cwiseAbs().maxCoeff();
 }
 
 TEST(LockstepFaults, SilentActiveWithStandbyFailsOverAfterFPeriods) {
@@ -93,10 +84,10 @@ TEST(LockstepFaults, SilentOnlyControllerHoldsRampsAndStops) {
   EXPECT_EQ(r.dds["command_loss"]["safe_stop_period"], 2000 + H + R);
   EXPECT_EQ(r.dds["safe_stop"], true);
   EXPECT_EQ(r.dds["deadline_misses"], 500);
-  EXPECT_EQ(torque_row(r.dds_trace, 2000 + H - 1), torque_row(r.dds_trace, 1999)) << "held";
-  EXPECT_LT(max_abs_torque(r.dds_trace, 2000 + H + 10), max_abs_torque(r.dds_trace, 1999)) << "ramping";
-  for (int k = 2000 + H + R; k < 4000; k += 97) EXPECT_EQ(max_abs_torque(r.dds_trace, k), 0.0) << k;
-  EXPECT_EQ(max_abs_torque(r.dds_trace, 3999), 0.0) << "latched: commands after the silence are ignored";
+  EXPECT_EQ(torque_row(r.dds_rows, 2000 + H - 1), torque_row(r.dds_rows, 1999)) << "held";
+  EXPECT_LT(max_abs_torque(r.dds_rows, 2000 + H + 10), max_abs_torque(r.dds_rows, 1999)) << "ramping";
+  for (int k = 2000 + H + R; k < 4000; k += 97) EXPECT_EQ(max_abs_torque(r.dds_rows, k), 0.0) << k;
+  EXPECT_EQ(max_abs_torque(r.dds_rows, 3999), 0.0) << "latched: commands after the silence are ignored";
 }
 
 TEST(LockstepFaults, NonFiniteActiveWithStandbyFailsOver) {
@@ -113,7 +104,7 @@ TEST(LockstepFaults, DroppedStatesAreHeldWithinH) {
   EXPECT_EQ(r.dds["deadline_misses"], 5);
   EXPECT_EQ(r.dds["command_loss"]["held_periods"], 5);
   EXPECT_EQ(r.dds["command_loss"]["safe_stop"], false);
-  EXPECT_EQ(torque_row(r.dds_trace, 3004), torque_row(r.dds_trace, 2999));
+  EXPECT_EQ(torque_row(r.dds_rows, 3004), torque_row(r.dds_rows, 2999));
 }
 
 TEST(LockstepFaults, DroppedReferencesAreHeldWithinH) {

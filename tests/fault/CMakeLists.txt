@@ -20,7 +20,7 @@ scara_fault_test(fault_config_fuzz_test 600 yaml-cpp)
 # Output folder read-only / full (domains 165..169), in a private mount namespace (root).
 scara_fault_test(fault_output_test 180)
 # Realtime command loss: the only controller SIGSTOPped (domain 178).
-scara_fault_test(command_loss_realtime_test 180)
+scara_fault_test(command_loss_realtime_test 180 scara::monitor_report)
 
 # Under load (issue 13): stalls the monitor must survive, orphans, /dev/shm leftovers (domains 210..219).
 scara_fault_test(load_test 300)
