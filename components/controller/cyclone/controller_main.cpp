@@ -21,26 +21,24 @@ std::atomic<bool> g_promote{false};
 extern "C" void on_promote(int) { g_promote.store(true); }
 
 struct CycloneCli {
-  std::string scenario_path, dds_config = "deploy/dds/topics.yaml", qos_profiles, disturbance = "on", role = "active";
+  scara::dds::CommonOptions common;
+  std::string qos_profiles, role = "active";
   std::string summary_path;
-  int domain = -1, strength = -1, promoted_strength = -1;
+  int strength = -1, promoted_strength = -1;
   std::uint64_t promote_after = 0;
-  std::vector<std::string> overrides;
   scara::cyclone_controller::Options options;
 };
 
 void add_options(CLI::App& app, CycloneCli& o) {
-  app.add_option("--scenario", o.scenario_path, "scenario file (.yaml)")->required()->check(CLI::ExistingFile);
-  app.add_option("--dds-config", o.dds_config, "topics/QoS/domain config")->check(CLI::ExistingFile);
+  // The skeleton's shared options, less --clock (the controller answers whatever clock the plant
+  // keeps) and --fault (the Cyclone controller injects no faults; docs/interop.md).
+  scara::dds::add_common_options(app, o.common, {.clock = false, .disturbance = true, .faults = false});
   app.add_option("--qos-profiles", o.qos_profiles,
                  "the XML QoS profiles the topics config names (default: fastdds_profiles.xml beside it)")
       ->check(CLI::ExistingFile);
-  app.add_option("--domain", o.domain, "DDS domain id (default: the config's)")->check(CLI::Range(0, 232));
   app.add_option("--kind", o.options.kind, "dsc or fadsc")->check(CLI::IsMember({"dsc", "fadsc"}));
   app.add_option("--id", o.options.controller_id, "controller id carried by every command")
       ->check(CLI::Range(0, 1 << 30));
-  app.add_option("--disturbance", o.disturbance, "on or off (only affects the scenario as loaded)")
-      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--expect-command-readers", o.options.expect_command_readers, "command readers to wait for")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--discovery-timeout", o.options.discovery_timeout_s, "seconds to wait for the plant and monitor")
@@ -56,7 +54,6 @@ void add_options(CLI::App& app, CycloneCli& o) {
   app.add_option("--promote-after", o.promote_after,
                  "hot swap by plant arbitration: once this many states are answered, ask the plant to make this "
                  "controller (--id) active (0: never)");
-  app.add_option("--set", o.overrides, "override a scenario value: dotted.key=value (repeatable)");
 }
 
 // Answers until a stop is requested; a SIGUSR1 promotes, --promote-after asks the plant.
@@ -82,13 +79,13 @@ int run_controller(CycloneCli& o) {
   sigemptyset(&action.sa_mask);
   sigaction(SIGUSR1, &action, nullptr);
   scara::cyclone::require_cyclone_config();  // before anything else: no participant without it
-  const scara::dds::DdsConfig config = scara::dds::load_dds_config(o.dds_config);
-  const scara::cyclone::QosProfiles profiles(o.qos_profiles.empty() ? scara::cyclone::default_profiles_path(o.dds_config)
-                                                                      : o.qos_profiles);
-  scara::Scenario scenario = scara::load_scenario_file(o.scenario_path, scara::parse_overrides(o.overrides));
-  if (o.disturbance == "off") scara::disable_disturbance(scenario);
+  const scara::dds::NodeConfiguration c = scara::dds::configure(o.common);
+  const scara::dds::DdsConfig& config = c.config;
+  const scara::Scenario& scenario = c.scenario;
+  const scara::cyclone::QosProfiles profiles(
+      o.qos_profiles.empty() ? scara::cyclone::default_profiles_path(o.common.dds_config) : o.qos_profiles);
   auto& options = o.options;
-  options.domain = scara::dds::resolve_domain(o.domain, config);
+  options.domain = c.domain;
   if (o.promote_after > 0 && !scara::cyclone_controller::promotion_requests_supported()) {
     throw std::invalid_argument(
         "--promote-after: needs the hot-swap topics of issue 4 (PromotionRequest in idl/scara_msgs.idl), "

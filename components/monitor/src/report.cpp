@@ -18,7 +18,7 @@ namespace scara {
 nlohmann::json arbitration_json(const loop::DecisionRecord& f, double period_s, bool wall_clock) {
   nlohmann::json events = nlohmann::json::array();
   for (const loop::ArbitrationEvent& e : f.events) {
-    events.push_back({{"kind", e.kind == loop::EventKind::kSwap ? "swap" : "failover"},
+    events.push_back({{"kind", loop::to_string(e.kind)},
                       {"period", e.period},
                       {"t_s", static_cast<double>(e.period) * period_s},
                       {"from", e.from},

@@ -25,7 +25,7 @@ std::string event_json(const ArbitrationEvent& e, double period_s) {
   return fmt::format(
       "{{\"kind\": \"{}\", \"period\": {}, \"t_s\": {:.6f}, \"from\": {}, \"to\": {}, \"torque_step\": {:.9g}, "
       "\"last_from_period\": {}, \"first_served_period\": {}, \"missed_periods\": {}, \"takeover_ms\": {:.6f}}}",
-      e.kind == EventKind::kSwap ? "swap" : "failover", e.period, static_cast<double>(e.period) * period_s, e.from,
+      to_string(e.kind), e.period, static_cast<double>(e.period) * period_s, e.from,
       e.to, e.torque_step, e.last_from_period, e.first_served_period, e.missed_periods,
       e.takeover_ns < 0 ? -1.0 : static_cast<double>(e.takeover_ns) / 1e6);
 }
@@ -141,7 +141,7 @@ class StatusThread {
 void log_figures(const scara::plant_node::RunFigures& f, double lockstep_timeout_s) {
   for (const auto& e : f.decisions.events) {
     spdlog::info("scara_plant: {} at period {}: controller {} -> {}, torque step {:.3g}, {} missed periods{}",
-                 e.kind == EventKind::kSwap ? "swap" : "failover", e.period, e.from, e.to, e.torque_step,
+                 to_string(e.kind), e.period, e.from, e.to, e.torque_step,
                  e.missed_periods,
                  e.kind == EventKind::kFailover ? fmt::format(", takeover {:.3f} ms", static_cast<double>(e.takeover_ns) / 1e6)
                                                 : std::string());

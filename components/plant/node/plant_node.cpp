@@ -305,10 +305,11 @@ RunFigures PlantNode::run() {
   arbiter_.reset();
   command_loss_.reset();
   publish_arbitration(arbiter_.active(), -1, 0, 0);
+  const auto wake_early_ns = static_cast<std::int64_t>(std::llround(options_.wake_early_s * 1e9));
   for (std::int64_t k = 0; k < periods_; ++k) {
     std::int64_t wake_late_ns = 0;
     if (realtime_) {
-      dds::sleep_then_spin_until_ns(schedule.release_ns(k), static_cast<std::int64_t>(std::llround(options_.wake_early_s * 1e9)));
+      dds::sleep_then_spin_until_ns(schedule.release_ns(k), wake_early_ns);
       wake_late_ns = schedule.woke(k, dds::monotonic_ns()).late_ns;
     } else if (!wait_for_monitor(static_cast<std::uint64_t>(k))) {
       figures.interrupted = true;

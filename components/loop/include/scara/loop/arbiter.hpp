@@ -72,6 +72,8 @@ struct Answer {
 Verdict screen(const ArbiterParameters& parameters, const Answer& answer) noexcept;
 
 enum class EventKind : std::int32_t { kSwap = 1, kFailover = 2 };
+/// "swap" or "failover", as the reports spell it.
+constexpr const char* to_string(EventKind kind) noexcept { return kind == EventKind::kSwap ? "swap" : "failover"; }
 
 /// One change of the active controller.
 struct ArbitrationEvent {
