@@ -2,7 +2,13 @@
 
 Each process is started with its CPU affinity and scheduling policy already set (in the child,
 between fork and exec), so every thread it creates later, Fast DDS's receive and event threads
-included, inherits both. Nothing is changed on a process that is already running.
+included, inherits both. A running controller is re-placed only when the plant changes its role
+(move()). Run as a program it prints one role's placement, for tools that start processes
+themselves (deploy/watch, the interop tests):
+
+    deploy/lib/placement.py [--file F] --clock realtime --role plant    ->  "1 50" (CPUs, FIFO priority)
+
+or "none" when the placement does not apply here (no such CPU, or SCHED_FIFO not permitted).
 
 Why (measured, docs/benchmarks.md "What costs the time"): on this 2-CPU virtual machine a thread
 woken on the *other* CPU costs tens of microseconds when that CPU sleeps, while a thread woken on
@@ -212,3 +218,34 @@ def preexec(roles, role):
             os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
 
     return apply
+
+
+def apply_to_self(roles, role):
+    """Places the calling process (before it execs a node, as deploy/watch does): affinity and policy
+    of `role`, without tying its life to a launcher. No-op when `roles` is None."""
+    if roles is None:
+        return
+    cpus, priority = roles[role][:2]
+    os.sched_setaffinity(0, cpus)
+    if priority > 0:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+
+
+def main():
+    import argparse
+    parser = argparse.ArgumentParser(prog="deploy/lib/placement.py", description="Print one role's placement.")
+    parser.add_argument("--file", default=os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                                       "placement.yaml"))
+    parser.add_argument("--clock", required=True, choices=["realtime", "lockstep"])
+    parser.add_argument("--role", required=True, choices=list(ROLES))
+    args = parser.parse_args()
+    roles = resolve(args.file, args.clock)
+    if roles is None:
+        print("none")
+    else:
+        cpus, priority = roles[args.role][:2]
+        print(f"{','.join(map(str, cpus))} {priority}")
+
+
+if __name__ == "__main__":
+    main()

@@ -8,9 +8,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -36,6 +38,26 @@ using test::read_json;
 
 inline const std::string kCycloneConfig = kSource + "/deploy/dds/cyclonedds.xml";
 inline const std::string kScenario = kSource + "/deploy/scenarios/default.yaml";
+
+// The deployment's placement of `role` under `clock` (deploy/placement.yaml, read by
+// deploy/lib/placement.py, as deploy/launch applies it) as a command prefix: taskset for the CPUs,
+// chrt for SCHED_FIFO. Empty when the placement does not apply on this machine. The realtime
+// interop runs are placed like a deployment: unplaced, a CPU hog (stress-ng) starved their loop.
+inline std::vector<std::string> placement_prefix(const std::string& clock, const std::string& role) {
+  const std::string command = "python3 " + kSource + "/deploy/lib/placement.py --clock " + clock + " --role " + role;
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return {};
+  char line[128] = {};
+  const bool read = std::fgets(line, sizeof line, pipe) != nullptr;
+  ::pclose(pipe);
+  std::istringstream fields(read ? line : "none");
+  std::string cpus;
+  int priority = 0;
+  if (!(fields >> cpus >> priority) || cpus == "none") return {};
+  std::vector<std::string> prefix{"taskset", "-c", cpus};
+  if (priority > 0) prefix.insert(prefix.end(), {"chrt", "-f", std::to_string(priority)});
+  return prefix;
+}
 
 // Every child inherits CYCLONEDDS_URI from the test process: the shipped loopback config. Call at
 // the start of each test (idempotent).
@@ -122,15 +144,24 @@ struct LoopRun {
       argv.insert(argv.end(), extra.begin(), extra.end());
       return argv;
     };
+    // Controller 0 has the active controller's placement, the others the standby's.
+    auto placed = [&](const std::string& role, std::vector<std::string> argv) {
+      std::vector<std::string> out = placement_prefix(clock, role);
+      out.insert(out.end(), argv.begin(), argv.end());
+      return out;
+    };
+    auto controller_role = [](int i) { return std::string(i == 0 ? "controller" : "standby"); };
     const std::string created = "domain " + std::to_string(domain);
     auto started = [&](const std::string& log) {
       if (!wait_for_text(log, created, 30.0)) start_error += log + " never reported its participant; ";
     };
     monitor = std::make_unique<Child>(
-        with({node("monitor")}, {"--out", dir + "/monitor", "--clock", clock, "--controller", kind}), dir + "/monitor.log");
+        placed("monitor", with({node("monitor")}, {"--out", dir + "/monitor", "--clock", clock, "--controller", kind})),
+        dir + "/monitor.log");
     started(dir + "/monitor.log");
     trajgen = std::make_unique<Child>(
-        with({node("trajgen")}, {"--expect-reference-readers", std::to_string(n + 2)}), dir + "/trajgen.log");
+        placed("trajgen", with({node("trajgen")}, {"--expect-reference-readers", std::to_string(n + 2)})),
+        dir + "/trajgen.log");
     started(dir + "/trajgen.log");
     controller_processes.resize(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) {
@@ -139,13 +170,14 @@ struct LoopRun {
       std::vector<std::string> args{"--expect-command-readers", "3", "--kind", kind, "--id",
                                     std::to_string(controllers[index].id)};
       args.insert(args.end(), controllers[index].extra.begin(), controllers[index].extra.end());
-      controller_processes[index] = std::make_unique<Child>(with({node("controller")}, args), controller_log(index));
+      controller_processes[index] =
+          std::make_unique<Child>(placed(controller_role(i), with({node("controller")}, args)), controller_log(index));
       started(controller_log(index));
     }
     std::vector<std::string> plant_args{"--clock", clock, "--duration", duration, "--expect-state-readers",
                                         std::to_string(n + 3), "--expect-metrics-readers", "2"};
     plant_args.insert(plant_args.end(), plant_extra.begin(), plant_extra.end());
-    plant = std::make_unique<Child>(with({node("plant")}, plant_args), plant_log());
+    plant = std::make_unique<Child>(placed("plant", with({node("plant")}, plant_args)), plant_log());
     started(plant_log());
     auto traced = [&](const std::string& name, std::vector<std::string> argv) {
       if (strace_prefix.empty()) return argv;
@@ -155,7 +187,8 @@ struct LoopRun {
       return out;
     };
     observer = std::make_unique<Child>(
-        traced("observer", with({cyclone("observer")}, {"--out", dir + "/observer.json"})), dir + "/observer.log");
+        placed("monitor", traced("observer", with({cyclone("observer")}, {"--out", dir + "/observer.json"}))),
+        dir + "/observer.log");
     for (int i = 0; i < n; ++i) {
       const auto index = static_cast<std::size_t>(i);
       if (controllers[index].vendor != "cyclone") continue;
@@ -164,7 +197,8 @@ struct LoopRun {
                                     "--summary", dir + "/controller" + std::to_string(i) + "-summary.json"};
       args.insert(args.end(), controllers[index].extra.begin(), controllers[index].extra.end());
       controller_processes[index] =
-          std::make_unique<Child>(traced("controller" + std::to_string(i), with({cyclone("controller")}, args)),
+          std::make_unique<Child>(placed(controller_role(i), traced("controller" + std::to_string(i),
+                                                                    with({cyclone("controller")}, args))),
                                   controller_log(index));
     }
   }
