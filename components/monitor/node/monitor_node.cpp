@@ -87,11 +87,13 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
   participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_monitor");
   auto& p = *participant_;
   const std::string& deep = config_.monitor_reader_profile;
-  p.reader(p.topic(config_.state, TypeSupport(new msg::JointStatePubSubType())), deep, state_listener_.get());
-  p.reader(p.topic(config_.reference, TypeSupport(new msg::JointReferencePubSubType())), deep,
-           reference_listener_.get());
+  loop_readers_ = {
+      p.reader(p.topic(config_.state, TypeSupport(new msg::JointStatePubSubType())), deep, state_listener_.get()),
+      p.reader(p.topic(config_.reference, TypeSupport(new msg::JointReferencePubSubType())), deep,
+               reference_listener_.get()),
+      p.reader(p.topic(config_.decision, TypeSupport(new msg::LoopDecisionPubSubType())), deep,
+               decision_listener_.get())};
   p.reader(p.topic(config_.command, TypeSupport(new msg::TorqueCommandPubSubType())), deep, command_listener_.get());
-  p.reader(p.topic(config_.decision, TypeSupport(new msg::LoopDecisionPubSubType())), deep, decision_listener_.get());
   p.reader(p.topic(config_.controller_status, TypeSupport(new msg::ControllerStatusPubSubType())),
            config_.controller_status.reader_profile, status_listener_.get());
   if (!options_.watch) {  // a watcher must not take part in the lockstep flow control
@@ -306,6 +308,13 @@ void MonitorNode::record_trace_failure_locked(const std::exception& error) {
                 resumed_rows_ + static_cast<std::uint64_t>(trace_->rows_on_disk()));
 }
 
+bool MonitorNode::loop_readers_matched() const {
+  for (DataReader* reader : loop_readers_) {
+    if (dds::matched_writers(reader) < 1) return false;
+  }
+  return true;
+}
+
 void MonitorNode::publish_progress_locked(bool always) {
   if (progress_writer_ == nullptr) return;  // --watch
   if (!always && next_row_ < progress_published_ + 32) return;
@@ -377,9 +386,24 @@ void MonitorNode::write_status_locked(const char* state, bool log) {
 MonitorNode::Recording MonitorNode::record() {
   Recording r;
   std::optional<std::int64_t> final_seen_ns;
+  bool loop_started = false;      // a copy of started_, read outside the lock
+  std::int64_t next_ready_ns = 0;  // when to say "ready" again
   for (;;) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    // Ready: every loop reader has matched its writer on this side too. Only then does the plant
+    // start (it waits for a MonitorStatus): a reader the plant's writer had matched but that had
+    // not yet matched the writer itself missed the first periods for good (Fast DDS 2.9.1 data
+    // sharing gives such a late joiner no history; seen beside stress-ng: 76 states). Said again
+    // every 100 ms until the first state arrives, for the same reason on the plant's side (its
+    // status reader may join after the first one). Asked outside mutex_: the listeners take it
+    // inside Fast DDS's callbacks.
+    const std::int64_t now_ns = dds::monotonic_ns();
+    const bool ready_now = !loop_started && progress_writer_ != nullptr && now_ns >= next_ready_ns &&
+                           loop_readers_matched();
+    if (ready_now) next_ready_ns = now_ns + 100'000'000;
     std::lock_guard<std::mutex> lock(mutex_);
+    if (ready_now) publish_progress_locked(true);
+    loop_started = started_;
     drain_locked(false, final_ ? final_->periods : rows_seen_);
     publish_progress_locked(false);
     if (const std::int64_t now = dds::monotonic_ns();

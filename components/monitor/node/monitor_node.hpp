@@ -180,6 +180,8 @@ class MonitorNode {
   eprosima::fastdds::dds::DataWriter* progress_writer_ = nullptr;
   msg::MonitorStatus progress_msg_;
   std::uint64_t progress_published_ = 0;
+  std::array<eprosima::fastdds::dds::DataReader*, 3> loop_readers_{};  // state, reference, decision
+  bool loop_readers_matched() const;
 };
 
 }  // namespace scara::monitor_node

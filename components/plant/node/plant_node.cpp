@@ -39,6 +39,7 @@ class PlantNode::MonitorListener : public DataReaderListener {
     SampleInfo info;
     while (reader->take_next_sample(&status_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      node_.monitor_ready_.store(true, std::memory_order_release);  // its first status says its readers matched
       node_.monitor_rows_.store(status_.rows_recorded(), std::memory_order_release);
       node_.monitor_wake_.fetch_add(1, std::memory_order_release);
       dds::futex_wake_all(node_.monitor_wake_);
@@ -233,7 +234,8 @@ bool PlantNode::wait_for_peers() {
                dds::matched_readers(metrics_writer_) >= options_.expect_metrics_readers &&
                dds::matched_readers(decision_writer_) >= (options_.expect_metrics_readers > 0 ? 1 : 0) &&
                dds::matched_writers(command_reader_) >= options_.expect_command_writers &&
-               dds::matched_writers(monitor_reader_) >= (options_.expect_metrics_readers > 0 ? 1 : 0);
+               dds::matched_writers(monitor_reader_) >= (options_.expect_metrics_readers > 0 ? 1 : 0) &&
+               (options_.expect_metrics_readers == 0 || monitor_ready_.load(std::memory_order_acquire));
       },
       options_.discovery_timeout_s);
 }

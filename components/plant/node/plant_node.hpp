@@ -150,6 +150,7 @@ class PlantNode {
   std::atomic<std::uint64_t> ring_tail_{0};  // written by the loop
   std::atomic<std::uint32_t> wake_{0};
   std::atomic<std::uint64_t> monitor_rows_{0};  // lockstep flow control (MonitorStatus)
+  std::atomic<bool> monitor_ready_{false};       // a MonitorStatus arrived: the monitor's readers matched
   std::atomic<std::uint32_t> monitor_wake_{0};
   std::atomic<std::int32_t> requested_active_{-1};
   std::atomic<std::uint64_t> promotion_requests_{0};
