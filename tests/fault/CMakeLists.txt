@@ -7,10 +7,13 @@ if(NOT TARGET scara_plant)
   return()
 endif()
 
+add_executable(scara_cpu_hog cpu_hog.cpp)  # load_test's forced schedule slip
+scara_set_warnings(scara_cpu_hog)
+
 function(scara_fault_test name timeout)
   scara_add_test(${name} SOURCES ${name}.cpp LIBS nlohmann_json::nlohmann_json ${ARGN} LABELS fault TIMEOUT ${timeout}
                  SERIAL DEPENDS scara_plant scara_controller scara_trajgen scara_monitor scara_inproc
-                 scara_rogue_commander)
+                 scara_rogue_commander scara_cpu_hog)
 endfunction()
 
 # SIGKILL / SIGSTOP of every process (domains 150..161) and the rogue flood (162).

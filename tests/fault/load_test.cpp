@@ -9,6 +9,8 @@
 #include <sys/stat.h>
 
 #include <cstdio>
+#include <fstream>
+#include <memory>
 #include <set>
 
 #include "fault_support.hpp"
@@ -30,19 +32,16 @@ int plant_cpu(pid_t plant) {
   return -1;
 }
 
-// A busy loop at SCHED_FIFO 90 pinned to `cpu` for `ms`: above every process of the deployment,
-// so whatever runs on that CPU (the plant and the active controller) does not run meanwhile; the
-// plant wakes ~ms late and its schedule slips. It checks that it really is FIFO 90 on that CPU
-// before it spins (exit 3 otherwise). Its own process group; returns its exit status.
-int hog_cpu(int cpu, int ms) {
-  const std::string c = std::to_string(cpu);
-  const std::string code = "import os,sys,time\nos.sched_setaffinity(0,{" + c +
-                           "})\nos.sched_setscheduler(0,os.SCHED_FIFO,os.sched_param(90))\n"
-                           "if os.sched_getscheduler(0)!=os.SCHED_FIFO or os.sched_getaffinity(0)!={" + c +
-                           "}: sys.exit(3)\n"
-                           "end=time.monotonic()+" + std::to_string(ms / 1000.0) + "\nwhile time.monotonic()<end: pass\n";
-  Child hog({"python3", "-c", code}, "");
-  return hog.wait(30);
+// A busy loop at SCHED_FIFO 90 pinned to `cpu` for `ms` (tests/fault/cpu_hog.cpp): above every
+// process of the deployment, so whatever runs on that CPU (the plant and the active controller)
+// does not run meanwhile; the plant wakes ~ms late and its schedule slips. It is started and armed
+// first and spins only once `trigger` exists, so the spin falls where the test puts it however
+// slowly the machine starts a process. Its own process group.
+std::unique_ptr<Child> armed_hog(int cpu, int ms, const std::string& trigger, const std::string& log) {
+  return std::make_unique<Child>(std::vector<std::string>{kBuild + "/tests/fault/scara_cpu_hog", "--cpu",
+                                                          std::to_string(cpu), "--ms", std::to_string(ms),
+                                                          "--trigger", trigger},
+                                 log);
 }
 
 enum class Stall { kSigstopPlant, kScheduleSlip };
@@ -79,7 +78,16 @@ Run stalled_run(const std::string& name, int domain, Stall stall, bool secure) {
   } else {
     const int cpu = plant_cpu(pids["plant"].get<pid_t>());
     EXPECT_GE(cpu, 0) << "the plant's affinity";
-    EXPECT_EQ(hog_cpu(cpu, 300), 0);
+    const std::string trigger = r.dir + "/hog.go";
+    auto hog = armed_hog(cpu, 300, trigger, r.dir + "/hog.log");
+    EXPECT_TRUE(wait_for_text(r.dir + "/hog.log", "armed", 30)) << read_file(r.dir + "/hog.log");
+    const auto armed = try_json(r.dir + "/live_plant.json");
+    if (armed.is_object()) r.at = armed["periods"].get<std::int64_t>();
+    std::ofstream(trigger).put('\n');
+    EXPECT_EQ(hog->wait(30), 0) << read_file(r.dir + "/hog.log");
+    const auto after = try_json(r.dir + "/live_plant.json");
+    EXPECT_TRUE(after.is_object() && after["periods"].get<std::int64_t>() < kPeriods)
+        << "the hog must end while the plant still runs";
   }
   r.code = dds.wait(150);
   EXPECT_NE(r.code, -1) << "the launcher hung";
