@@ -20,6 +20,12 @@
 # history for good. On CPU 0 they never wait for the loop; FIFO 10 keeps a SCHED_OTHER CPU hog
 # (stress-ng --cpu 2, a build) from starving them, and stays below every loop process. The cost is
 # a cross-CPU wake-up inside the plant's write() for their readers (docs/benchmarks.md).
+# Trajgen at FIFO 20, one step above the monitor: its references are on the critical path (L
+# periods ahead), the monitor's work is not, and two FIFO processes of equal priority on one CPU
+# wait for each other to block. Seen once (LoadSecure.ForcedScheduleSlip... in a full suite run
+# beside stress-ng --cpu 2): both controllers answered nothing for 86 periods while the plant ran
+# on time, and it stopped safely. A secure monitor catching up at trajgen's priority is the one
+# thing on CPU 0 that could hold back references that long; a likely cause, not a proven one.
 # keep_awake (off by default): for the run, a SCHED_IDLE thread of the plant spins on CPU 1 so
 # that the vCPU never halts; a halted vCPU takes tens of microseconds, sometimes milliseconds, to
 # run a woken thread. Measured (bench/run, "What costs the time"): loop p50 ~30 us instead of
@@ -41,7 +47,7 @@ realtime:
   plant:      {cpus: [1], fifo_priority: 50, wake_early_us: 100, keep_awake: false}
   controller: {cpus: [1], fifo_priority: 50}
   standby:    {cpus: [0], fifo_priority: 40}
-  trajgen:    {cpus: [0], fifo_priority: 10}
+  trajgen:    {cpus: [0], fifo_priority: 20}
   monitor:    {cpus: [0], fifo_priority: 10}
 lockstep:
   plant:      {cpus: [1], fifo_priority: 0}
