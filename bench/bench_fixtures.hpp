@@ -64,7 +64,7 @@ inline const std::vector<Sample>& recorded_samples() {
 // The default FADSC parameters with the first n of q1..q4, dq1..dq4 as fuzzy inputs (3^n rules).
 inline FadscParameters fadsc_with_inputs(int n) {
   if (n < 1 || n > 2 * kJointCount) throw std::invalid_argument("bench: 1 to 8 fuzzy inputs");
-  FadscParameters parameters = default_scenario().fadsc;
+  FadscParameters parameters = default_scenario().controllers.fadsc;
   parameters.inputs.clear();
   for (int i = 0; i < n; ++i) {
     const auto signal = i < kJointCount ? FuzzyInput::Signal::kPosition : FuzzyInput::Signal::kVelocity;

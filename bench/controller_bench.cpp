@@ -83,7 +83,7 @@ BENCHMARK(BM_ModelTerms);
 
 void BM_DscUpdate(benchmark::State& state) {
   const auto& scenario = scara::bench::default_scenario();
-  scara::DscController controller(scenario.dsc);
+  scara::DscController controller(scenario.controllers.dsc);
   controller.configure(scenario.control_period_s);
   run_controller(state, controller);
 }
@@ -91,7 +91,7 @@ BENCHMARK(BM_DscUpdate);
 
 void BM_FadscUpdate(benchmark::State& state) {
   const auto& scenario = scara::bench::default_scenario();
-  scara::FadscController controller(scenario.fadsc);
+  scara::FadscController controller(scenario.controllers.fadsc);
   controller.configure(scenario.control_period_s);
   state.counters["rules"] = controller.rule_count();
   run_controller(state, controller);
@@ -109,7 +109,7 @@ BENCHMARK(BM_FadscUpdateInputs)->DenseRange(2, 8);
 
 void BM_FuzzyBasis(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  scara::FuzzyBasis basis(scara::bench::default_scenario().fadsc.sets, n);
+  scara::FuzzyBasis basis(scara::bench::default_scenario().controllers.fadsc.sets, n);
   Eigen::VectorXd firing(basis.rule_count());
   const auto& samples = recorded_samples();
   std::vector<double> inputs(static_cast<std::size_t>(n));

@@ -22,7 +22,7 @@ standby took over).
 Options beyond deploy/launch's common ones (given after them, they arrive here in `rest`):
   --clock lockstep|realtime     (default lockstep)
   --domain N                    DDS domain id (default: domain_id of deploy/dds/topics.yaml)
-  --standby KIND                start a standby controller of KIND (dsc|fadsc) too (repeatable)
+  --standby KIND                start a standby controller of KIND (a registered law) too (repeatable)
   --swap-at T:KIND              at sim time T s, hot-swap to a new controller of KIND (repeatable)
   --settle N                    a swapped-in standby answers N states before it asks for promotion (1000)
   --fault SPEC                  inject a fault by period (repeatable): silent:ID@P+N, nan:ID@P+N,
@@ -57,14 +57,14 @@ import types
 
 import placement
 
-KINDS = ["dsc", "fadsc"]
+import control_laws
 
 
-def parse_rest(rest):
+def parse_rest(rest, kinds):
     parser = argparse.ArgumentParser(prog="deploy/launch (multi-process)")
     parser.add_argument("--clock", default="lockstep", choices=["lockstep", "realtime"])
     parser.add_argument("--domain", type=int, default=None)
-    parser.add_argument("--standby", action="append", default=[], choices=KINDS)
+    parser.add_argument("--standby", action="append", default=[], choices=kinds)
     parser.add_argument("--swap-at", action="append", default=[], metavar="T:KIND")
     parser.add_argument("--settle", type=int, default=1000)
     parser.add_argument("--fault", action="append", default=[], metavar="SPEC")
@@ -84,9 +84,9 @@ def parse_rest(rest):
         parser.error(f"--domain: must be in 0..232, got {options.domain}")
     swaps = []
     for text in options.swap_at:
-        match = re.fullmatch(r"([0-9]*\.?[0-9]+):(dsc|fadsc)", text)
-        if not match:
-            parser.error(f"--swap-at: expected T:KIND with KIND dsc|fadsc, got '{text}'")
+        match = re.fullmatch(r"([0-9]*\.?[0-9]+):([a-z0-9_]+)", text)
+        if not match or match.group(2) not in kinds:
+            parser.error(f"--swap-at: expected T:KIND with KIND one of {', '.join(kinds)}, got '{text}'")
         swaps.append((float(match.group(1)), match.group(2)))
     options.swaps = sorted(swaps)
     for spec in options.fault:  # the nodes check it too; refuse it here before anything starts
@@ -312,8 +312,9 @@ class Proc:
 
 
 def main(args, rest, repo):
-    options = parse_rest(rest)
     build_dir = os.path.abspath(args.build_dir)
+    kinds = control_laws.names(build_dir)
+    options = parse_rest(rest, kinds)
     out = os.path.abspath(args.out or os.path.join(repo, "runs", f"dds-{options.clock}-{args.controller}-{args.trajectory}"))
     requests_dir = os.path.join(out, "swap-requests")
     # The output folder must take files before any process starts (read-only, full, not a folder):
@@ -511,7 +512,7 @@ def main(args, rest, repo):
             for path in sorted(glob.glob(os.path.join(requests_dir, "*.request.json"))):
                 request = read_json(path)
                 os.replace(path, path.replace(".request.json", ".accepted.json"))
-                if request and request.get("to") in KINDS:
+                if request and request.get("to") in kinds:
                     swap_queue.append({"at": 0.0, "to": request["to"], "source": "deploy/swap",
                                        "settle": int(request.get("settle", options.settle)),
                                        "reply": path.replace(".request.json", ".done.json")})

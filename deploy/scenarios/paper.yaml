@@ -49,6 +49,9 @@ controllers:
     sets:
       centres: [-1.25, 0.0, 1.25]
       width: 0.6
+  ctc:            # computed-torque baseline (not in the paper): K_p = w^2, K_d = 2 w, w = 200 rad/s (docs/controllers.md)
+    kp: [40000.0, 40000.0, 40000.0, 40000.0]
+    kd: [400.0, 400.0, 400.0, 400.0]
 trajectories:
   mixed_sine:                        # q_d = 0.2 sin 5t + 0.2 sin 3t + 0.2 sin t on every joint
     amplitudes: [0.2, 0.2, 0.2]

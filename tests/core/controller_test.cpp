@@ -1,7 +1,11 @@
 #include <cmath>
+#include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 
+#include "scara/controller/control_laws.hpp"
+#include "scara/controller/ctc_controller.hpp"
 #include "scara/controller/dsc_controller.hpp"
 #include "scara/controller/fadsc_controller.hpp"
 #include "scara/controller/fuzzy_basis.hpp"
@@ -72,6 +76,87 @@ TEST(Dsc, RejectsParametersOutsideThePapersConditions) {
   EXPECT_THROW(ok.configure(-0.001), std::invalid_argument);
 }
 
+TEST(Ctc, OnTheReferenceTheTorqueIsTheInverseDynamicsOfTheDesiredMotion) {
+  // e = ė = 0 ⇒ v = q̈_d and τ = M(q) q̈_d + C(q, q̇) q̇ + G: the model's inverse dynamics.
+  CtcController ctc(CtcParameters{});
+  ctc.configure(kPeriod);
+  JointReference reference = some_reference();
+  reference.acceleration << 1.0, -2.0, 0.5, 3.0;
+  JointState state;
+  state.position = reference.position;
+  state.velocity = reference.velocity;
+  const ScaraParameters model{};
+  const JointVector expected = mass_matrix(model, state.position) * reference.acceleration +
+                               coriolis_matrix(model, state.position, state.velocity) * state.velocity +
+                               gravity_vector(model);
+  EXPECT_LT((ctc.update(0.0, state, reference) - expected).norm(), 1e-9 * expected.norm());
+}
+
+TEST(Ctc, WithTheExactModelTheErrorDecaysAsTheCriticallyDampedSecondOrderLoop) {
+  // Against the analytic solution of ë + 2ω ė + ω² e = 0 from e(0) = e0, ė(0) = 0:
+  // e(t) = e0 (1 + ω t) e^{−ω t}. The plant holds each torque over 1 ms (zero-order hold) while
+  // the analytic loop is continuous, so they agree to a few per cent of e0 at ω T = 0.05.
+  Scenario scenario = test::shipped_scenario("default");
+  disable_disturbance(scenario);
+  const double omega = 50.0;
+  scenario.controllers.ctc.proportional_gain = JointVector::Constant(omega * omega);
+  scenario.controllers.ctc.derivative_gain = JointVector::Constant(2.0 * omega);
+  auto controller = make_controller("ctc", scenario);
+  ScaraPlant plant(scenario.plant);
+  JointState start;
+  start.position << 0.05, -0.04, 0.02, 0.06;  // the reference is q_d = 0: e = −q
+  plant.reset(start);
+  const JointReference still{};
+  double worst = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const double t = k * kPeriod;
+    const JointVector analytic = start.position * (1.0 + omega * t) * std::exp(-omega * t);
+    worst = std::max(worst, (plant.state().position - analytic).cwiseAbs().maxCoeff());
+    plant.step(controller->update(t, plant.state(), still), kPeriod);
+  }
+  EXPECT_LT(worst, 0.03 * start.position.cwiseAbs().maxCoeff());
+  EXPECT_LT(plant.state().position.cwiseAbs().maxCoeff(), 0.01 * start.position.cwiseAbs().maxCoeff())
+      << "after 0.2 s = 10/omega the error is below 1 % of e0 (analytic: 0.05 %)";
+}
+
+TEST(Ctc, RejectsGainsTheSampledLoopCannotHold) {
+  CtcParameters p;
+  p.proportional_gain(2) = 0.0;
+  EXPECT_THROW(CtcController{p}, std::invalid_argument);
+  p = CtcParameters{};
+  p.derivative_gain(0) = std::nan("");
+  EXPECT_THROW(CtcController{p}, std::invalid_argument);
+  p = CtcParameters{};
+  p.derivative_gain(3) = 2000.0;  // K_d T = 2 at T = 1 ms
+  CtcController at_limit{p};
+  EXPECT_THROW(at_limit.configure(kPeriod), std::invalid_argument);
+  EXPECT_NO_THROW(at_limit.configure(kPeriod / 2.0));
+}
+
+TEST(ControlLaws, EveryRegisteredLawHasOneNameAndOneWireCodeAndIsBuiltFromTheScenario) {
+  const Scenario scenario = test::shipped_scenario("default");
+  std::set<std::string> names;
+  std::set<std::int32_t> codes;
+  for (const ControlLaw& law : control_laws()) {
+    EXPECT_TRUE(names.emplace(law.name).second) << law.name;
+    EXPECT_TRUE(codes.emplace(law.wire_kind).second) << law.name;
+    EXPECT_GT(law.wire_kind, 0) << "0 means unknown on the wire";
+    EXPECT_EQ(find_control_law(law.name), &law);
+    EXPECT_EQ(find_control_law(law.wire_kind), &law);
+    const auto controller = make_controller(std::string(law.name), scenario);
+    EXPECT_EQ(controller->kind(), law.name);
+  }
+  EXPECT_EQ(names, (std::set<std::string>{"dsc", "fadsc", "ctc"}));
+  EXPECT_EQ(find_control_law("pid"), nullptr);
+  try {
+    (void)make_controller("pid", scenario);
+    ADD_FAILURE() << "an unknown law was built";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("'pid' is unknown (known: dsc, fadsc, ctc)"), std::string::npos)
+        << error.what();
+  }
+}
+
 TEST(FuzzyBasis, IsANonNegativePartitionOfUnityWithThreeToTheNRules) {
   FuzzyBasis basis(FuzzySetParameters{}, 4);
   ASSERT_EQ(basis.rule_count(), 81);
@@ -140,7 +225,7 @@ TEST(Fadsc, AdaptiveLawMovesTheWeightsByEquation36) {
 }
 
 TEST(Fadsc, UpdateAllocatesNothing) {
-  for (const char* kind : {"dsc", "fadsc"}) {
+  for (const std::string& kind : control_law_names()) {
     const Scenario scenario = test::shipped_scenario("default");
     auto controller = make_controller(kind, scenario);
     const JointState state = some_state();

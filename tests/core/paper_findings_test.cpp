@@ -48,7 +48,7 @@ TEST(DefaultScenario, EachOfTheThreeChangesIsNeeded) {
 
   Scenario no_drive = base;  // change 1 undone
   no_drive.plant.model.drive_inertia(3) = 0.0;
-  no_drive.dsc.nominal_model.drive_inertia(3) = 0.0;
+  no_drive.controllers.dsc.nominal_model.drive_inertia(3) = 0.0;
   const LoopResult diverging = test::run_scenario(no_drive, "fadsc", 1);
   // Its commands leave loop.command_torque_bound within a few periods: rejected, so the
   // command-loss policy stops the arm safely (docs/loop-decisions.md) before the state diverges.
@@ -59,11 +59,11 @@ TEST(DefaultScenario, EachOfTheThreeChangesIsNeeded) {
   EXPECT_LT(stopped_at, 0.1);
 
   Scenario strong_leakage = base;  // change 2 undone
-  strong_leakage.fadsc.leakage = 15.0;
+  strong_leakage.controllers.fadsc.leakage = 15.0;
   EXPECT_GT(test::run_scenario(strong_leakage, "fadsc", 1).metrics.mape()(2), 3.0 * reference.metrics.mape()(2));
 
   Scenario slow_learning = base;  // change 3 undone
-  slow_learning.fadsc.adaptation_gain = 200.0;
+  slow_learning.controllers.fadsc.adaptation_gain = 200.0;
   EXPECT_GT(test::run_scenario(slow_learning, "fadsc", 1).metrics.mape()(2), 3.0 * reference.metrics.mape()(2));
 }
 

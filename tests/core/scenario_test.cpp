@@ -54,12 +54,12 @@ TEST(Scenario, PaperScenarioHoldsThePapersNumbers) {
   EXPECT_DOUBLE_EQ(s.plant.friction.static_(3), 100.0);
   EXPECT_DOUBLE_EQ(s.plant.friction.stribeck_velocity(2), 0.15);
   EXPECT_DOUBLE_EQ(s.plant.uncertainty.inertia_fraction, 0.2);
-  EXPECT_DOUBLE_EQ(s.fadsc.second_surface_gain, 50.0);
-  EXPECT_DOUBLE_EQ(s.fadsc.leakage, 15.0);
-  EXPECT_DOUBLE_EQ(s.fadsc.adaptation_gain, 200.0);
-  EXPECT_DOUBLE_EQ(s.fadsc.filter_time_constant, 0.01);
+  EXPECT_DOUBLE_EQ(s.controllers.fadsc.second_surface_gain, 50.0);
+  EXPECT_DOUBLE_EQ(s.controllers.fadsc.leakage, 15.0);
+  EXPECT_DOUBLE_EQ(s.controllers.fadsc.adaptation_gain, 200.0);
+  EXPECT_DOUBLE_EQ(s.controllers.fadsc.filter_time_constant, 0.01);
   EXPECT_DOUBLE_EQ(s.trajectories.triangle.slope(2), 0.16);
-  EXPECT_EQ(s.fadsc.inputs.size(), 4u);
+  EXPECT_EQ(s.controllers.fadsc.inputs.size(), 4u);
   EXPECT_EQ(s.plant.model.drive_inertia, JointVector::Zero());
 }
 
@@ -67,8 +67,8 @@ TEST(Scenario, DefaultDiffersFromThePaperInExactlyTheThreeDocumentedValues) {
   Scenario changed = test::shipped_scenario("default");
   const Scenario paper = test::shipped_scenario("paper");
   EXPECT_DOUBLE_EQ(changed.plant.model.drive_inertia(3), 0.05);
-  EXPECT_DOUBLE_EQ(changed.fadsc.leakage, 0.1);
-  EXPECT_DOUBLE_EQ(changed.fadsc.adaptation_gain, 3e4);
+  EXPECT_DOUBLE_EQ(changed.controllers.fadsc.leakage, 0.1);
+  EXPECT_DOUBLE_EQ(changed.controllers.fadsc.adaptation_gain, 3e4);
   // Undo the three changes: the scenario files must then be the same apart from name/description.
   std::string text = read_text(test::scenario_path("default"));
   std::string literal = read_text(test::scenario_path("paper"));
@@ -102,6 +102,11 @@ TEST(ScenarioValidation, NamesTheFileKeyAndRule) {
   expect_rejected(variant("filter", "u: 0.01        # filter coefficient", "u: 0.6667"), "controllers.dsc.u", "2/3");
   expect_rejected(variant("gain", "c2: 50.0", "c2: -50.0"), "controllers.dsc.c2", "> 0");
   expect_rejected(variant("period", "control_period_s: 0.001", "control_period_s: 0"), "control_period_s", "> 0");
+  expect_rejected(variant("ctc_kd", "kd: [400.0, 400.0, 400.0, 400.0]", "kd: [400.0, 400.0, 400.0, 2500.0]"),
+                  "controllers.ctc", "kd[3] must satisfy kd T < 2");
+  expect_rejected(variant("ctc_kp", "kp: [40000.0, 40000.0, 40000.0, 40000.0]", "kp: [40000.0, 0.0, 40000.0, 40000.0]"),
+                  "controllers.ctc.kp[1]", "> 0");
+  expect_rejected(variant("ctc_missing", "  ctc:", "  ctc_gone:"), "controllers.ctc_gone", "unknown key (known here: ctc, dsc, fadsc)");
   expect_rejected(variant("missing", "  gravity: 9.81\n", ""), "model.gravity", "required");
   expect_rejected(variant("list", "static: [19.0, 19.0, 9.5, 100.0]", "static: [19.0, 19.0, 9.5]"),
                   "plant.friction.static", "list of 4 numbers");

@@ -2,6 +2,7 @@
 // the Fast DDS plant, trajgen and monitor (docs/interop.md). Same options as scara_controller, plus
 // the standby role of the hot swap: --role standby, promoted by SIGUSR1.
 #include <atomic>
+#include "scara/controller/control_laws.hpp"
 #include <chrono>
 #include <csignal>
 #include <fstream>
@@ -36,7 +37,8 @@ void add_options(CLI::App& app, CycloneCli& o) {
   app.add_option("--qos-profiles", o.qos_profiles,
                  "the XML QoS profiles the topics config names (default: fastdds_profiles.xml beside it)")
       ->check(CLI::ExistingFile);
-  app.add_option("--kind", o.options.kind, "dsc or fadsc")->check(CLI::IsMember({"dsc", "fadsc"}));
+  app.add_option("--kind", o.options.kind, "control law: " + scara::control_law_list(" | "))
+      ->check(CLI::IsMember(scara::control_law_names()));
   app.add_option("--id", o.options.controller_id, "controller id carried by every command")
       ->check(CLI::Range(0, 1 << 30));
   app.add_option("--expect-command-readers", o.options.expect_command_readers, "command readers to wait for")

@@ -1,3 +1,4 @@
+#include "scara/controller/control_laws.hpp"
 #include "cyclone_controller.hpp"
 
 #include "conversions.hpp"
@@ -31,6 +32,7 @@ CycloneControllerNode::CycloneControllerNode(const Scenario& scenario, const dds
       options_(std::move(options)),
       command_qos_(profiles.writer(config_.command.writer_profile)),
       controller_(make_controller(options_.kind, scenario_)),
+      wire_kind_(control_law(options_.kind).wire_kind),
       period_s_(scenario_.control_period_s) {
   if (options_.ownership_strength) command_qos_.strength = *options_.ownership_strength;
   if (options_.role == Role::kStandby && !command_qos_.exclusive) writing_ = false;
@@ -163,7 +165,7 @@ void CycloneControllerNode::write_status_locked(double sim_time_s) {
   status_msg_.sim_time_s = sim_time_s;
   status_msg_.send_time_ns = dds::monotonic_ns();
   status_msg_.controller_id = options_.controller_id;
-  status_msg_.kind = options_.kind == "dsc" ? 1 : 2;
+  status_msg_.kind = wire_kind_;
   status_msg_.states_received = pairing_.states_received();
   status_msg_.commands_sent = commands_sent_;
   status_msg_.reference_waits = pairing_.reference_waits();

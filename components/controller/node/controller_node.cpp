@@ -1,3 +1,4 @@
+#include "scara/controller/control_laws.hpp"
 #include "controller_node.hpp"
 
 #include <limits>
@@ -48,6 +49,7 @@ ControllerNode::ControllerNode(const Scenario& scenario, const dds::DdsConfig& c
       config_(config),
       options_(std::move(options)),
       controller_(make_controller(options_.kind, scenario_)),
+      wire_kind_(control_law(options_.kind).wire_kind),
       period_s_(scenario_.control_period_s) {
   controller_->reset();
   state_listener_ = std::make_unique<StateListener>(*this);
@@ -103,7 +105,7 @@ void ControllerNode::write_status_locked(double sim_time_s) {
   status_msg_.sim_time_s(sim_time_s);
   status_msg_.send_time_ns(dds::monotonic_ns());
   status_msg_.controller_id(options_.controller_id);
-  status_msg_.kind(options_.kind == "dsc" ? 1 : 2);
+  status_msg_.kind(wire_kind_);
   status_msg_.states_received(pairing_.states_received());
   status_msg_.commands_sent(commands_sent_);
   status_msg_.reference_waits(pairing_.reference_waits());

@@ -71,6 +71,7 @@ class ControllerNode {
   dds::DdsConfig config_;
   Options options_;
   std::unique_ptr<TrackingController> controller_;
+  std::int32_t wire_kind_ = 0;  // ControllerStatus.kind (the registry's code for options_.kind)
   double period_s_;
 
   mutable std::mutex mutex_;  // guards everything below

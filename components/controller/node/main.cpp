@@ -1,6 +1,7 @@
 // scara_controller: a DSC or FADSC tracking controller on DDS; answers each state with a torque.
 // Built on the node skeleton (scara/dds/node_main.hpp): configure → activate → run → stop.
 #include <chrono>
+#include "scara/controller/control_laws.hpp"
 #include <string>
 #include <thread>
 
@@ -21,7 +22,8 @@ struct ControllerCli {
 
 void add_controller_options(CLI::App& app, ControllerCli& o) {
   scara::dds::add_common_options(app, o.common, {true, true, true});
-  app.add_option("--kind", o.node.kind, "dsc or fadsc")->check(CLI::IsMember({"dsc", "fadsc"}));
+  app.add_option("--kind", o.node.kind, "control law: " + scara::control_law_list(" | "))
+      ->check(CLI::IsMember(scara::control_law_names()));
   app.add_option("--id", o.node.controller_id, "controller id carried by every command")->check(CLI::Range(0, 1 << 30));
   app.add_option("--expect-command-readers", o.node.expect_command_readers, "command readers to wait for")
       ->check(CLI::NonNegativeNumber);

@@ -15,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include "scara/controller/control_laws.hpp"
 
 #include "scara/inproc/closed_loop.hpp"
 #include "scara/monitor/report.hpp"
@@ -54,7 +55,7 @@ Swap parse_swap(const std::string& text) {
   }
   if (!(swap.at_s >= 0.0) || !std::isfinite(swap.at_s)) fail("T must be finite and >= 0");
   swap.kind = text.substr(colon + 1);
-  if (swap.kind != "dsc" && swap.kind != "fadsc") fail("KIND must be dsc or fadsc");
+  if (scara::find_control_law(swap.kind) == nullptr) fail("KIND must be one of " + scara::control_law_list());
   return swap;
 }
 
@@ -150,10 +151,10 @@ int main(int argc, char** argv) {
   Options o;
   app.add_option("--scenario", o.scenario, "scenario name (in --scenario-dir) or path to a .yaml");
   app.add_option("--scenario-dir", o.scenario_dir, "folder of scenario files");
-  app.add_option("--controller", o.controller, "the active controller: dsc or fadsc (id 1)")
-      ->check(CLI::IsMember({"dsc", "fadsc"}));
-  app.add_option("--standby", o.standbys, "a standby controller, dsc or fadsc (ids 2..; repeatable)")
-      ->check(CLI::IsMember({"dsc", "fadsc"}));
+  app.add_option("--controller", o.controller, "the active controller (id 1): " + scara::control_law_list(" | "))
+      ->check(CLI::IsMember(scara::control_law_names()));
+  app.add_option("--standby", o.standbys, "a standby controller (ids 2..; repeatable): " + scara::control_law_list(" | "))
+      ->check(CLI::IsMember(scara::control_law_names()));
   app.add_option("--swap-at", o.swaps, "T:KIND: a KIND controller joins at sim time T and takes over once settled "
                                        "(repeatable)");
   app.add_option("--settle", o.settle, "periods a swapped-in controller answers before it asks for promotion")
@@ -166,7 +167,17 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"on", "off"}));
   app.add_flag("--quiet", o.quiet, "print nothing on success");
   app.add_option("--set", o.overrides, "override a scenario value: dotted.key=value (repeatable)");
+  bool list_laws = false;
+  app.add_flag("--list-control-laws", list_laws,
+               "print every registered control law, one per line: name, tab, what it is (the launcher's list)");
   CLI11_PARSE(app, argc, argv);
+  if (list_laws) {
+    for (const scara::ControlLaw& law : scara::control_laws()) {
+      std::printf("%.*s\t%.*s\n", static_cast<int>(law.name.size()), law.name.data(), static_cast<int>(law.title.size()),
+                  law.title.data());
+    }
+    return 0;
+  }
   try {
     return run(o);
   } catch (const std::exception& error) {

@@ -2,17 +2,21 @@
 //
 // Runs DSC and FADSC on trajectories 1 and 2, with and without disturbance (friction and model
 // uncertainty), for each scenario given, and prints markdown tables side by side with the
-// paper's numbers and the FADSC/DSC ratios. The ratios compare like with like whichever way the
+// paper's numbers and the FADSC/DSC ratios; under each, every registered control law (the
+// computed-torque baseline too) on the same run. The ratios compare like with like whichever way the
 // paper's IAE column is read (∫|e|dt or its time average differ by the same factor T_run).
 
 #include <array>
 #include <cstdio>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "scara/controller/control_laws.hpp"
 #include "scara/inproc/closed_loop.hpp"
 #include "scara/scenario/factory.hpp"
 #include "scara/scenario/scenario.hpp"
@@ -47,6 +51,38 @@ std::string cell(const scara::LoopResult& r, double value) {
   return text;
 }
 
+struct KnownRun {
+  std::string_view law;
+  const scara::LoopResult* result;
+};
+
+// Every registered control law (scara/controller/control_laws.hpp) on the same run, MAPE and
+// IAE/T per joint: the paper's two and any baseline beside them (ctc). Runs already made for the
+// paper's table are reused.
+void print_every_law(const scara::Scenario& scenario, int trajectory, const std::vector<KnownRun>& known) {
+  std::vector<std::pair<std::string_view, scara::LoopResult>> rows;
+  for (const scara::ControlLaw& law : scara::control_laws()) {
+    const KnownRun* done = nullptr;
+    for (const KnownRun& k : known) {
+      if (k.law == law.name) done = &k;
+    }
+    rows.emplace_back(law.name, done != nullptr ? *done->result : run(scenario, std::string(law.name), trajectory));
+  }
+  std::printf("\nEvery registered control law on this run (MAPE / IAE/T per joint; † diverged):\n\n| law |");
+  for (int j = 1; j <= scara::kJointCount; ++j) std::printf(" MAPE %d |", j);
+  for (int j = 1; j <= scara::kJointCount; ++j) std::printf(" IAE/T %d |", j);
+  std::printf("\n|---|");
+  for (int j = 0; j < 2 * scara::kJointCount; ++j) std::printf("---|");
+  std::printf("\n");
+  for (const auto& [name, r] : rows) {
+    std::printf("| %.*s |", static_cast<int>(name.size()), name.data());
+    const scara::JointVector mean = r.metrics.iae_mean();
+    for (int j = 0; j < scara::kJointCount; ++j) std::printf(" %s |", cell(r, r.metrics.mape()(j)).c_str());
+    for (int j = 0; j < scara::kJointCount; ++j) std::printf(" %s |", cell(r, mean(j)).c_str());
+    std::printf("\n");
+  }
+}
+
 void print_table(const scara::Scenario& scenario, int trajectory, bool disturbance) {
   const PaperColumns& paper = trajectory == 1 ? kPaperTable2 : kPaperTable3;
   const scara::LoopResult dsc = run(scenario, "dsc", trajectory);
@@ -70,6 +106,7 @@ void print_table(const scara::Scenario& scenario, int trajectory, bool disturban
                 cell(fadsc, fadsc_mean(j)).c_str(), paper.fadsc_mape[j], paper.fadsc_iae[j], mape_ratio,
                 paper.fadsc_mape[j] / paper.dsc_mape[j], iae_ratio, paper.fadsc_iae[j] / paper.dsc_iae[j]);
   }
+  print_every_law(scenario, trajectory, {{"dsc", &dsc}, {"fadsc", &fadsc}});
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // scara_monitor: records the distributed loop; writes report.json and trace.csv.
 // Built on the node skeleton (scara/dds/node_main.hpp): configure → activate → run → stop.
 #include <filesystem>
+#include "scara/controller/control_laws.hpp"
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -27,7 +28,7 @@ void add_monitor_options(CLI::App& app, MonitorCli& o) {
   app.add_option("--out", n.out_dir, "output folder for report.json and trace.csv")
       ->each([&o](const std::string&) { o.out_given = true; });
   app.add_option("--controller", n.run.controller, "controller kind (for the report)")
-      ->check(CLI::IsMember({"dsc", "fadsc"}));
+      ->check(CLI::IsMember(scara::control_law_names()));
   app.add_option("--trajectory", n.run.trajectory, "trajectory (for the report)")->check(CLI::IsMember({1, 2}));
   app.add_option("--final-timeout", n.final_timeout_s, "seconds to wait for stragglers after the plant ends")
       ->check(CLI::PositiveNumber);

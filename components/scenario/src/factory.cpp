@@ -2,20 +2,12 @@
 
 #include <stdexcept>
 
-#include "scara/controller/dsc_controller.hpp"
-#include "scara/controller/fadsc_controller.hpp"
+#include "scara/controller/control_laws.hpp"
 
 namespace scara {
 
 std::unique_ptr<TrackingController> make_controller(const std::string& kind, const Scenario& scenario) {
-  std::unique_ptr<TrackingController> controller;
-  if (kind == "dsc") {
-    controller = std::make_unique<DscController>(scenario.dsc);
-  } else if (kind == "fadsc") {
-    controller = std::make_unique<FadscController>(scenario.fadsc);
-  } else {
-    throw std::invalid_argument("controller kind '" + kind + "' is unknown (known: dsc, fadsc)");
-  }
+  std::unique_ptr<TrackingController> controller = control_law(kind).make(scenario.controllers);
   controller->configure(scenario.control_period_s);
   return controller;
 }

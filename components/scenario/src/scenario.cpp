@@ -26,8 +26,10 @@ class Reader {
 
   // Requires a mapping whose keys are all in `allowed`.
   void expect_keys(std::initializer_list<const char*> allowed) const {
+    expect_keys(std::set<std::string>(allowed.begin(), allowed.end()));
+  }
+  void expect_keys(const std::set<std::string>& names) const {
     if (!node_.IsMap()) fail("", "must be a mapping");
-    std::set<std::string> names(allowed.begin(), allowed.end());
     for (const auto& entry : node_) {
       const std::string key = entry.first.as<std::string>();
       if (names.count(key) == 0) {
@@ -201,25 +203,24 @@ void read_plant(const Reader& r, PlantParameters& p) {
 const auto kFilterRule = [](double v) { return std::isfinite(v) && v > 0.0 && v < 2.0 / 3.0; };
 const char* const kFilterText = "must satisfy 0 < u < 2/3 (the paper's stability condition after eq. 28)";
 
-void read_controllers(const Reader& r, Scenario& s) {
-  r.expect_keys({"dsc", "fadsc"});
-  const Reader d = r.child("dsc");
+void read_dsc(const Reader& d, Scenario& s) {
   d.expect_keys({"c1", "c2", "u"});
-  s.dsc.first_surface_gain = d.number("c1", kPositive, "must be finite and > 0");
-  s.dsc.second_surface_gain = d.number("c2", kPositive, "must be finite and > 0");
-  s.dsc.filter_time_constant = d.number("u", kFilterRule, kFilterText);
+  s.controllers.dsc.first_surface_gain = d.number("c1", kPositive, "must be finite and > 0");
+  s.controllers.dsc.second_surface_gain = d.number("c2", kPositive, "must be finite and > 0");
+  s.controllers.dsc.filter_time_constant = d.number("u", kFilterRule, kFilterText);
+}
 
-  const Reader f = r.child("fadsc");
+void read_fadsc(const Reader& f, Scenario& s) {
   f.expect_keys({"c1", "c2", "u", "m", "k", "inputs", "sets"});
-  s.fadsc.first_surface_gain = f.number("c1", kPositive, "must be finite and > 0");
-  s.fadsc.second_surface_gain = f.number("c2", kPositive, "must be finite and > 0");
-  s.fadsc.filter_time_constant = f.number("u", kFilterRule, kFilterText);
-  s.fadsc.adaptation_gain = f.number("m", kPositive, "the adaptation gain must be finite and > 0");
-  s.fadsc.leakage = f.number("k", kNonNegative, "the leakage of eq. 36 must be finite and >= 0");
-  if (2.0 * s.fadsc.leakage * s.control_period_s >= 2.0) {
+  s.controllers.fadsc.first_surface_gain = f.number("c1", kPositive, "must be finite and > 0");
+  s.controllers.fadsc.second_surface_gain = f.number("c2", kPositive, "must be finite and > 0");
+  s.controllers.fadsc.filter_time_constant = f.number("u", kFilterRule, kFilterText);
+  s.controllers.fadsc.adaptation_gain = f.number("m", kPositive, "the adaptation gain must be finite and > 0");
+  s.controllers.fadsc.leakage = f.number("k", kNonNegative, "the leakage of eq. 36 must be finite and >= 0");
+  if (2.0 * s.controllers.fadsc.leakage * s.control_period_s >= 2.0) {
     f.fail("k", "must satisfy 2 k T < 2 with T = control_period_s, or the discretised eq. 36 diverges");
   }
-  s.fadsc.inputs.clear();
+  s.controllers.fadsc.inputs.clear();
   const std::vector<std::string> inputs = f.strings("inputs");
   if (inputs.empty() || inputs.size() > 12) f.fail("inputs", "must list 1 to 12 signals");
   for (std::size_t i = 0; i < inputs.size(); ++i) {
@@ -228,12 +229,40 @@ void read_controllers(const Reader& r, Scenario& s) {
       f.fail("inputs[" + std::to_string(i) + "]",
              "unknown signal '" + inputs[i] + "' (known: q1..q4, dq1..dq4, qd1..qd4, dqd1..dqd4, e1..e4)");
     }
-    s.fadsc.inputs.push_back(*parsed);
+    s.controllers.fadsc.inputs.push_back(*parsed);
   }
   const Reader sets = f.child("sets");
   sets.expect_keys({"centres", "width"});
-  s.fadsc.sets.centres = sets.numbers("centres", 1, 9, kFinite, "must be finite");
-  s.fadsc.sets.width = sets.number("width", kPositive, "must be finite and > 0");
+  s.controllers.fadsc.sets.centres = sets.numbers("centres", 1, 9, kFinite, "must be finite");
+  s.controllers.fadsc.sets.width = sets.number("width", kPositive, "must be finite and > 0");
+}
+
+void read_ctc(const Reader& c, Scenario& s) {
+  c.expect_keys({"kp", "kd"});
+  s.controllers.ctc.proportional_gain = c.joints("kp", kPositive, "must be finite and > 0 [1/s^2]");
+  s.controllers.ctc.derivative_gain = c.joints("kd", kPositive, "must be finite and > 0 [1/s]");
+}
+
+// One reader per registered control law (scara/controller/control_laws.hpp): the `controllers:`
+// keys are the registry's names, and a law registered without a reader here is refused.
+struct LawReader {
+  const char* name;
+  void (*read)(const Reader&, Scenario&);
+};
+constexpr LawReader kLawReaders[] = {{"dsc", &read_dsc}, {"fadsc", &read_fadsc}, {"ctc", &read_ctc}};
+
+void read_controllers(const Reader& r, Scenario& s) {
+  std::set<std::string> names;
+  for (const ControlLaw& law : control_laws()) names.emplace(law.name);
+  r.expect_keys(names);
+  for (const ControlLaw& law : control_laws()) {
+    const LawReader* reader = nullptr;
+    for (const LawReader& candidate : kLawReaders) {
+      if (law.name == candidate.name) reader = &candidate;
+    }
+    if (reader == nullptr) r.fail(std::string(law.name), "is a registered control law the scenario loader cannot read");
+    reader->read(r.child(std::string(law.name)), s);
+  }
 }
 
 void read_trajectories(const Reader& r, TrajectoryParameters& t) {
@@ -334,13 +363,15 @@ Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioO
   read_model(r.child("model"), s.plant.model);
   read_plant(r.child("plant"), s.plant);
   read_controllers(r.child("controllers"), s);
-  s.dsc.nominal_model = s.plant.model;
+  s.controllers.dsc.nominal_model = s.plant.model;
+  s.controllers.ctc.nominal_model = s.plant.model;
   read_trajectories(r.child("trajectories"), s.trajectories);
   read_loop(r.child("loop"), s.loop);
   // Backstop: the cores' own validators (they cover cross-field rules too).
   if (auto error = validate(s.plant)) r.fail("plant", *error);
-  if (auto error = validate(s.dsc)) r.fail("controllers.dsc", *error);
-  if (auto error = validate(s.fadsc)) r.fail("controllers.fadsc", *error);
+  if (auto error = validate(s.controllers.dsc)) r.fail("controllers.dsc", *error);
+  if (auto error = validate(s.controllers.fadsc)) r.fail("controllers.fadsc", *error);
+  if (auto error = validate(s.controllers.ctc, s.control_period_s)) r.fail("controllers.ctc", *error);
   if (auto error = validate(s.trajectories)) r.fail("trajectories", *error);
   return s;
 }

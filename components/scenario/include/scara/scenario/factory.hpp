@@ -14,7 +14,7 @@
 
 namespace scara {
 
-// kind: "dsc" or "fadsc". Throws std::invalid_argument naming the kind otherwise. The returned
+// kind: a registered control law (scara/controller/control_laws.hpp). Throws std::invalid_argument naming the kind otherwise. The returned
 // controller is configured for the scenario's control period.
 std::unique_ptr<TrackingController> make_controller(const std::string& kind, const Scenario& scenario);
 

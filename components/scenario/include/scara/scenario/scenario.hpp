@@ -9,8 +9,7 @@
 #include <vector>
 
 #include "scara/common/types.hpp"
-#include "scara/controller/dsc_controller.hpp"
-#include "scara/controller/fadsc_controller.hpp"
+#include "scara/controller/control_laws.hpp"
 #include "scara/loop/command_loss.hpp"
 #include "scara/model/scara_model.hpp"
 #include "scara/plant/plant.hpp"
@@ -39,9 +38,8 @@ struct Scenario {
   double control_period_s = 0.001;
   double duration_s = 10.0;
   JointState initial_state;
-  PlantParameters plant;       // plant.model is also DSC's nominal model
-  DscParameters dsc;
-  FadscParameters fadsc;
+  PlantParameters plant;       // plant.model is also DSC's and CTC's nominal model
+  ControlLawParameters controllers;  // one entry per registered law (scara/controller/control_laws.hpp)
   TrajectoryParameters trajectories;
   LoopParameters loop;
 };
