@@ -1,7 +1,7 @@
 # The loop's decisions as pure cores (Eigen/std only): release schedule, arbiter, command-loss
 # policy, fault schedule. The plant node, the controller node and the in-process loop all call
 # them, so every mode makes the same decisions (docs/loop-decisions.md).
-add_library(scara_loop_core src/arbiter.cpp src/command_loss.cpp src/fault_schedule.cpp src/decision_record.cpp src/lockstep_wait.cpp
+add_library(scara_loop_core src/arbiter.cpp src/command_loss.cpp src/fault_schedule.cpp src/decision_record.cpp src/lockstep_wait.cpp src/swap_schedule.cpp
                             src/release_schedule.cpp)
 add_library(scara::loop_core ALIAS scara_loop_core)
 target_include_directories(scara_loop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -23,7 +23,8 @@ Options beyond deploy/launch's common ones (given after them, they arrive here i
   --clock lockstep|realtime     (default lockstep)
   --domain N                    DDS domain id (default: domain_id of deploy/dds/topics.yaml)
   --standby KIND                start a standby controller of KIND (a registered law) too (repeatable)
-  --swap-at T:KIND              at sim time T s, hot-swap to a new controller of KIND (repeatable)
+  --swap-at T:KIND              a controller of KIND joins at period round(T / T_s) and takes over --settle
+                                periods later, at the same period in every clock (repeatable)
   --settle N                    a swapped-in standby answers N states before it asks for promotion (1000)
   --fault SPEC                  inject a fault by period (repeatable): silent:ID@P+N, nan:ID@P+N,
                                 drop-state@P+N, drop-reference@P+N (docs/loop-decisions.md); every
@@ -88,7 +89,7 @@ def parse_rest(rest, kinds):
         if not match or match.group(2) not in kinds:
             parser.error(f"--swap-at: expected T:KIND with KIND one of {', '.join(kinds)}, got '{text}'")
         swaps.append((float(match.group(1)), match.group(2)))
-    options.swaps = sorted(swaps)
+    options.swaps = swaps  # command-line order: the ids follow it, as scara_inproc numbers them
     for spec in options.fault:  # the nodes check it too; refuse it here before anything starts
         if not re.fullmatch(r"(silent|nan):\d+@\d+\+0*[1-9]\d*|(drop-state|drop-reference)@\d+\+0*[1-9]\d*", spec):
             parser.error(f"--fault '{spec}': expected silent:ID@P+N, nan:ID@P+N, drop-state@P+N or "
@@ -364,12 +365,26 @@ def main(args, rest, repo):
     for spec in options.fault:
         faults += ["--fault", spec]  # every node knows the schedule; each applies what concerns it
 
-    def controller_command(kind, controller_id, promote_after=0):
+    def controller_command(kind, controller_id, promote_after=0, join_at=None):
         command = [binary(build_dir, "controller"), *common, *discovery, "--kind", kind, "--id", str(controller_id),
                    "--clock", options.clock, "--disturbance", args.disturbance, *overrides, *faults]
         if promote_after > 0:
             command += ["--promote-after", str(promote_after)]
+        if join_at is not None:
+            command += ["--join-at", repr(join_at)]
         return command
+
+    # Scripted swaps (--swap-at T:KIND) are periods, not wall-clock moments (loop/swap_schedule.hpp):
+    # their controllers start with the others and answer from period round(T / T_s); the plant
+    # requests the promotion S periods later, so the swap happens at the same period in every
+    # clock (lockstep holds the join period until the new controller has answered it). They take
+    # the ids after the initial ones, as scara_inproc numbers them; the old active stays as a
+    # standby, as in-process.
+    scripted = [{"at": t, "to": kind, "to_id": ids[len(initial) + i], "settle": options.settle, "source": "--swap-at"}
+                for i, (t, kind) in enumerate(options.swaps) if len(initial) + i < len(ids)]
+    if len(scripted) < len(options.swaps):
+        sys.exit(f"deploy/launch: {len(initial) + len(options.swaps)} controllers (with --swap-at) but only "
+                 f"{len(ids)} accepted ids in {topics}")
 
     monitor_cmd = [binary(build_dir, "monitor"), *common, "--out", out, "--controller", args.controller,
                    "--trajectory", str(args.trajectory), "--clock", options.clock,
@@ -384,6 +399,8 @@ def main(args, rest, repo):
                                                  else len(initial)),
                  "--active-controller", str(ids[0]),
                  "--launched-controllers", ",".join(str(i) for i in ids[:len(initial)]), *overrides, *faults]
+    for swap in scripted:
+        plant_cmd += ["--scheduled-swap", f"{swap['to_id']}:{swap['at']!r}:{swap['settle']}"]
     if args.duration is not None:
         plant_cmd += ["--duration", repr(args.duration)]
         monitor_cmd += ["--duration", repr(args.duration)]  # its live view's period count
@@ -457,7 +474,7 @@ def main(args, rest, repo):
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     codes = {}
-    swap_queue = [{"at": t, "to": kind, "source": "--swap-at", "settle": options.settle} for t, kind in options.swaps]
+    swap_queue = []  # deploy/swap requests, started when they arrive
     current_swap = None
     plant_lost = False  # the plant ended without its final report: nobody waits for it
     try:
@@ -466,6 +483,9 @@ def main(args, rest, repo):
         for index, kind in enumerate(initial):
             start("controller" if index == 0 else f"controller-{ids[index]}", controller_command(kind, ids[index]),
                   kind, ids[index], standby=index > 0)
+        for swap in scripted:
+            start(f"controller-{swap['to_id']}", controller_command(swap["to"], swap["to_id"], join_at=swap["at"]),
+                  swap["to"], swap["to_id"], standby=True)
         plant = start("plant", plant_cmd)
         print(f"deploy/launch: domain {domain}, clock {options.clock}, {duration} s; "
               f"active controller id {ids[0]} ({args.controller})"
@@ -631,6 +651,7 @@ def main(args, rest, repo):
             if current_swap.get("reply"):
                 write_json(current_swap["reply"], summary)
         write_pids()
+        swaps_done = scripted_outcomes(scripted, read_json(plant_status) or {}) + swaps_done
         merge_report(out, plant_status, controllers, swaps_done, failures, interrupted)
         for s, handler in previous.items():
             signal.signal(s, handler)
@@ -656,6 +677,18 @@ def main(args, rest, repo):
                   file=sys.stderr)
         return 1
     return 0
+
+
+def scripted_outcomes(scripted, live):
+    """The launcher's view of each --swap-at: done when the plant's record has a swap to its id."""
+    outcomes = []
+    for swap in scripted:
+        event = next((e for e in live.get("events", []) if e.get("to") == swap["to_id"]), None)
+        outcome = {**swap, "result": "done" if event else "not done: no swap to this id in the plant's record"}
+        if event:
+            outcome.update(by=event.get("kind"), period=event.get("period"), from_id=event.get("from"))
+        outcomes.append(outcome)
+    return outcomes
 
 
 def merge_report(out, plant_status, controllers, swaps_done, failures, interrupted):

@@ -25,3 +25,6 @@ scara_add_test(lockstep_faults_test SOURCES lockstep_faults_test.cpp LIBS ${SCAR
 scara_add_test(sender_threads_test SOURCES sender_threads_test.cpp LIBS scara::dds_common LABELS dds TIMEOUT 60)
 # The shutdown watchdog of every node (docs/deployment.md "Bounded shutdown"); no DDS traffic.
 scara_add_test(shutdown_test SOURCES shutdown_test.cpp LIBS scara::dds_common LABELS dds TIMEOUT 60)
+# Hot swap as a first-class operation: scripted swaps at a fixed period, deploy/swap (domains 120..129).
+scara_add_test(swap_test SOURCES swap_test.cpp LIBS ${SCARA_DDS_TEST_LIBS} LABELS dds TIMEOUT 300 SERIAL
+               DEPENDS ${SCARA_NODES} scara_inproc)

@@ -4,3 +4,4 @@ scara_add_test(command_loss_test SOURCES command_loss_test.cpp LIBS scara::loop_
 scara_add_test(release_schedule_test SOURCES release_schedule_test.cpp LIBS scara::loop_core LABELS core)
 scara_add_test(fault_schedule_test SOURCES fault_schedule_test.cpp LIBS scara::loop_core LABELS core)
 scara_add_test(lockstep_wait_test SOURCES lockstep_wait_test.cpp LIBS scara::loop_core LABELS core)
+scara_add_test(swap_schedule_test SOURCES swap_schedule_test.cpp LIBS scara::loop_core LABELS core)

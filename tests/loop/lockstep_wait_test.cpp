@@ -39,6 +39,25 @@ TEST(LockstepWait, ARegisteredControllerIsExpectedFromThenOn) {
   EXPECT_FALSE(wait.complete(arbiter, none));
 }
 
+TEST(LockstepWait, AScriptedSwapsControllerIsWaitedForFromItsJoinPeriodOnly) {
+  Arbiter arbiter(params());
+  LockstepWait wait(params(), {1});
+  wait.join(3, 2);
+  const FaultSchedule none;
+  arbiter.open_period(1, 0);
+  arbiter.offer({1, 1, JointVector::Zero(), 0});
+  EXPECT_FALSE(wait.expects(arbiter, none, 3, 1));
+  EXPECT_TRUE(wait.complete(arbiter, none)) << "before its join period 3 is not waited for";
+  arbiter.close_period();
+  arbiter.open_period(2, 0);
+  arbiter.offer({1, 2, JointVector::Zero(), 0});
+  EXPECT_TRUE(wait.expects(arbiter, none, 3, 2));
+  EXPECT_FALSE(wait.complete(arbiter, none)) << "period 2 is held until the joining controller answers";
+  arbiter.offer({3, 2, JointVector::Zero(), 0});
+  EXPECT_TRUE(wait.complete(arbiter, none));
+  EXPECT_THROW(wait.join(9, 0), std::invalid_argument);
+}
+
 TEST(LockstepWait, TheFaultScheduleSaysWhoWillNotAnswer) {
   Arbiter arbiter(params());
   LockstepWait wait(params(), {1, 2});

@@ -1,9 +1,9 @@
-#include "scara/controller/control_laws.hpp"
 #include "cyclone_controller.hpp"
 
 #include "conversions.hpp"
 #include "scara/dds/clock.hpp"
 #include "scara/dds/signals.hpp"
+#include "scara/controller/control_laws.hpp"
 #include "scara/scenario/factory.hpp"
 
 #include <chrono>

@@ -1,4 +1,3 @@
-#include "scara/controller/control_laws.hpp"
 #include "controller_node.hpp"
 
 #include <limits>
@@ -7,6 +6,8 @@
 
 #include "conversions.hpp"
 #include "scara/dds/clock.hpp"
+#include "scara/controller/control_laws.hpp"
+#include "scara/loop/swap_schedule.hpp"
 #include "scara/scenario/factory.hpp"
 #include "scara_msgsPubSubTypes.h"
 
@@ -52,6 +53,9 @@ ControllerNode::ControllerNode(const Scenario& scenario, const dds::DdsConfig& c
       wire_kind_(control_law(options_.kind).wire_kind),
       period_s_(scenario_.control_period_s) {
   controller_->reset();
+  // A scripted swap's controller joins at J (loop/swap_schedule.hpp): states before J are not
+  // answered, as if already done, so its first update() is at J, as in the in-process loop.
+  if (const std::int64_t join = loop::join_period(options_.join_at_s, period_s_); join > 0) pairing_.answered(join - 1);
   state_listener_ = std::make_unique<StateListener>(*this);
   reference_listener_ = std::make_unique<ReferenceListener>(*this);
   participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_controller");

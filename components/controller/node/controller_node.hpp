@@ -41,6 +41,7 @@ struct Options {
   int status_every = 500;          // periods between ControllerStatus samples
   bool realtime = false;           // the loop runs on the realtime clock: the state reader uses its realtime profile
   loop::FaultSchedule faults;      // injected faults (the ones that concern this controller are applied)
+  double join_at_s = 0.0;          // a scripted swap's controller: answers states from period round(T / T_s) on
 };
 
 class ControllerNode {

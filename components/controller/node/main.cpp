@@ -29,6 +29,10 @@ void add_controller_options(CLI::App& app, ControllerCli& o) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--discovery-timeout", o.node.discovery_timeout_s, "seconds to wait for the plant and monitor")
       ->check(CLI::PositiveNumber);
+  app.add_option("--join-at", o.node.join_at_s,
+                 "a scripted swap's controller: answer states from period round(T / T_s) on, none before "
+                 "(docs/deployment.md; the plant requests the promotion)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--promote-after", o.promote_after,
                  "hot swap: once this many states are answered, ask the plant to make this controller active "
                  "(0: never; a standby or the initial active)");

@@ -18,6 +18,7 @@
 #include "scara/controller/control_laws.hpp"
 
 #include "scara/inproc/closed_loop.hpp"
+#include "scara/loop/swap_schedule.hpp"
 #include "scara/monitor/report.hpp"
 #include "scara/scenario/factory.hpp"
 #include "scara/scenario/scenario.hpp"
@@ -117,8 +118,9 @@ int run(const Options& o) {
   for (const std::string& kind : o.standbys) add(kind, 0, -1);
   for (const std::string& text : o.swaps) {
     const Swap swap = parse_swap(text);
-    const auto join = static_cast<std::int64_t>(std::llround(swap.at_s / period_s));
-    add(swap.kind, join, join + o.settle);
+    const scara::loop::ScheduledSwap periods_of = scara::loop::schedule_swap(
+        static_cast<std::int32_t>(controllers.size() + 1), swap.at_s, o.settle, period_s);
+    add(swap.kind, periods_of.join_period, periods_of.promote_period);
   }
   const scara::LoopDecisions decisions =
       scara::make_loop_decisions(scenario, controllers, scara::loop::FaultSchedule::parse(o.faults));

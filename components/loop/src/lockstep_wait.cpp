@@ -14,6 +14,13 @@ LockstepWait::LockstepWait(const ArbiterParameters& parameters, const std::vecto
   }
 }
 
+void LockstepWait::join(std::int32_t id, std::int64_t first_period) {
+  const int i = index_of(id);
+  if (i < 0) throw std::invalid_argument("scheduled swap: id " + std::to_string(id) + " is not an accepted id");
+  launched_[static_cast<std::size_t>(i)] = true;
+  first_period_[static_cast<std::size_t>(i)] = first_period;
+}
+
 int LockstepWait::index_of(std::int32_t id) const noexcept {
   for (std::size_t i = 0; i < ids_.size(); ++i) {
     if (ids_[i] == id) return static_cast<int>(i);
@@ -26,7 +33,8 @@ bool LockstepWait::expects(const Arbiter& arbiter, const FaultSchedule& faults, 
   const int i = index_of(id);
   if (i < 0) return false;
   const auto index = static_cast<std::size_t>(i);
-  return (launched_[index] || arbiter.registered(id)) && !dead_[index] && faults.delivers_valid_answer(id, period);
+  return ((launched_[index] && period >= first_period_[index]) || arbiter.registered(id)) && !dead_[index] &&
+         faults.delivers_valid_answer(id, period);
 }
 
 bool LockstepWait::complete(const Arbiter& arbiter, const FaultSchedule& faults) const noexcept {

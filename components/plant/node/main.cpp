@@ -85,6 +85,9 @@ void add_plant_options(CLI::App& app, PlantCli& o) {
   app.add_option("--launched-controllers", n.launched_controller_ids,
                  "lockstep: the controller ids launched with the plant, waited for every period (default: the active)")
       ->delimiter(',');
+  app.add_option("--scheduled-swap", n.scheduled_swap_specs,
+                 "ID:T:SETTLE: controller ID joins at period round(T / T_s) (lockstep waits for it from there) and "
+                 "the plant requests its promotion SETTLE periods later (repeatable; loop/swap_schedule.hpp)");
   app.add_option("--wake-early-us", o.wake_early_us,
                  "realtime: sleep until this many microseconds before each release, then spin to it (0: sleep only)")
       ->check(CLI::Range(0.0, 500.0));

@@ -104,6 +104,11 @@ Options resolved(Options options, const dds::DdsConfig& config, const Scenario& 
   if (options.initial_active_id < 0) options.initial_active_id = options.accepted_controller_ids.front();
   if (options.launched_controller_ids.empty()) options.launched_controller_ids = {options.initial_active_id};
   options.faults.check_controllers(options.accepted_controller_ids);
+  options.scheduled_swaps.clear();
+  for (const std::string& spec : options.scheduled_swap_specs) {
+    options.scheduled_swaps.push_back(loop::parse_scheduled_swap(spec, scenario.control_period_s));
+  }
+  loop::check_scheduled_swaps(options.scheduled_swaps, options.initial_active_id);
   return options;
 }
 
@@ -124,6 +129,7 @@ PlantNode::PlantNode(const Scenario& scenario, const dds::DdsConfig& config, Opt
       periods_(period_count(options_.duration_s, scenario_.control_period_s)),
       realtime_(options_.clock == ClockMode::kRealtime) {
   latency_ns_.assign(static_cast<std::size_t>(periods_), -1);
+  for (const loop::ScheduledSwap& swap : options_.scheduled_swaps) lockstep_wait_.join(swap.controller_id, swap.join_period);
 
   listener_ = std::make_unique<CommandListener>(*this);
   monitor_listener_ = std::make_unique<MonitorListener>(*this);
@@ -326,6 +332,9 @@ RunFigures PlantNode::run() {
     drain_answers();
     const std::int32_t asked = requested_active_.exchange(-1, std::memory_order_acq_rel);
     if (asked >= 0) arbiter_.request_promotion(asked);  // pending in the arbiter until it takes effect
+    for (const loop::ScheduledSwap& swap : options_.scheduled_swaps) {  // as the in-process loop's promote_at
+      if (swap.promote_period == k) arbiter_.request_promotion(swap.controller_id);
+    }
     const std::int32_t before = arbiter_.active();
     const std::int64_t send_ns = dds::monotonic_ns();
     if (arbiter_.open_period(k, send_ns)) publish_arbitration(arbiter_.active(), before, static_cast<std::uint64_t>(k), 1);

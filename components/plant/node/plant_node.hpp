@@ -35,6 +35,7 @@
 #include "scara/loop/decision_record.hpp"
 #include "scara/loop/fault_schedule.hpp"
 #include "scara/loop/lockstep_wait.hpp"
+#include "scara/loop/swap_schedule.hpp"
 #include "scara/plant/plant.hpp"
 #include "scara/scenario/scenario.hpp"
 #include "scara_msgs.h"
@@ -57,6 +58,8 @@ struct Options {
   std::int32_t initial_active_id = -1;  // -1: the first accepted id
   std::vector<std::int32_t> launched_controller_ids;  // lockstep: the ids to wait for from period 0 (empty: the active)
   loop::FaultSchedule faults;           // lockstep: answers the schedule silences are not waited for
+  std::vector<std::string> scheduled_swap_specs;  // --scheduled-swap ID:T:SETTLE (loop/swap_schedule.hpp)
+  std::vector<loop::ScheduledSwap> scheduled_swaps;  // resolved from the specs with the scenario's period
   double wake_early_s = 0.0;            // realtime: sleep until this long before each release, then spin
   int slip_after_periods = 2;           // realtime: re-anchor the schedule when woken this many periods late (0: never)
 };

@@ -3,8 +3,9 @@
 /// so a lockstep run over DDS makes exactly the in-process loop's decisions.
 ///
 /// Period k may close once every controller *expected* for k has an accepted answer to k in the
-/// arbiter. Expected: launched with the plant or registered by an earlier accepted answer, not
-/// found dead, and the fault schedule lets it deliver a valid answer to k. A controller is dead
+/// arbiter. Expected: launched with the plant (from period 0, or from its join period J for a
+/// scripted swap, loop/swap_schedule.hpp) or registered by an earlier accepted answer, not found
+/// dead, and the fault schedule lets it deliver a valid answer to k. A controller is dead
 /// when the watchdog expired while the loop waited for it (expire()); it is expected again as soon
 /// as anything arrives from it (heard_from()). Pure: the watchdog's time is the caller's.
 
@@ -23,6 +24,10 @@ class LockstepWait {
   /// does not accept, naming it.
   LockstepWait(const ArbiterParameters& parameters, const std::vector<std::int32_t>& launched);
 
+  /// A scripted swap's controller: launched, and expected from `first_period` on (not before).
+  /// Throws std::invalid_argument for an id the arbiter does not accept, naming it.
+  void join(std::int32_t id, std::int64_t first_period);
+
   /// Is controller `id` expected to answer `period`?
   bool expects(const Arbiter& arbiter, const FaultSchedule& faults, std::int32_t id, std::int64_t period) const noexcept;
   /// May the open period close: has every expected controller answered it?
@@ -37,6 +42,7 @@ class LockstepWait {
   int index_of(std::int32_t id) const noexcept;
   std::vector<std::int32_t> ids_;
   std::array<bool, kMaxControllers> launched_{}, dead_{};
+  std::array<std::int64_t, kMaxControllers> first_period_{};  // launched ones: expected from here
 };
 
 }  // namespace scara::loop
