@@ -393,10 +393,10 @@ def main(args, rest, repo):
                    "--clock", options.clock, *overrides]
     plant_cmd = [binary(build_dir, "plant"), *common, *discovery, "--clock", options.clock,
                  "--disturbance", args.disturbance, "--status-file", plant_status,
-                 "--expect-state-readers", str(2 + len(initial)),
+                 "--expect-state-readers", str(2 + len(initial) + len(scripted)),
                  "--expect-command-writers", str(options.expect_command_writers
                                                  if options.expect_command_writers is not None
-                                                 else len(initial)),
+                                                 else len(initial) + len(scripted)),
                  "--active-controller", str(ids[0]),
                  "--launched-controllers", ",".join(str(i) for i in ids[:len(initial)]), *overrides, *faults]
     for swap in scripted:
@@ -570,14 +570,17 @@ def main(args, rest, repo):
                           f"from id {old_id}", flush=True)
             if current_swap is not None and "result" not in current_swap:
                 proc = current_swap["proc"]
-                if live.get("active_controller") == current_swap["to_id"]:
+                # Normally a swap event; a failover if the old active fell silent first. The old
+                # process is stopped once the plant has recorded the event and the blend from its
+                # answers to the new one's (loop.swap.blend_periods) is over.
+                event = next((e for e in reversed(live.get("events", []))
+                              if e["to"] == current_swap["to_id"]), None) \
+                    if live.get("active_controller") == current_swap["to_id"] else None
+                if event is not None and live.get("periods", 0) >= event["period"] + event.get("blend_periods", 0):
                     old = [c for c in controllers if c.id == current_swap["from_id"] and c.poll() is None]
                     for c in old:
                         c.stop()
                         c.reported = True
-                    # Normally a swap event; a failover if the old active fell silent first.
-                    event = next((e for e in reversed(live.get("events", []))
-                                  if e["to"] == current_swap["to_id"]), {})
                     current_swap["by"] = event.get("kind")
                     current_swap["result"] = "done"
                     current_swap["period"] = event.get("period")

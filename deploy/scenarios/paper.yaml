@@ -66,3 +66,5 @@ loop:                                # the loop's decisions, the same in every m
   failover_after_periods: 5          # a standby that served this many periods in a row takes over
   standby_eligible_after: 200        # a standby serves or takes over only after this many answers (settled filters)
   command_torque_bound: 1.0e4        # any |torque| above this is rejected (out_of_range), not saturated
+  swap:
+    blend_periods: 500               # B: a swap moves from the old law's torque to the new one's over B periods (docs/deployment.md "Bumpless swap")

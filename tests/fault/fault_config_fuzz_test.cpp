@@ -239,6 +239,7 @@ const std::set<std::string> kAcceptedScenario = {
     // zero allowed (>= 0): leakage, gravity, tool radius, drive inertia, friction coefficients, positions
     "controllers.fadsc.k zero", "model.gravity zero", "model.tool_radius zero", "model.drive_inertia[0] zero",
     "plant.friction.coulomb[0] zero", "plant.friction.static[0] zero", "plant.friction.viscous[0] zero",
+    "loop.swap.blend_periods zero",  // B = 0: a swap switches at once
     // any finite value is meaningful (signed quantities)
     "controllers.fadsc.sets.centres[0] negative", "controllers.fadsc.sets.centres[0] zero",
     "initial_state.position[0] negative", "initial_state.position[0] zero", "initial_state.velocity[0] negative",

@@ -203,7 +203,9 @@ TEST(Arbiter, DemotedStandbyTakesOverOnlyAfterTheLongerSilence) {
 }
 
 TEST(Arbiter, PromotionSwapsAtTheNextPeriodOnlyIfTheRequestedAnsweredTheLastOne) {
-  Arbiter arbiter(params(1));
+  ArbiterParameters p = params(1);
+  p.smoothness_after_periods = 10;  // the event is recorded once both its windows are over
+  Arbiter arbiter(p);
   period(arbiter, 0, {1, 2});
   arbiter.request_promotion(7);  // not accepted: ignored, counted
   arbiter.request_promotion(3);  // 3 has not answered period 0
@@ -224,6 +226,90 @@ TEST(Arbiter, PromotionSwapsAtTheNextPeriodOnlyIfTheRequestedAnsweredTheLastOne)
   EXPECT_DOUBLE_EQ(e.torque_step, 30.0);
   EXPECT_EQ(e.missed_periods, 1u) << "the miss at 4 is in [2, 12)";
   EXPECT_EQ(arbiter.promotion_requests(), 2u);
+}
+
+// One period of a two-controller swap test: both answer their own constant torque.
+PeriodDecision both(Arbiter& arbiter, std::int64_t k, double active_torque, double new_torque) {
+  arbiter.open_period(k, 0);
+  arbiter.offer({1, static_cast<std::uint64_t>(k), tau(active_torque), 0});
+  arbiter.offer({2, static_cast<std::uint64_t>(k), tau(new_torque), 0});
+  const PeriodDecision decision = arbiter.close_period();
+  arbiter.applied(decision.torque);
+  return decision;
+}
+
+TEST(Arbiter, ABumplessSwapBlendsTheOldAnswerIntoTheNewInBPlusOneEqualSteps) {
+  ArbiterParameters p = params(1);
+  p.swap_blend_periods = 4;
+  Arbiter arbiter(p);
+  for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(both(arbiter, k, 10.0, 0.0).torque(0), 10.0);
+  arbiter.request_promotion(2);
+  // w = (k − 3 + 1)/5 at k = 3 … 6: 10 (1 − w) = 8, 6, 4, 2; then the new answer alone.
+  const double expected[] = {8.0, 6.0, 4.0, 2.0, 0.0, 0.0};
+  for (int k = 3; k < 9; ++k) {
+    const PeriodDecision d = both(arbiter, k, 10.0, 0.0);
+    EXPECT_EQ(d.controller_id, 2) << k;
+    EXPECT_NEAR(d.torque(3), expected[k - 3], 1e-12) << "period " << k;
+    EXPECT_DOUBLE_EQ(d.blend_weight, k < 7 ? (k - 2) / 5.0 : 1.0) << k;
+  }
+  arbiter.finish();
+  ASSERT_EQ(arbiter.event_count(), 1);
+  EXPECT_EQ(arbiter.event(0).blend_periods, 4);
+  EXPECT_DOUBLE_EQ(arbiter.event(0).torque_step, 2.0) << "10 → 8: a fifth of the 10 N m gap";
+}
+
+TEST(Arbiter, ABlendWhoseOldAnswerIsMissingAppliesTheNewOneAlone) {
+  ArbiterParameters p = params(1);
+  p.swap_blend_periods = 4;
+  Arbiter arbiter(p);
+  for (int k = 0; k < 3; ++k) both(arbiter, k, 10.0, 0.0);
+  arbiter.request_promotion(2);
+  both(arbiter, 3, 10.0, 0.0);
+  arbiter.open_period(4, 0);
+  arbiter.offer({2, 4, tau(0.0), 0});
+  const PeriodDecision d = arbiter.close_period();
+  EXPECT_EQ(d.controller_id, 2);
+  EXPECT_DOUBLE_EQ(d.torque(0), 0.0);
+  EXPECT_DOUBLE_EQ(d.blend_weight, 1.0);
+}
+
+TEST(Arbiter, ASwapsEventCarriesItsStepTheLargestChangeAfterAndTheP99Before) {
+  ArbiterParameters p = params(1);
+  p.smoothness_before_periods = 10;
+  p.smoothness_after_periods = 5;
+  p.swap_window_periods = 5;
+  Arbiter arbiter(p);
+  // Before the swap the active alternates 0, 1, 0, 1 …: |Δτ| = 1 every period (0 → 1 at period 1).
+  for (int k = 0; k < 20; ++k) both(arbiter, k, k % 2, 5.0);
+  arbiter.request_promotion(2);
+  both(arbiter, 20, 0.0, 5.0);  // τ(19) = 1 → τ(20) = 5: a step of 4
+  both(arbiter, 21, 0.0, 7.0);  // the new one moves by 2
+  for (int k = 22; k < 24; ++k) both(arbiter, k, 0.0, 7.0);
+  EXPECT_EQ(arbiter.event_count(), 0) << "still in its 5-period window";
+  both(arbiter, 24, 0.0, 7.0);
+  ASSERT_EQ(arbiter.event_count(), 1);
+  const ArbitrationEvent& e = arbiter.event(0);
+  EXPECT_EQ(e.period, 20);
+  EXPECT_DOUBLE_EQ(e.step(2), 4.0);
+  EXPECT_DOUBLE_EQ(e.max_change_after(2), 4.0) << "over [20, 25): the step itself is the largest";
+  EXPECT_DOUBLE_EQ(e.p99_change_before(2), 1.0);
+  EXPECT_EQ(e.before_samples, 10);
+  EXPECT_EQ(e.blend_periods, 0);
+}
+
+TEST(Arbiter, TheP99BeforeASwapIsTheNearestRankOfTheHistoryItHas) {
+  ArbiterParameters p = params(1);
+  p.smoothness_after_periods = 1;
+  p.swap_window_periods = 1;
+  Arbiter arbiter(p);
+  // 200 periods of 0 but for τ = 10 at periods 50 and 100.
+  for (int k = 0; k < 200; ++k) both(arbiter, k, (k == 50 || k == 100) ? 10.0 : 0.0, 0.0);
+  arbiter.request_promotion(2);
+  both(arbiter, 200, 0.0, 0.0);
+  ASSERT_EQ(arbiter.event_count(), 1);
+  // Δτ: 4 changes of 10 (into and out of 50 and 100) among 200: the 198th smallest is 10.
+  EXPECT_DOUBLE_EQ(arbiter.event(0).p99_change_before(0), 10.0);
+  EXPECT_EQ(arbiter.event(0).before_samples, 200);
 }
 
 TEST(Arbiter, SwapStillInItsWindowIsRecordedAtFinish) {

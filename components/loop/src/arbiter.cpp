@@ -31,6 +31,13 @@ void validate(const ArbiterParameters& p) {
   if (!(p.torque_bound > 0.0)) throw std::invalid_argument("loop.command_torque_bound: must be > 0");
   if (p.demoted_failover_factor < 1) throw std::invalid_argument("demoted_failover_factor: must be >= 1");
   if (p.swap_window_periods < 1) throw std::invalid_argument("swap_window_periods: must be >= 1");
+  if (p.swap_blend_periods < 0 || p.swap_blend_periods > 100000) {
+    throw std::invalid_argument("loop.swap.blend_periods: must be in 0..100000");
+  }
+  if (p.smoothness_before_periods < 1 || p.smoothness_before_periods > kTorqueHistory) {
+    throw std::invalid_argument("smoothness_before_periods: must be in 1.." + std::to_string(kTorqueHistory));
+  }
+  if (p.smoothness_after_periods < 1) throw std::invalid_argument("smoothness_after_periods: must be >= 1");
 }
 
 Verdict screen(const ArbiterParameters& p, const Answer& answer) noexcept {
@@ -63,6 +70,8 @@ void Arbiter::reset() noexcept {
   closed_ = true;
   swapped_now_ = swap_pending_ = failover_now_ = false;
   last_applied_.setZero();
+  blend_from_ = -1;
+  change_count_ = 0;
   active_silent_ = 0;
   last_active_period_ = first_served_ = first_served_ns_ = -1;
   silent_misses_ = 0;
@@ -129,6 +138,8 @@ bool Arbiter::open_period(std::int64_t period, std::int64_t state_send_ns) noexc
     swap_event_.from = active_;
     swap_event_.to = requested_;
     swap_event_.last_from_period = last_active_period_;
+    swap_event_.blend_periods = parameters_.swap_blend_periods;
+    blend_from_ = parameters_.swap_blend_periods > 0 ? index_of(active_) : -1;
     swap_pending_ = true;
     swapped_now_ = true;
     slots_[static_cast<std::size_t>(requested)].demoted = false;  // asked for: trusted again
@@ -201,6 +212,14 @@ PeriodDecision Arbiter::close_period() noexcept {
     decision.controller_id = parameters_.controller_ids[static_cast<std::size_t>(applied)];
     decision.from_standby = applied != active_index;
     decision.torque = slot.torque;
+    // Bumpless swap: blend from the old active's answer to k while the blend lasts.
+    if (blend_from_ >= 0 && applied == active_index && open_ < swap_event_.period + parameters_.swap_blend_periods &&
+        slots_[static_cast<std::size_t>(blend_from_)].answered_period == open_) {
+      const double w = static_cast<double>(open_ - swap_event_.period + 1) /
+                       static_cast<double>(parameters_.swap_blend_periods + 1);
+      decision.torque = w * slot.torque + (1.0 - w) * slots_[static_cast<std::size_t>(blend_from_)].torque;
+      decision.blend_weight = w;
+    }
     decision.received_ns = slot.received_ns;
     decision.adaptive_weight_norm = slot.adaptive_weight_norm;
     consecutive_ = 0;
@@ -212,7 +231,7 @@ PeriodDecision Arbiter::close_period() noexcept {
       max_consecutive_ = consecutive_;
       longest_gap_end_ = open_;
     }
-    if (swap_pending_) ++swap_event_.missed_periods;
+    if (swap_pending_ && open_ < swap_event_.period + parameters_.swap_window_periods) ++swap_event_.missed_periods;
   }
   if (applied >= 0 && applied == active_index) {
     active_silent_ = 0;
@@ -235,6 +254,7 @@ PeriodDecision Arbiter::close_period() noexcept {
                                    : parameters_.failover_after_periods;
   if (active_silent_ < needed) return decision;
   // Failover: the serving standby becomes the active from the next period.
+  blend_from_ = -1;
   if (swap_pending_) {
     record(swap_event_);
     swap_pending_ = false;
@@ -263,16 +283,43 @@ PeriodDecision Arbiter::close_period() noexcept {
   return decision;
 }
 
+void Arbiter::measure_swap_start(const JointVector& step) noexcept {
+  swap_event_.step = step;
+  swap_event_.max_change_after = step;
+  // p99 (nearest rank) of the |Δτ| of the periods before this one, joint by joint.
+  const std::int64_t n = std::min<std::int64_t>(change_count_, parameters_.smoothness_before_periods);
+  swap_event_.before_samples = n;
+  if (n == 0) return;
+  const auto rank = static_cast<std::int64_t>(std::ceil(0.99 * static_cast<double>(n)));
+  for (int j = 0; j < kJointCount; ++j) {
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::int64_t at = (change_count_ - 1 - i) % kTorqueHistory;
+      scratch_[static_cast<std::size_t>(i)] = changes_[static_cast<std::size_t>(at)](j);
+    }
+    std::nth_element(scratch_.begin(), scratch_.begin() + (rank - 1), scratch_.begin() + n);
+    swap_event_.p99_change_before(j) = scratch_[static_cast<std::size_t>(rank - 1)];
+  }
+}
+
 void Arbiter::applied(const JointVector& torque) noexcept {
-  const double step = (torque - last_applied_).cwiseAbs().maxCoeff();
+  const JointVector change = (torque - last_applied_).cwiseAbs();
+  const double step = change.maxCoeff();
   last_applied_ = torque;
-  if (swapped_now_) swap_event_.torque_step = step;
+  if (swapped_now_) {
+    swap_event_.torque_step = step;
+    measure_swap_start(change);  // before this period's change joins the history
+  } else if (swap_pending_) {
+    swap_event_.max_change_after = swap_event_.max_change_after.cwiseMax(change);
+  }
+  changes_[static_cast<std::size_t>(change_count_ % kTorqueHistory)] = change;
+  ++change_count_;
   if (failover_now_) {
     failover_event_.torque_step = step;
     record(failover_event_);
     failover_now_ = false;
   }
-  if (swap_pending_ && open_ + 1 >= swap_event_.period + parameters_.swap_window_periods) {
+  if (swap_pending_ && open_ + 1 >= swap_event_.period + std::max(parameters_.swap_window_periods,
+                                                                   parameters_.smoothness_after_periods)) {
     record(swap_event_);
     swap_pending_ = false;
   }

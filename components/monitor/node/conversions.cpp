@@ -73,6 +73,13 @@ PlantFigures from_msg(const msg::Metrics& m) noexcept {
     e.first_served_period = r.first_served_period();
     e.missed_periods = r.missed_periods();
     e.takeover_ns = r.takeover_ns();
+    e.blend_periods = r.blend_periods();
+    e.before_samples = r.before_samples();
+    for (int j = 0; j < kJointCount; ++j) {
+      e.step(j) = r.step()[static_cast<std::size_t>(j)];
+      e.max_change_after(j) = r.max_change_after()[static_cast<std::size_t>(j)];
+      e.p99_change_before(j) = r.p99_change_before()[static_cast<std::size_t>(j)];
+    }
     d.events.push_back(e);
   }
   f.lockstep_watchdog_expiries = m.lockstep_watchdog_expiries();

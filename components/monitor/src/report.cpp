@@ -10,6 +10,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <algorithm>
+#include <limits>
+#include <vector>
 #include <sstream>
 #include <stdexcept>
 
@@ -18,7 +20,25 @@ namespace scara {
 nlohmann::json arbitration_json(const loop::DecisionRecord& f, double period_s, bool wall_clock) {
   nlohmann::json events = nlohmann::json::array();
   for (const loop::ArbitrationEvent& e : f.events) {
-    events.push_back({{"kind", loop::to_string(e.kind)},
+    nlohmann::json smoothness = nullptr;
+    if (e.kind == loop::EventKind::kSwap) {
+      // The largest |Δτ| after the swap against the loop's own p99 before it, per joint.
+      std::vector<double> ratio;
+      for (int j = 0; j < kJointCount; ++j) {
+        ratio.push_back(e.p99_change_before(j) > 0.0 ? e.max_change_after(j) / e.p99_change_before(j)
+                                                     : std::numeric_limits<double>::quiet_NaN());
+      }
+      const auto joints = [](const JointVector& v) { return std::vector<double>(v.data(), v.data() + kJointCount); };
+      smoothness = {{"blend_periods", e.blend_periods},
+                    {"step", joints(e.step)},
+                    {"max_change_after", joints(e.max_change_after)},
+                    {"p99_change_before", joints(e.p99_change_before)},
+                    {"before_periods", e.before_samples},
+                    {"after_periods", 100},
+                    {"max_after_over_p99_before", ratio}};
+    }
+    events.push_back({{"smoothness", smoothness},
+                      {"kind", loop::to_string(e.kind)},
                       {"period", e.period},
                       {"t_s", static_cast<double>(e.period) * period_s},
                       {"from", e.from},

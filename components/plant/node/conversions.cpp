@@ -101,6 +101,13 @@ void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& 
     r.first_served_period(e.first_served_period);
     r.missed_periods(e.missed_periods);
     r.takeover_ns(e.takeover_ns);
+    r.blend_periods(e.blend_periods);
+    r.before_samples(e.before_samples);
+    for (int j = 0; j < kJointCount; ++j) {
+      r.step()[static_cast<std::size_t>(j)] = e.step(j);
+      r.max_change_after()[static_cast<std::size_t>(j)] = e.max_change_after(j);
+      r.p99_change_before()[static_cast<std::size_t>(j)] = e.p99_change_before(j);
+    }
   }
 }
 

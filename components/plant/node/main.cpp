@@ -24,10 +24,11 @@ using scara::plant_node::EventKind;
 std::string event_json(const ArbitrationEvent& e, double period_s) {
   return fmt::format(
       "{{\"kind\": \"{}\", \"period\": {}, \"t_s\": {:.6f}, \"from\": {}, \"to\": {}, \"torque_step\": {:.9g}, "
-      "\"last_from_period\": {}, \"first_served_period\": {}, \"missed_periods\": {}, \"takeover_ms\": {:.6f}}}",
+      "\"last_from_period\": {}, \"first_served_period\": {}, \"missed_periods\": {}, \"takeover_ms\": {:.6f}, "
+      "\"blend_periods\": {}}}",
       to_string(e.kind), e.period, static_cast<double>(e.period) * period_s, e.from,
       e.to, e.torque_step, e.last_from_period, e.first_served_period, e.missed_periods,
-      e.takeover_ns < 0 ? -1.0 : static_cast<double>(e.takeover_ns) / 1e6);
+      e.takeover_ns < 0 ? -1.0 : static_cast<double>(e.takeover_ns) / 1e6, e.blend_periods);
 }
 
 // The DDS-free live status of the plant (docs/deployment.md): written by a thread of its own,

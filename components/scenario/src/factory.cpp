@@ -28,6 +28,7 @@ loop::ArbiterParameters make_arbiter_parameters(const Scenario& scenario, std::v
   p.failover_after_periods = scenario.loop.failover_after_periods;
   p.standby_eligible_after = scenario.loop.standby_eligible_after;
   p.torque_bound = scenario.loop.command_torque_bound;
+  p.swap_blend_periods = scenario.loop.swap_blend_periods;
   loop::validate(p);
   return p;
 }

@@ -327,7 +327,7 @@ void apply_override(const std::string& path, YAML::Node root, const ScenarioOver
 }  // namespace
 
 void read_loop(const Reader& r, LoopParameters& loop) {
-  r.expect_keys({"command_loss", "failover_after_periods", "standby_eligible_after", "command_torque_bound"});
+  r.expect_keys({"command_loss", "failover_after_periods", "standby_eligible_after", "command_torque_bound", "swap"});
   const Reader loss = r.child("command_loss");
   loss.expect_keys({"hold_periods", "ramp_periods"});
   loop.command_loss.hold_periods = loss.integer("hold_periods", 0, 1000000);
@@ -335,6 +335,9 @@ void read_loop(const Reader& r, LoopParameters& loop) {
   loop.failover_after_periods = static_cast<std::uint64_t>(r.integer("failover_after_periods", 1, 1000));
   loop.standby_eligible_after = static_cast<std::uint64_t>(r.integer("standby_eligible_after", 1, 1000000));
   loop.command_torque_bound = r.number("command_torque_bound", kPositive, "must be finite and > 0 [N m, N]");
+  const Reader swap = r.child("swap");
+  swap.expect_keys({"blend_periods"});
+  loop.swap_blend_periods = swap.integer("blend_periods", 0, 100000);
 }
 
 Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioOverride>& overrides) {

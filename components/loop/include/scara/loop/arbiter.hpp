@@ -16,7 +16,16 @@
 ///                     that standby becomes the active from k + 1 (F·demoted_failover_factor when
 ///                     the serving standby was itself demoted by an earlier failover);
 ///   applied(τ)        the torque the plant really applied (after the command-loss policy), for
-///                     the torque step of the period's events.
+///                     the torque step of the period's events and a swap's smoothness figures.
+///
+/// Bumpless swap: over B = swap_blend_periods periods from a swap at P the applied answer is
+///   τ_k = w_k τ_new,k + (1 − w_k) τ_old,k,   w_k = (k − P + 1)/(B + 1),   P ≤ k < P + B,
+/// when the old active answered k too (else the new one's alone): the torque moves from the old
+/// law's to the new one's in B + 1 equal steps instead of one. B = 0 switches at once.
+/// For every swap the event carries, per joint, the step |τ(P) − τ(P − 1)|, the largest
+/// |τ(k) − τ(k − 1)| for P ≤ k < P + smoothness_after_periods, and the p99 of |τ(k) − τ(k − 1)|
+/// over the smoothness_before_periods periods before P (nearest rank), so that the jolt of a swap
+/// is read against the loop's own chatter (docs/deployment.md "Bumpless swap").
 ///
 /// Rejections (each counted): an id not in the accepted list (unknown), a non-finite torque, a
 /// finite one with some |τ_j| > torque_bound (out of range), an answer to a period other than the
@@ -44,7 +53,12 @@ struct ArbiterParameters {
   double torque_bound = 1.0e4;                ///< |τ_j| above this is out of range
   std::uint64_t demoted_failover_factor = 20;
   std::int64_t swap_window_periods = 10;      ///< a swap's missed_periods counts misses in [period, period + this)
+  std::int64_t swap_blend_periods = 0;        ///< B: periods over which a swap blends old → new (0: at once)
+  std::int64_t smoothness_before_periods = 1000;  ///< a swap's p99 |Δτ| is taken over this many periods before it (≤ kTorqueHistory)
+  std::int64_t smoothness_after_periods = 100;    ///< a swap's largest |Δτ| is taken over this many periods from it
 };
+
+inline constexpr int kTorqueHistory = 1024;  ///< |Δτ| periods the arbiter keeps for a swap's p99
 
 /// Throws std::invalid_argument naming the parameter and the rule.
 void validate(const ArbiterParameters& parameters);
@@ -85,6 +99,12 @@ struct ArbitrationEvent {
   std::int64_t first_served_period = -1;  ///< failover: the first period a standby served
   std::uint64_t missed_periods = 0;       ///< swap: misses in the window; failover: misses since last_from_period
   std::int64_t takeover_ns = -1;          ///< failover: state of the first period of the active's silence sent → the standby's answer received
+  // Swap only (zero for a failover): the smoothness figures, per joint.
+  std::int64_t blend_periods = 0;                    ///< B applied to this swap
+  JointVector step = JointVector::Zero();            ///< |τ(period) − τ(period − 1)|
+  JointVector max_change_after = JointVector::Zero();   ///< max |Δτ| over [period, period + smoothness_after_periods)
+  JointVector p99_change_before = JointVector::Zero();  ///< p99 |Δτ| over the smoothness_before_periods before period
+  std::int64_t before_samples = 0;                   ///< how many periods that p99 had (fewer early in a run)
 };
 
 struct RejectionCounts {
@@ -99,6 +119,7 @@ struct PeriodDecision {
   JointVector torque = JointVector::Zero();  ///< that answer (zero when none)
   std::int64_t received_ns = -1;
   double adaptive_weight_norm = 0.0;  ///< that answer's (0 when none)
+  double blend_weight = 1.0;          ///< w of a bumpless swap's blend (1: the answer alone)
 };
 
 class Arbiter {
@@ -157,6 +178,7 @@ class Arbiter {
   int index_of(std::int32_t controller_id) const noexcept;
   bool eligible_index(int index) const noexcept;
   void record(const ArbitrationEvent& event) noexcept;
+  void measure_swap_start(const JointVector& step) noexcept;
 
   ArbiterParameters parameters_;
   std::array<Slot, kMaxControllers> slots_{};
@@ -174,6 +196,10 @@ class Arbiter {
   bool failover_now_ = false;
   ArbitrationEvent failover_event_;
   JointVector last_applied_ = JointVector::Zero();
+  int blend_from_ = -1;                  // the old active's slot while a swap blends
+  std::array<JointVector, kTorqueHistory> changes_{};  // |Δτ| of the last periods, a ring
+  std::int64_t change_count_ = 0;        // |Δτ| recorded so far (the ring holds the newest kTorqueHistory)
+  std::array<double, kTorqueHistory> scratch_{};       // for the p99, without allocating
 
   std::uint64_t active_silent_ = 0;       // consecutive periods without the active's answer
   std::int64_t open_send_ns_ = 0;         // when the open period's state was sent

@@ -29,6 +29,7 @@ struct LoopParameters {
   std::uint64_t failover_after_periods = 5;     ///< a standby that served this many periods in a row takes over
   std::uint64_t standby_eligible_after = 200;   ///< answers before a standby may serve (settled filters)
   double command_torque_bound = 1.0e4;          ///< |τ_j| above this is rejected as out of range, not saturated
+  std::int64_t swap_blend_periods = 0;          ///< loop.swap.blend_periods: a swap blends old → new over B periods (arbiter.hpp)
 };
 
 struct Scenario {
