@@ -532,10 +532,15 @@ def main(args, rest, repo):
             for path in sorted(glob.glob(os.path.join(requests_dir, "*.request.json"))):
                 request = read_json(path)
                 os.replace(path, path.replace(".request.json", ".accepted.json"))
+                reply = path.replace(".request.json", ".done.json")
                 if request and request.get("to") in kinds:
                     swap_queue.append({"at": 0.0, "to": request["to"], "source": "deploy/swap",
-                                       "settle": int(request.get("settle", options.settle)),
-                                       "reply": path.replace(".request.json", ".done.json")})
+                                       "settle": int(request.get("settle", options.settle)), "reply": reply})
+                elif request and isinstance(request.get("to_id"), int):
+                    swap_queue.append({"at": 0.0, "switch_to": request["to_id"], "source": "deploy/swap --to-id",
+                                       "reply": reply})
+                else:
+                    write_json(reply, {"result": f"failed: not a swap request: {request}"})
             # The plant decides who is active; the placement follows: a promoted standby moves to
             # the active controller's CPU and priority, a demoted active to the standby's
             # (deploy/placement.yaml).
@@ -552,6 +557,23 @@ def main(args, rest, repo):
                 placed_active = active
             # Hot swap state machine: start the new standby, wait until the plant made it active
             # (it asks for promotion itself once settled), then stop the old one.
+            if current_swap is None and swap_queue and "switch_to" in swap_queue[0] and live:
+                # deploy/swap --to-id: onto a controller that already runs; SIGUSR1 makes it ask
+                # the plant for promotion (docs/deployment.md). Nothing is started or stopped.
+                current_swap = swap_queue.pop(0)
+                target = next((c for c in controllers if c.id == current_swap["switch_to"] and c.poll() is None), None)
+                old_id = live.get("active_controller")
+                if target is None:
+                    current_swap["result"] = f"failed: no running controller has id {current_swap['switch_to']}"
+                elif target.id == old_id:
+                    current_swap["result"] = f"failed: id {target.id} is already the active controller"
+                else:
+                    current_swap.update(from_id=old_id, from_kind=kind_of(old_id), to_id=target.id, to=target.kind,
+                                        started_sim=sim, started_wall=time.monotonic(), proc=target, keep_old=True,
+                                        started_period=live.get("periods", 0))
+                    os.kill(target.pid, signal.SIGUSR1)
+                    print(f"deploy/launch: switch at sim {sim:.3f} s: asked controller id {target.id} ({target.kind}) "
+                          f"to take over from id {old_id}", flush=True)
             if current_swap is None and swap_queue and swap_queue[0]["at"] <= sim and live:
                 current_swap = swap_queue.pop(0)
                 new_id = free_id()
@@ -560,7 +582,8 @@ def main(args, rest, repo):
                     current_swap["result"] = "failed: no free controller id"
                 else:
                     current_swap.update(from_id=old_id, from_kind=kind_of(old_id), to_id=new_id,
-                                        started_sim=sim, started_wall=time.monotonic())
+                                        started_sim=sim, started_wall=time.monotonic(),
+                                        started_period=live.get("periods", 0))
                     current_swap["proc"] = start(f"controller-{new_id}-{len(controllers)}",
                                                  controller_command(current_swap["to"], new_id,
                                                                     current_swap["settle"]),
@@ -574,10 +597,13 @@ def main(args, rest, repo):
                 # process is stopped once the plant has recorded the event and the blend from its
                 # answers to the new one's (loop.swap.blend_periods) is over.
                 event = next((e for e in reversed(live.get("events", []))
-                              if e["to"] == current_swap["to_id"]), None) \
+                              if e["to"] == current_swap["to_id"] and e["period"] >= current_swap["started_period"]),
+                             None) \
                     if live.get("active_controller") == current_swap["to_id"] else None
-                if event is not None and live.get("periods", 0) >= event["period"] + event.get("blend_periods", 0):
-                    old = [c for c in controllers if c.id == current_swap["from_id"] and c.poll() is None]
+                if event is not None and (current_swap.get("keep_old") or
+                                          live.get("periods", 0) >= event["period"] + event.get("blend_periods", 0)):
+                    old = [] if current_swap.get("keep_old") else \
+                        [c for c in controllers if c.id == current_swap["from_id"] and c.poll() is None]
                     for c in old:
                         c.stop()
                         c.reported = True
@@ -586,16 +612,22 @@ def main(args, rest, repo):
                     current_swap["period"] = event.get("period")
                     print(f"deploy/launch: swap done: id {current_swap['from_id']} ({current_swap['from_kind']}) -> "
                           f"id {current_swap['to_id']} ({current_swap['to']}) by {event.get('kind')} at period {event.get('period')}, "
-                          f"torque step {event.get('torque_step')}; stopped the old process", flush=True)
+                          f"torque step {event.get('torque_step')}; "
+                          + ("the old one stays a standby" if current_swap.get("keep_old") else "stopped the old process"),
+                          flush=True)
                     write_pids()
                 elif proc.poll() is not None:
                     current_swap["result"] = f"failed: the new controller ended ({describe_exit(proc.poll())})"
                 elif time.monotonic() - current_swap["started_wall"] > 30.0 + options.discovery_timeout:
-                    proc.stop()
-                    current_swap["result"] = "failed: not promoted within the timeout; stopped the new controller"
+                    if current_swap.get("keep_old"):
+                        current_swap["result"] = "failed: not promoted within the timeout"
+                    else:
+                        proc.stop()
+                        current_swap["result"] = "failed: not promoted within the timeout; stopped the new controller"
             if current_swap is not None and "result" in current_swap:
                 if current_swap["result"] != "done":
-                    print(f"deploy/launch: swap to {current_swap['to']} {current_swap['result']}",
+                    print(f"deploy/launch: swap to {current_swap.get('to', current_swap.get('switch_to'))} "
+                          f"{current_swap['result']}",
                           file=sys.stderr, flush=True)
                 summary = {k: v for k, v in current_swap.items() if k not in ("proc", "reply", "started_wall")}
                 swaps_done.append(summary)

@@ -62,7 +62,14 @@ int run_controller(ControllerCli& o) {
       spdlog::info("scara_controller: settled after {} answered states; promotion requested", node.commands_sent());
     }
   }
-  scara::dds::wait_for_stop();
+  // SIGUSR1 (deploy/swap --to-id): ask the plant to make this running controller active.
+  while (!scara::dds::stop_requested()) {
+    if (scara::dds::take_operator_request()) {
+      node.request_promotion();
+      spdlog::info("scara_controller: promotion requested on SIGUSR1 after {} answered states", node.commands_sent());
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   spdlog::info("scara_controller: stopping after {} commands", node.commands_sent());
   return shutdown.done(scara::dds::kExitOk);
 }

@@ -17,6 +17,7 @@
 namespace scara::dds {
 namespace {
 std::atomic<bool> g_stop{false};
+std::atomic<bool> g_operator_request{false};
 std::atomic<bool> g_armed{false};
 std::atomic<int> g_exit_code{kShutdownWatchdogExit};
 
@@ -35,6 +36,7 @@ void watchdog() {
   sigemptyset(&stops);
   sigaddset(&stops, SIGINT);
   sigaddset(&stops, SIGTERM);
+  sigaddset(&stops, SIGUSR1);
   for (;;) {
     // Either a stop signal or arm_shutdown_watchdog (which posts the semaphore and signals us).
     int sig = 0;
@@ -42,6 +44,10 @@ void watchdog() {
     timespec poll{0, 50'000'000};
     siginfo_t info{};
     sig = sigtimedwait(&stops, &info, &poll);
+    if (sig == SIGUSR1) {
+      g_operator_request.store(true);
+      continue;
+    }
     if (sig == SIGINT || sig == SIGTERM) {
       g_stop.store(true);
       break;
@@ -66,6 +72,8 @@ void watchdog() {
 }
 }  // namespace
 
+bool take_operator_request() noexcept { return g_operator_request.exchange(false); }
+
 void install_stop_signals() {
   static bool started = false;
   if (started) return;
@@ -74,6 +82,7 @@ void install_stop_signals() {
   sigemptyset(&stops);
   sigaddset(&stops, SIGINT);
   sigaddset(&stops, SIGTERM);
+  sigaddset(&stops, SIGUSR1);
   pthread_sigmask(SIG_BLOCK, &stops, nullptr);  // inherited by every thread created from now on
   std::thread(watchdog).detach();
 }

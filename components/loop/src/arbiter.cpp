@@ -107,6 +107,11 @@ bool Arbiter::registered(std::int32_t controller_id) const noexcept {
   return i >= 0 && slots_[static_cast<std::size_t>(i)].registered;
 }
 
+bool Arbiter::demoted(std::int32_t controller_id) const noexcept {
+  const int i = index_of(controller_id);
+  return i >= 0 && slots_[static_cast<std::size_t>(i)].demoted;
+}
+
 std::uint64_t Arbiter::answers(std::int32_t controller_id) const noexcept {
   const int i = index_of(controller_id);
   return i < 0 ? 0 : slots_[static_cast<std::size_t>(i)].answers;

@@ -40,11 +40,16 @@ void write_status(const std::string& path, const scara::plant_node::LiveFigures&
   for (const auto& e : f.events) events += (events.empty() ? "" : ", ") + event_json(e, period_s);
   std::string ids;
   for (const auto id : f.controllers) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+  std::string states;
+  for (const auto& c : f.controller_states) {
+    states += fmt::format("{}{{\"id\": {}, \"answers\": {}, \"eligible\": {}, \"demoted\": {}}}", states.empty() ? "" : ", ",
+                          c.id, c.answers, c.eligible ? "true" : "false", c.demoted ? "true" : "false");
+  }
   const std::string text = fmt::format(
       "{{\"final\": {}, \"periods\": {}, \"sim_time_s\": {:.6f}, \"deadline_misses\": {}, \"active_controller\": {}, "
-      "\"served_by_standby\": {}, \"controllers_seen\": [{}], \"events\": [{}]{}}}\n",
+      "\"served_by_standby\": {}, \"controllers_seen\": [{}], \"controller_states\": [{}], \"events\": [{}]{}}}\n",
       final ? "true" : "false", f.periods, f.sim_time_s, f.deadline_misses, f.active_id, f.served_by_standby, ids,
-      events, extra);
+      states, events, extra);
   const std::string tmp = path + ".tmp";
   if (FILE* out = std::fopen(tmp.c_str(), "w")) {
     std::fputs(text.c_str(), out);

@@ -228,7 +228,12 @@ LiveFigures PlantNode::live() const {
   const std::uint32_t mask = registered_mask_.load(std::memory_order_relaxed);
   const auto& ids = arbiter_.parameters().controller_ids;
   for (std::size_t i = 0; i < ids.size(); ++i) {
-    if ((mask >> i) & 1U) figures.controllers.push_back(ids[i]);
+    if ((mask >> i) & 1U) {
+      figures.controllers.push_back(ids[i]);
+      const std::uint32_t flags = live_flags_[i].load(std::memory_order_relaxed);
+      figures.controller_states.push_back(
+          {ids[i], live_answers_[i].load(std::memory_order_relaxed), (flags & 1U) != 0, (flags & 2U) != 0});
+    }
   }
   return figures;
 }
@@ -357,6 +362,12 @@ RunFigures PlantNode::run() {
     copy_new_events();
     live_misses_.store(arbiter_.misses(), std::memory_order_relaxed);
     live_served_by_standby_.store(arbiter_.served_by_standby(), std::memory_order_relaxed);
+    const auto& ids = arbiter_.parameters().controller_ids;
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      live_answers_[i].store(arbiter_.answers(ids[i]), std::memory_order_relaxed);
+      live_flags_[i].store((arbiter_.eligible(ids[i]) ? 1U : 0U) | (arbiter_.demoted(ids[i]) ? 2U : 0U),
+                           std::memory_order_relaxed);
+    }
     apply_brakes(plant_, applied.mode);
     plant_.step(applied.torque, period_s);
     figures.periods = static_cast<std::uint64_t>(k + 1);

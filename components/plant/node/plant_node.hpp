@@ -100,6 +100,13 @@ struct LiveFigures {
   std::uint64_t served_by_standby = 0;
   std::vector<ArbitrationEvent> events;
   std::vector<std::int32_t> controllers;  // ids that have answered, in registration order
+  struct ControllerState {
+    std::int32_t id = -1;
+    std::uint64_t answers = 0;  // accepted answers so far
+    bool eligible = false;      // may serve as a standby (settled)
+    bool demoted = false;       // demoted by a failover
+  };
+  std::vector<ControllerState> controller_states;  // every id that has answered
 };
 
 // Nearest-rank percentiles of `samples` (sorted in place). Exposed for tests.
@@ -166,6 +173,9 @@ class PlantNode {
   // Live figures for the status thread.
   std::atomic<std::int64_t> live_periods_{0};
   std::atomic<std::uint64_t> live_misses_{0}, live_served_by_standby_{0};
+  // Per accepted id (arbiter slot order), for deploy/swap --list: answers, and eligible | demoted << 1.
+  std::array<std::atomic<std::uint64_t>, loop::kMaxControllers> live_answers_{};
+  std::array<std::atomic<std::uint32_t>, loop::kMaxControllers> live_flags_{};
   std::atomic<std::int32_t> live_active_{-1};
   std::vector<std::int64_t> latency_ns_;      // per period, -1 = no accepted command
 

@@ -148,6 +148,8 @@ class Arbiter {
   bool answered(std::int32_t controller_id) const noexcept;
   bool eligible(std::int32_t controller_id) const noexcept;
   bool registered(std::int32_t controller_id) const noexcept;
+  /// Demoted by a failover and not asked for since (it serves after the others).
+  bool demoted(std::int32_t controller_id) const noexcept;
   std::uint64_t answers(std::int32_t controller_id) const noexcept;
   bool accepts(std::int32_t controller_id) const noexcept { return index_of(controller_id) >= 0; }
   std::int32_t pending_promotion() const noexcept { return requested_; }
