@@ -1,10 +1,7 @@
 // scara_cyclone_controller: the DSC/FADSC tracking controller on Cyclone DDS, interoperating with
 // the Fast DDS plant, trajgen and monitor (docs/interop.md). Same options as scara_controller, plus
 // the standby role of the hot swap: --role standby, promoted by SIGUSR1.
-#include <atomic>
-#include "scara/controller/control_laws.hpp"
 #include <chrono>
-#include <csignal>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -14,12 +11,11 @@
 #include <spdlog/spdlog.h>
 
 #include "cyclone_controller.hpp"
+#include "scara/controller/control_laws.hpp"
 #include "scara/dds/node_main.hpp"
 #include "scara/dds/signals.hpp"
 
 namespace {
-std::atomic<bool> g_promote{false};
-extern "C" void on_promote(int) { g_promote.store(true); }
 
 struct CycloneCli {
   scara::dds::CommonOptions common;
@@ -63,7 +59,8 @@ void serve(scara::cyclone_controller::CycloneControllerNode& node, const Cyclone
   spdlog::info("scara_cyclone_controller: ready ({})", o.role);
   bool promotion_requested = false;
   while (!scara::dds::stop_requested()) {
-    if (g_promote.exchange(false)) spdlog::info("scara_cyclone_controller: promoted: {}", node.promote());
+    // SIGUSR1: the skeleton's operator request (scara::dds::take_operator_request).
+    if (scara::dds::take_operator_request()) spdlog::info("scara_cyclone_controller: promoted: {}", node.promote());
     if (o.promote_after > 0 && !promotion_requested && node.commands_sent() >= o.promote_after) {
       node.request_promotion();
       promotion_requested = true;
@@ -76,10 +73,6 @@ void serve(scara::cyclone_controller::CycloneControllerNode& node, const Cyclone
 }
 
 int run_controller(CycloneCli& o) {
-  struct sigaction action{};  // SIGUSR1 promotes a standby (--role standby)
-  action.sa_handler = on_promote;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGUSR1, &action, nullptr);
   scara::cyclone::require_cyclone_config();  // before anything else: no participant without it
   const scara::dds::NodeConfiguration c = scara::dds::configure(o.common);
   const scara::dds::DdsConfig& config = c.config;

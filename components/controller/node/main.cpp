@@ -1,7 +1,6 @@
 // scara_controller: a DSC or FADSC tracking controller on DDS; answers each state with a torque.
 // Built on the node skeleton (scara/dds/node_main.hpp): configure → activate → run → stop.
 #include <chrono>
-#include "scara/controller/control_laws.hpp"
 #include <string>
 #include <thread>
 
@@ -9,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "controller_node.hpp"
+#include "scara/controller/control_laws.hpp"
 #include "scara/dds/node_main.hpp"
 #include "scara/dds/signals.hpp"
 

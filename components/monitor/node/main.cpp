@@ -1,13 +1,13 @@
 // scara_monitor: records the distributed loop; writes report.json and trace.csv.
 // Built on the node skeleton (scara/dds/node_main.hpp): configure → activate → run → stop.
 #include <filesystem>
-#include "scara/controller/control_laws.hpp"
 #include <string>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include "monitor_node.hpp"
+#include "scara/controller/control_laws.hpp"
 #include "scara/dds/node_main.hpp"
 #include "scara/dds/signals.hpp"
 

@@ -19,9 +19,10 @@ inline constexpr int kShutdownGuardErrorExit = 2;
 void install_stop_signals();
 bool stop_requested() noexcept;
 void request_stop() noexcept;
-// SIGUSR1 is an operator's request to the node (the controller: "ask the plant to make me
-// active", deploy/swap --to-id). The watchdog thread takes it too; this returns whether one came
-// since the last call, and clears it.
+// SIGUSR1 is an operator's request to the node (scara_controller: "ask the plant to make me
+// active", deploy/swap --to-id; the Cyclone controller: promote a --role standby). The watchdog
+// thread takes it like the stop signals (blocked everywhere else, so no handler races a node's
+// own); this returns whether one came since the last call, and clears it.
 bool take_operator_request() noexcept;
 // Blocks the calling thread until a stop is requested (polls every 20 ms).
 void wait_for_stop();
