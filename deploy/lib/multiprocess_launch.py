@@ -33,6 +33,7 @@ Options beyond deploy/launch's common ones (given after them, they arrive here i
                                 --set loop.failover_after_periods=N (default: the scenario's, 5)
   --deadline-fraction F         realtime: a command must arrive within F of the period (plant)
   --expect-command-writers N    the plant waits for N command writers (tests add a rogue)
+  --expect-state-readers N      the plant waits for N state readers (a rogue that also reads states: +1)
   --rt-priority P, --cpu C      optional SCHED_FIFO priority / CPU of the plant's loop
   --status-interval S           seconds between status lines (default 1; 0: none)
   --secure                      DDS Security (docs/security.md): each process gets its own secure
@@ -72,6 +73,7 @@ def parse_rest(rest, kinds):
     parser.add_argument("--failover-after", type=int, default=None)
     parser.add_argument("--deadline-fraction", type=float, default=None)
     parser.add_argument("--expect-command-writers", type=int, default=None)
+    parser.add_argument("--expect-state-readers", type=int, default=None)
     parser.add_argument("--rt-priority", type=int, default=None)
     parser.add_argument("--cpu", type=int, default=None)
     parser.add_argument("--discovery-timeout", type=float, default=20.0)
@@ -393,7 +395,9 @@ def main(args, rest, repo):
                    "--clock", options.clock, *overrides]
     plant_cmd = [binary(build_dir, "plant"), *common, *discovery, "--clock", options.clock,
                  "--disturbance", args.disturbance, "--status-file", plant_status,
-                 "--expect-state-readers", str(2 + len(initial) + len(scripted)),
+                 "--expect-state-readers", str(options.expect_state_readers
+                                               if options.expect_state_readers is not None
+                                               else 2 + len(initial) + len(scripted)),
                  "--expect-command-writers", str(options.expect_command_writers
                                                  if options.expect_command_writers is not None
                                                  else len(initial) + len(scripted)),

@@ -165,8 +165,12 @@ TEST(DdsLoop, BadCommandsAreRejectedCountedAndNeverApplied) {
               dir + "/rogue.log");
   Child in(inproc(dir + "/inproc", "1"), dir + "/inproc.log");
   ASSERT_EQ(in.wait(60), 0);
-  // The plant waits for two command writers: the controller and the rogue.
-  Child dds(launch(dir + "/dds", 61, "lockstep", "1", {"--expect-command-writers", "2"}), dir + "/launch.log");
+  // The plant waits for two command writers, the controller and the rogue, and for four state
+  // readers: the rogue reads states too, and counted as one of three it let the lockstep loop
+  // start before the controller's reader had matched (beside stress-ng the controller then never
+  // got state 0, the 5 s watchdog expired and the arm stopped for lack of commands).
+  Child dds(launch(dir + "/dds", 61, "lockstep", "1", {"--expect-command-writers", "2", "--expect-state-readers", "4"}),
+            dir + "/launch.log");
   const int code = dds.wait(90);
   EXPECT_EQ(rogue.stop(), 0) << read_file(dir + "/rogue.log");
   ASSERT_EQ(code, 0) << read_file(dir + "/launch.log");
