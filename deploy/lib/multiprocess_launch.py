@@ -538,10 +538,10 @@ def main(args, rest, repo):
                 os.replace(path, path.replace(".request.json", ".accepted.json"))
                 reply = path.replace(".request.json", ".done.json")
                 if request and request.get("to") in kinds:
-                    swap_queue.append({"at": 0.0, "to": request["to"], "source": "deploy/swap",
+                    swap_queue.append({"to": request["to"], "source": "deploy/swap",
                                        "settle": int(request.get("settle", options.settle)), "reply": reply})
                 elif request and isinstance(request.get("to_id"), int):
-                    swap_queue.append({"at": 0.0, "switch_to": request["to_id"], "source": "deploy/swap --to-id",
+                    swap_queue.append({"switch_to": request["to_id"], "source": "deploy/swap --to-id",
                                        "reply": reply})
                 else:
                     write_json(reply, {"result": f"failed: not a swap request: {request}"})
@@ -578,7 +578,7 @@ def main(args, rest, repo):
                     os.kill(target.pid, signal.SIGUSR1)
                     print(f"deploy/launch: switch at sim {sim:.3f} s: asked controller id {target.id} ({target.kind}) "
                           f"to take over from id {old_id}", flush=True)
-            if current_swap is None and swap_queue and swap_queue[0]["at"] <= sim and live:
+            if current_swap is None and swap_queue and live:
                 current_swap = swap_queue.pop(0)
                 new_id = free_id()
                 old_id = live.get("active_controller")

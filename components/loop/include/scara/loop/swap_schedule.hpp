@@ -4,11 +4,12 @@
 /// A swap at sim time T with settle count S: the new controller joins at period J = round(T / T_s)
 /// (it answers state J first, its filters and weights starting from reset there) and is asked to
 /// become active before period J + S opens; the arbiter makes it active at J + S if it answered
-/// J + S − 1 (loop::Arbiter, promotion). In-process the loop runs it from J; in lockstep the plant
-/// expects its answers from J on (loop::LockstepWait::join: the loop holds period J until it has
-/// answered, however long its process takes to start) and requests the promotion itself, so the
-/// swap happens at J + S on every run. In realtime the launcher starts the process at T and the
-/// controller asks for promotion after S answers: the period then depends on the host.
+/// J + S − 1 (loop::Arbiter, promotion). In-process the loop runs it from J. Over DDS the launcher
+/// starts its process with the others (`scara_controller --join-at T`: no answer before J) and the
+/// plant requests the promotion itself before J + S, in lockstep and in realtime; in lockstep it
+/// also expects its answers from J on (loop::LockstepWait::join: period J is held until it has
+/// answered), so the swap happens at J + S on every run. In realtime it happens at J + S unless
+/// the new controller left J + S − 1 unanswered (then at the first period after one it answered).
 ///
 /// Pure: no clock, no I/O.
 
