@@ -6,7 +6,7 @@ included, inherits both. A running controller is re-placed only when the plant c
 (move()). Run as a program it prints one role's placement, for tools that start processes
 themselves (deploy/watch, the interop tests):
 
-    deploy/lib/placement.py [--file F] --clock realtime --role plant    ->  "1 50" (CPUs, FIFO priority)
+    python3 deploy/lib/placement.py [--file F] --clock realtime --role plant    ->  "1 50" (CPUs, FIFO priority)
 
 or "none" when the placement does not apply here (no such CPU, or SCHED_FIFO not permitted).
 
@@ -209,13 +209,10 @@ def preexec(roles, role):
     affinity and policy before exec."""
     if roles is None:
         return die_with_parent
-    cpus, priority = roles[role]
 
     def apply():
         die_with_parent()
-        os.sched_setaffinity(0, cpus)
-        if priority > 0:
-            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        apply_to_self(roles, role)
 
     return apply
 
