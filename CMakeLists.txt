@@ -54,6 +54,9 @@ if(SCARA_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt
   add_subdirectory(bench)  # after the DDS sides: it measures them
 endif()
 
+# Install rules and the scara_fadsc CMake package (docs/building.md "Installing").
+include(cmake/install.cmake)
+
 if(SCARA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,5 +1,5 @@
 add_library(scara_common INTERFACE)
 add_library(scara::common ALIAS scara_common)
-target_include_directories(scara_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(scara_common INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(scara_common INTERFACE Eigen3::Eigen)
 target_compile_features(scara_common INTERFACE cxx_std_20)

@@ -1,5 +1,5 @@
 add_library(scara_controller_core src/control_laws.cpp src/ctc_controller.cpp src/dsc_controller.cpp src/fadsc_controller.cpp src/fuzzy_basis.cpp)
 add_library(scara::controller_core ALIAS scara_controller_core)
-target_include_directories(scara_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(scara_controller_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(scara_controller_core PUBLIC scara::model)
 scara_set_warnings(scara_controller_core)

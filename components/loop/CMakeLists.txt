@@ -4,6 +4,6 @@
 add_library(scara_loop_core src/arbiter.cpp src/command_loss.cpp src/fault_schedule.cpp src/decision_record.cpp src/lockstep_wait.cpp src/swap_schedule.cpp
                             src/release_schedule.cpp)
 add_library(scara::loop_core ALIAS scara_loop_core)
-target_include_directories(scara_loop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(scara_loop_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(scara_loop_core PUBLIC scara::common)
 scara_set_warnings(scara_loop_core)

@@ -1,5 +1,5 @@
 add_library(scara_model src/scara_model.cpp)
 add_library(scara::model ALIAS scara_model)
-target_include_directories(scara_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(scara_model PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(scara_model PUBLIC scara::common)
 scara_set_warnings(scara_model)

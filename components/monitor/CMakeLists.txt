@@ -1,7 +1,7 @@
 # Metrics core: header-only, Eigen only.
 add_library(scara_monitor_core INTERFACE)
 add_library(scara::monitor_core ALIAS scara_monitor_core)
-target_include_directories(scara_monitor_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(scara_monitor_core INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(scara_monitor_core INTERFACE scara::common)
 
 # report.json / trace.csv writers (adds nlohmann_json).

@@ -1,5 +1,5 @@
 add_library(scara_plant_core src/plant.cpp)
 add_library(scara::plant_core ALIAS scara_plant_core)
-target_include_directories(scara_plant_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(scara_plant_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(scara_plant_core PUBLIC scara::model)
 scara_set_warnings(scara_plant_core)

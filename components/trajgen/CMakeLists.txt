@@ -1,5 +1,5 @@
 add_library(scara_trajgen_core src/trajectory.cpp)
 add_library(scara::trajgen_core ALIAS scara_trajgen_core)
-target_include_directories(scara_trajgen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(scara_trajgen_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(scara_trajgen_core PUBLIC scara::common)
 scara_set_warnings(scara_trajgen_core)
