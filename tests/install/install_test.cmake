@@ -1,0 +1,192 @@
+# cmake -DSCARA_STEP=prefix|consumer|launch-inproc|launch-lockstep -D... -P install_test.cmake
+# One step of the install tests (tests/install/CMakeLists.txt registers them and passes the
+# variables). Every failure ends in FATAL_ERROR naming the step, the command and what was wrong.
+cmake_minimum_required(VERSION 3.22)
+
+set(prefix ${SCARA_WORK_DIR}/prefix)
+set(data ${prefix}/${SCARA_INSTALL_DATADIR}/scara_fadsc)
+set(launcher ${data}/deploy/launch)
+set(package_dir ${prefix}/${SCARA_INSTALL_LIBDIR}/cmake/scara_fadsc)
+# The installed scripts must find everything from the prefix, never through the caller's build.
+unset(ENV{SCARA_BUILD_DIR})
+
+function(fail)
+  string(JOIN "" text ${ARGN})
+  message(FATAL_ERROR "Install test, step ${SCARA_STEP}: ${text}")
+endfunction()
+
+# run(LOG COMMAND...): runs COMMAND in the work folder, output to LOG; fails naming both.
+function(run log)
+  execute_process(COMMAND ${ARGN} WORKING_DIRECTORY ${SCARA_WORK_DIR} RESULT_VARIABLE code
+                  OUTPUT_FILE ${log} ERROR_FILE ${log}.err TIMEOUT 240)
+  if(NOT code EQUAL 0)
+    file(READ ${log} out)
+    file(READ ${log}.err err)
+    list(JOIN ARGN " " command)
+    fail("`${command}` failed (${code}):\n${out}\n${err}")
+  endif()
+endfunction()
+
+function(read_report path out_var)
+  if(NOT EXISTS ${path})
+    fail("${path} was not written")
+  endif()
+  file(READ ${path} json)
+  set(${out_var} "${json}" PARENT_SCOPE)
+endfunction()
+
+# expect_same_joints(A B WHAT): the per-joint MAPE, IAE and IAE/T of two report.json are equal
+# (the same cores on the same input compute the same numbers to the last bit).
+function(expect_same_joints path_a path_b what)
+  read_report(${path_a} a)
+  read_report(${path_b} b)
+  string(JSON periods_a GET "${a}" periods)
+  string(JSON periods_b GET "${b}" periods)
+  if(NOT periods_a EQUAL 1000 OR NOT periods_b EQUAL 1000)
+    fail("${what}: periods ${periods_a} (${path_a}) and ${periods_b} (${path_b}), expected 1000 each")
+  endif()
+  foreach(joint RANGE 3)
+    foreach(field mape iae iae_mean)
+      string(JSON value_a GET "${a}" joints ${joint} ${field})
+      string(JSON value_b GET "${b}" joints ${joint} ${field})
+      if(NOT value_a STREQUAL value_b)
+        fail("${what}: joint ${joint} ${field} is ${value_a} in ${path_a} but ${value_b} in ${path_b}")
+      endif()
+    endforeach()
+  endforeach()
+  string(JSON mape_1 GET "${a}" joints 0 mape)
+  message(STATUS "${what}: MAPE, IAE and IAE/T of the 4 joints equal (joint 1 MAPE ${mape_1})")
+endfunction()
+
+# The installed scara_inproc's 1 s FADSC run of the installed default scenario, into DIR.
+function(reference_run dir)
+  run(${dir}.log ${prefix}/${SCARA_INSTALL_BINDIR}/scara_inproc --scenario default --scenario-dir
+      ${data}/deploy/scenarios --controller fadsc --trajectory 1 --duration 1 --quiet --out ${dir})
+endfunction()
+
+if(SCARA_STEP STREQUAL "prefix")
+  file(REMOVE_RECURSE ${SCARA_WORK_DIR})
+  file(MAKE_DIRECTORY ${SCARA_WORK_DIR})
+  run(${SCARA_WORK_DIR}/install.log ${CMAKE_COMMAND} --install ${SCARA_BUILD_DIR} --prefix ${SCARA_WORK_DIR}/staged)
+  # Moved after installing: a path baked in at install time would now point nowhere.
+  file(RENAME ${SCARA_WORK_DIR}/staged ${prefix})
+
+  set(expected
+      ${SCARA_INSTALL_BINDIR}/scara_inproc ${SCARA_INSTALL_BINDIR}/scara_paper_tables
+      ${SCARA_INSTALL_INCLUDEDIR}/scara/common/types.hpp ${SCARA_INSTALL_INCLUDEDIR}/scara/model/scara_model.hpp
+      ${SCARA_INSTALL_INCLUDEDIR}/scara/controller/dsc_controller.hpp
+      ${SCARA_INSTALL_INCLUDEDIR}/scara/inproc/closed_loop.hpp ${SCARA_INSTALL_INCLUDEDIR}/scara/monitor/report.hpp
+      ${SCARA_INSTALL_LIBDIR}/cmake/scara_fadsc/scara_fadscConfig.cmake
+      ${SCARA_INSTALL_LIBDIR}/cmake/scara_fadsc/scara_fadscConfigVersion.cmake
+      ${SCARA_INSTALL_LIBDIR}/cmake/scara_fadsc/scara_fadscTargets.cmake
+      ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/launch ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/swap
+      ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/lib/multiprocess_launch.py
+      ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/dds/fastdds_profiles.xml
+      ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/dds/topics.yaml
+      ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/scenarios/default.yaml
+      ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/scenarios/paper.yaml
+      ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/placement.yaml
+      ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/security/setup
+      ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/security/governance.xml
+      ${SCARA_INSTALL_DATADIR}/scara_fadsc/idl/scara_msgs.idl
+      ${SCARA_INSTALL_DATADIR}/scara_fadsc/build/components/inproc/scara_inproc
+      ${SCARA_INSTALL_LIBEXECDIR}/scara_fadsc/components/inproc/scara_paper_tables)
+  if(SCARA_WITH_DDS)
+    foreach(node plant controller trajgen monitor)
+      list(APPEND expected ${SCARA_INSTALL_BINDIR}/scara_${node}
+                           ${SCARA_INSTALL_LIBEXECDIR}/scara_fadsc/components/${node}/node/scara_${node})
+    endforeach()
+  endif()
+  foreach(relative IN LISTS expected)
+    if(NOT EXISTS ${prefix}/${relative})  # follows symlinks: a dangling one counts as missing
+      fail("${relative} is missing from the installed prefix ${prefix}")
+    endif()
+  endforeach()
+  file(GLOB_RECURSE installed_files ${prefix}/*)
+  list(FILTER installed_files INCLUDE REGEX "/__pycache__/|\\.pyc$")
+  if(installed_files)
+    fail("Python caches were installed: ${installed_files}")
+  endif()
+  # The package must not name the tree it came from: a consumer elsewhere would read it.
+  file(GLOB package_files ${package_dir}/*.cmake)
+  foreach(file IN LISTS package_files)
+    file(READ ${file} text)
+    foreach(tree ${SCARA_SOURCE_DIR} ${SCARA_BUILD_DIR})
+      string(FIND "${text}" "${tree}" at)
+      if(NOT at EQUAL -1)
+        fail("${file} names ${tree}: the package is not relocatable")
+      endif()
+    endforeach()
+  endforeach()
+  list(LENGTH expected count)
+  message(STATUS "installed into ${prefix}: ${count} expected files present")
+
+elseif(SCARA_STEP STREQUAL "consumer")
+  set(dir ${SCARA_WORK_DIR}/consumer)
+  file(REMOVE_RECURSE ${dir})
+  file(MAKE_DIRECTORY ${dir})
+  # A copy outside the source tree: nothing in it can reach the repository's headers.
+  file(COPY ${SCARA_SOURCE_DIR}/tests/install/consumer/ DESTINATION ${dir}/src)
+  set(configure ${CMAKE_COMMAND} -S ${dir}/src -B ${dir}/build -G ${SCARA_GENERATOR}
+      -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=${SCARA_CXX_COMPILER} -DCMAKE_PREFIX_PATH=${prefix}
+      -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_EXPORT_COMPILE_COMMANDS=ON)
+  if(SCARA_CXX_COMPILER_LAUNCHER)
+    list(APPEND configure -DCMAKE_CXX_COMPILER_LAUNCHER=${SCARA_CXX_COMPILER_LAUNCHER})
+  endif()
+  run(${dir}/configure.log ${configure})
+  file(STRINGS ${dir}/build/CMakeCache.txt found REGEX "^scara_fadsc_DIR:")
+  if(NOT found STREQUAL "scara_fadsc_DIR:PATH=${package_dir}")
+    fail("the consumer found the package elsewhere: '${found}', expected ${package_dir}")
+  endif()
+  run(${dir}/build.log ${CMAKE_COMMAND} --build ${dir}/build)
+  # Every header the consumer compiles against comes from the prefix or the system, never from
+  # the repository (whose tree holds the prefix: the test installs into the build folder).
+  file(READ ${dir}/build/compile_commands.json commands)
+  string(REGEX MATCHALL "(-I|-isystem )[^ \"]+" include_flags "${commands}")
+  foreach(flag IN LISTS include_flags)
+    string(REGEX REPLACE "^(-I|-isystem )" "" include_dir "${flag}")
+    string(FIND "${include_dir}/" "${SCARA_SOURCE_DIR}/" in_source)
+    string(FIND "${include_dir}/" "${prefix}/" in_prefix)
+    if(in_source EQUAL 0 AND NOT in_prefix EQUAL 0)
+      fail("the consumer compiles with ${flag}, a folder of the repository, not of the prefix")
+    endif()
+  endforeach()
+
+  run(${dir}/run.log ${dir}/build/scara_consumer 1000 ${dir}/report.json)
+  file(READ ${dir}/run.log out)
+  message(STATUS "scara_consumer:\n${out}")
+  # The scenario folder is the package's scara_fadsc_SCENARIO_DIR: the moved prefix's.
+  string(FIND "${out}" "scenario ${data}/deploy/scenarios/default.yaml" at)
+  if(at EQUAL -1)
+    fail("the consumer did not read the prefix's default scenario ${data}/deploy/scenarios/default.yaml")
+  endif()
+  reference_run(${dir}/scara_inproc)
+  expect_same_joints(${dir}/report.json ${dir}/scara_inproc/report.json
+                     "the consumer's closed loop and the installed scara_inproc")
+
+elseif(SCARA_STEP STREQUAL "launch-inproc")
+  set(dir ${SCARA_WORK_DIR}/launch-inproc)
+  file(REMOVE_RECURSE ${dir})
+  # No --build-dir: the launcher takes <prefix>/share/scara_fadsc/build, the installed layout.
+  run(${dir}.log ${launcher} --inproc --duration 1 --out ${dir})
+  reference_run(${dir}-reference)
+  expect_same_joints(${dir}/report.json ${dir}-reference/report.json
+                     "the installed launcher --inproc and the installed scara_inproc")
+
+elseif(SCARA_STEP STREQUAL "launch-lockstep")
+  set(dir ${SCARA_WORK_DIR}/launch-lockstep)
+  file(REMOVE_RECURSE ${dir})
+  run(${dir}.log ${launcher} --clock lockstep --duration 1 --domain 130 --out ${dir})
+  foreach(log plant controller trajgen monitor)
+    if(NOT EXISTS ${dir}/${log}.log)
+      fail("the lockstep run from the prefix wrote no ${log}.log into ${dir}")
+    endif()
+  endforeach()
+  # In lockstep the distributed loop computes the in-process run to the last bit (README).
+  reference_run(${dir}-reference)
+  expect_same_joints(${dir}/report.json ${dir}-reference/report.json
+                     "the installed launcher in lockstep over DDS and the installed scara_inproc")
+
+else()
+  fail("unknown SCARA_STEP '${SCARA_STEP}' (prefix, consumer, launch-inproc, launch-lockstep)")
+endif()
