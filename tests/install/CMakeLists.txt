@@ -39,3 +39,7 @@ foreach(entry IN LISTS steps)
                                                   FIXTURES_REQUIRED scara_installed_prefix)
 endforeach()
 
+# deploy/install-deps: --help/--list/--check install nothing, apt only for what is missing
+# (apt-get, sudo and dpkg-query replaced on PATH: the real apt-get would install; see the file).
+add_test(NAME Install.InstallDeps COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/install_deps_test.py)
+set_tests_properties(Install.InstallDeps PROPERTIES LABELS install TIMEOUT 120)
