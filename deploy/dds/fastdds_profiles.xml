@@ -8,7 +8,8 @@
   with multicast discovery to 239.255.0.1) are switched off; the participant gets exactly one
   shared-memory transport (data between local processes) and one UDPv4 transport whitelisted to
   127.0.0.1 (discovery and fallback). Discovery is unicast to 127.0.0.1 (initial peers), with no
-  multicast locator at all. tests/dds/loopback_test.cpp proves it under strace.
+  multicast locator at all. DdsLoop.EveryPacketStaysOnLoopback (tests/dds/dds_loop_test.cpp) proves it
+  under strace, SecureLoopStaysOnLoopback (tests/security/security_test.cpp) for the secure profiles.
 
   Data-sharing delivery (Fast DDS turns it on by itself, AUTO, between local endpoints of these
   plain, bounded types) is OFF on the reference writer only. With it on, a reader that matched a
@@ -180,7 +181,7 @@
     </data_writer>
     <data_reader profile_name="command_reader">
       <!-- 256, not 8: the topic is keyless and SHARED, so every writer's samples share one
-           KEEP_LAST history; a rogue flooding commands (tests/dds/rogue_commander) at several kHz
+           KEEP_LAST history; a rogue flooding commands (tests/dds/rogue_commander.cpp) at several kHz
            pushed the legitimate command out of a depth of 8 before the listener took it, and a
            lockstep plant then waited for it forever (seen in CI as a watchdog stop at period 32). -->
       <topic>

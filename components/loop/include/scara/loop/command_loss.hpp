@@ -17,7 +17,7 @@
 /// holds until reset(), as a drive's quick stop does until the fault is acknowledged. A period
 /// with an accepted command before the latch applies it and resets n. So the plant never holds a
 /// stale torque for more than H periods, and never applies one for more than H + R periods.
-/// Defaults and their reasons: docs/command-loss.md. Pure: no clock, no I/O, no allocation.
+/// Defaults and their reasons: docs/loop-decisions.md, "The command-loss policy". Pure: no clock, no I/O, no allocation.
 
 #include <cstdint>
 #include <stdexcept>
