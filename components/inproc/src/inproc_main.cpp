@@ -5,9 +5,13 @@
 // per --swap-at T:KIND (it joins at period round(T / T_s) and asks for promotion --settle periods
 // later), the same ids deploy/launch gives them over DDS. --fault SPEC injects faults by period
 // (scara/loop/fault_schedule.hpp), with the same syntax and effect as over DDS in lockstep.
+// --check validates all of it and prints the resolved run as JSON instead of running (deploy/launch
+// calls it before it starts any process, in both modes).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -98,39 +102,85 @@ nlohmann::json decisions_report(nlohmann::json report, const scara::LoopResult& 
   return report;
 }
 
-int run(const Options& o) {
-  scara::Scenario scenario = scara::load_scenario_file(scara::resolve_scenario_path(o.scenario, o.scenario_dir),
-                                                       scara::parse_overrides(o.overrides));
-  if (o.disturbance == "off") scara::disable_disturbance(scenario);
-  const double duration_s = o.duration_s > 0.0 ? o.duration_s : scenario.duration_s;
-  const double period_s = scenario.control_period_s;
-  const auto periods = scara::period_count(duration_s, period_s);
-
-  // Controllers and their ids, as deploy/launch numbers them.
+// Everything a run is made of, built and checked before anything is written: the scenario with
+// its overrides, the controllers with their ids, the loop's decisions and faults. `--check` stops
+// here; a run goes on from the same object, so a check and a run refuse exactly the same inputs.
+struct PreparedRun {
+  scara::Scenario scenario;
+  double duration_s = 0.0;
+  double period_s = 0.0;
+  std::int64_t periods = 0;
   std::vector<std::unique_ptr<scara::TrackingController>> owned;
   std::vector<scara::LoopController> controllers;
+  std::vector<std::string> kinds;  // per controller, in id order
+  scara::LoopDecisions decisions;
+};
+
+PreparedRun prepare(const Options& o) {
+  PreparedRun p;
+  p.scenario = scara::load_scenario_file(scara::resolve_scenario_path(o.scenario, o.scenario_dir),
+                                         scara::parse_overrides(o.overrides));
+  if (o.disturbance == "off") scara::disable_disturbance(p.scenario);
+  p.duration_s = o.duration_s > 0.0 ? o.duration_s : p.scenario.duration_s;
+  p.period_s = p.scenario.control_period_s;
+  p.periods = scara::period_count(p.duration_s, p.period_s);
+
+  // Controllers and their ids, as deploy/launch numbers them.
   const auto add = [&](const std::string& kind, std::int64_t first_period, std::int64_t promote_at) {
-    owned.push_back(scara::make_controller(kind, scenario));
-    controllers.push_back({static_cast<std::int32_t>(controllers.size() + 1), owned.back().get(), first_period,
-                           promote_at});
+    p.owned.push_back(scara::make_controller(kind, p.scenario));
+    p.kinds.push_back(kind);
+    p.controllers.push_back({static_cast<std::int32_t>(p.controllers.size() + 1), p.owned.back().get(), first_period,
+                             promote_at});
   };
   add(o.controller, 0, -1);
   for (const std::string& kind : o.standbys) add(kind, 0, -1);
   for (const std::string& text : o.swaps) {
     const Swap swap = parse_swap(text);
     const scara::loop::ScheduledSwap periods_of = scara::loop::schedule_swap(
-        static_cast<std::int32_t>(controllers.size() + 1), swap.at_s, o.settle, period_s);
+        static_cast<std::int32_t>(p.controllers.size() + 1), swap.at_s, o.settle, p.period_s);
     add(swap.kind, periods_of.join_period, periods_of.promote_period);
   }
-  const scara::LoopDecisions decisions =
-      scara::make_loop_decisions(scenario, controllers, scara::loop::FaultSchedule::parse(o.faults));
+  p.decisions = scara::make_loop_decisions(p.scenario, p.controllers, scara::loop::FaultSchedule::parse(o.faults));
+  return p;
+}
+
+// --check: the resolved run as one JSON object on stdout (the launcher takes the duration from it
+// for its wall-clock deadline); nothing is written.
+int check(const Options& o) {
+  const PreparedRun p = prepare(o);
+  scara::ScaraPlant plant(p.scenario.plant);  // its constructor checks the plant's parameters too
+  (void)scara::make_trajectory(o.trajectory, p.scenario);
+  nlohmann::json controllers = nlohmann::json::array();
+  for (std::size_t i = 0; i < p.controllers.size(); ++i) {
+    controllers.push_back({{"id", p.controllers[i].id},
+                           {"kind", p.kinds[i]},
+                           {"first_period", p.controllers[i].first_period},
+                           {"promote_at", p.controllers[i].promote_at}});
+  }
+  const nlohmann::json resolved = {{"scenario", p.scenario.name},
+                                   {"scenario_file", p.scenario.source_path},
+                                   {"duration_s", p.duration_s},
+                                   {"control_period_s", p.period_s},
+                                   {"periods", p.periods},
+                                   {"trajectory", o.trajectory},
+                                   {"disturbance", o.disturbance},
+                                   {"controllers", controllers},
+                                   {"faults", p.decisions.faults.specs()}};
+  std::printf("%s\n", resolved.dump().c_str());
+  return 0;
+}
+
+int run(const Options& o) {
+  PreparedRun p = prepare(o);
+  const scara::Scenario& scenario = p.scenario;
+  const double period_s = p.period_s;
 
   std::filesystem::create_directories(o.out);
   scara::ScaraPlant plant(scenario.plant);
   const scara::TrajectoryGenerator reference = scara::make_trajectory(o.trajectory, scenario);
   scara::TraceWriter trace(o.out + "/trace.csv");
   const scara::LoopResult result = scara::run_closed_loop(
-      plant, controllers, decisions, reference, scenario.initial_state, period_s, periods,
+      plant, p.controllers, p.decisions, reference, scenario.initial_state, period_s, p.periods,
       [&](const scara::LoopSample& s) { trace.write(s.time_s, s.state->position, s.reference->position, *s.torque); });
   trace.flush();
 
@@ -140,7 +190,7 @@ int run(const Options& o) {
   if (result.diverged) report["diverged_at_s"] = result.diverged_at_s;
   report["adaptive_weight_norm"] = result.adaptive_weight_norm;
   report["plant_solver_fallbacks"] = plant.fallback_steps();
-  report["faults"] = decisions.faults.specs();
+  report["faults"] = p.decisions.faults.specs();
   scara::write_report(o.out + "/report.json", report);
   if (!o.quiet) print_summary(run, result, o.out);
   return result.diverged || result.decisions.stop_period >= 0 ? 3 : 0;
@@ -172,13 +222,33 @@ int main(int argc, char** argv) {
   bool list_laws = false;
   app.add_flag("--list-control-laws", list_laws,
                "print every registered control law, one per line: name, tab, what it is (the launcher's list)");
-  CLI11_PARSE(app, argc, argv);
+  bool check_only = false;
+  app.add_flag("--check", check_only,
+               "validate the scenario, every --set and the other options with the run's own checks, print the "
+               "resolved run (duration, periods, controllers) as JSON on stdout and exit 0; or print the error "
+               "naming file, key and rule and exit 2. Writes nothing");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    // A check refuses any bad input with 2 (docs/exit-codes.md); the flag itself may not be parsed yet.
+    const bool checking = std::any_of(argv + 1, argv + argc, [](const char* a) { return std::strcmp(a, "--check") == 0; });
+    return checking && code != 0 ? 2 : code;
+  }
   if (list_laws) {
     for (const scara::ControlLaw& law : scara::control_laws()) {
       std::printf("%.*s\t%.*s\n", static_cast<int>(law.name.size()), law.name.data(), static_cast<int>(law.title.size()),
                   law.title.data());
     }
     return 0;
+  }
+  if (check_only) {
+    try {
+      return check(o);
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "scara_inproc --check: %s\n", error.what());
+      return 2;
+    }
   }
   try {
     return run(o);
