@@ -17,7 +17,8 @@ the *same* CPU runs as soon as the waker blocks. The loop's critical path is a s
 CPU under SCHED_FIFO, and the processes off the critical path (monitor, trajgen, standbys) get
 the other one.
 
-File format (strict; anything else is an error naming the file, the line and the rule):
+File format (YAML, read with PyYAML: block or flow style, comments anywhere; the keys and values
+are strict, anything else is an error naming the file, the line, the key and the rule):
 
     <clock>:                              # lockstep or realtime
       <role>: {cpus: [N, ...], fifo_priority: P}
@@ -30,85 +31,89 @@ reserves), trajgen, monitor. fifo_priority 0 keeps SCHED_OTHER; 1..99 is SCHED_F
 """
 import ctypes
 import os
-import re
 import signal
 import sys
+
+import exit_codes
+import yaml_files
 
 ROLES = ("plant", "controller", "standby", "trajgen", "monitor")
 CLOCKS = ("lockstep", "realtime")
 
-_CLOCK_LINE = re.compile(r"^([a-z_]+):\s*(#.*)?$")
-_ROLE_LINE = re.compile(r"^\s+([a-z_]+):\s*\{\s*cpus:\s*\[([^\]]*)\]\s*,\s*fifo_priority:\s*(-?\d+)\s*"
-                        r"(?:,\s*wake_early_us:\s*(-?\d+)\s*)?(?:,\s*keep_awake:\s*(\w+)\s*)?\}\s*(#.*)?$")
+ROLE_KEYS = ("cpus", "fifo_priority", "wake_early_us", "keep_awake")
 
 
 class PlacementError(Exception):
     pass
 
 
+def _integer(value, here, key, low, high):
+    # type(), not isinstance(): bool is an int in Python, and YAML's `true` is not a priority
+    if type(value) is not int:
+        raise PlacementError(f"{here}: {key}: must be an integer, got {value!r}")
+    if not low <= value <= high:
+        raise PlacementError(f"{here}: {key}: must be in {low}..{high}, got {value}")
+    return value
+
+
 def load(path):
-    """{clock: {role: (cpus tuple, fifo_priority)}}; raises PlacementError naming file, line and rule."""
+    """{clock: {role: (cpus tuple, fifo_priority)}, plus plant_wake_early_us / plant_keep_awake};
+    raises PlacementError naming file, line, key and rule. Any YAML layout is accepted (block or
+    flow style, comments), as the C++ loaders accept it; the keys and values are checked strictly."""
     try:
-        with open(path, encoding="utf-8") as handle:
-            lines = handle.read().splitlines()
-    except OSError as error:
-        raise PlacementError(f"{path}: cannot be read ({error.strerror})")
+        document = yaml_files.load_file(path)
+    except yaml_files.YamlFileError as error:
+        raise PlacementError(str(error)) from None
+    if document is None:
+        return {}
+    if not isinstance(document, dict):
+        raise PlacementError(f"{path}: must be a mapping of clocks ({', '.join(CLOCKS)}) to roles")
     result = {}
-    clock = None
-    for number, line in enumerate(lines, 1):
-        where = f"{path}:{number}"
-        if not line.strip() or line.lstrip().startswith("#"):
-            continue
-        match = _CLOCK_LINE.match(line)
-        if match:
-            clock = match.group(1)
-            if clock not in CLOCKS:
-                raise PlacementError(f"{where}: '{clock}': must be one of {', '.join(CLOCKS)}")
-            if clock in result:
-                raise PlacementError(f"{where}: '{clock}' appears twice")
-            result[clock] = {}
-            continue
-        match = _ROLE_LINE.match(line)
-        if not match:
-            raise PlacementError(f"{where}: expected '  <role>: {{cpus: [N, ...], fifo_priority: P}}' "
-                                 f"under a clock, got '{line.strip()}'")
-        if clock is None:
-            raise PlacementError(f"{where}: a role before any clock ({' or '.join(CLOCKS)}:)")
-        role, cpus_text, priority_text, early_text, awake_text = (match.group(1), match.group(2), match.group(3),
-                                                                  match.group(4), match.group(5))
-        key = f"{clock}.{role}"
-        if role not in ROLES:
-            raise PlacementError(f"{where}: {key}: unknown role; must be one of {', '.join(ROLES)}")
-        if role in result[clock]:
-            raise PlacementError(f"{where}: {key} appears twice")
-        cpus = []
-        for item in [x.strip() for x in cpus_text.split(",") if x.strip()]:
-            if not re.fullmatch(r"\d+", item):
-                raise PlacementError(f"{where}: {key}.cpus: '{item}' is not a CPU number (0, 1, ...)")
-            cpus.append(int(item))
-        if not cpus:
-            raise PlacementError(f"{where}: {key}.cpus: must name at least one CPU")
-        priority = int(priority_text)
-        if not 0 <= priority <= 99:
-            raise PlacementError(f"{where}: {key}.fifo_priority: must be in 0..99, got {priority}")
-        early = 0
-        if early_text is not None:
-            if role != "plant":
-                raise PlacementError(f"{where}: {key}.wake_early_us: only the plant has a release to wake for")
-            early = int(early_text)
-            if not 0 <= early <= 400:
-                raise PlacementError(f"{where}: {key}.wake_early_us: must be in 0..400, got {early}")
-        result[clock][role] = (tuple(cpus), priority)
-        awake = False
-        if awake_text is not None:
-            if role != "plant":
-                raise PlacementError(f"{where}: {key}.keep_awake: only the plant keeps its CPU awake")
-            if awake_text not in ("true", "false"):
-                raise PlacementError(f"{where}: {key}.keep_awake: must be true or false, got '{awake_text}'")
-            awake = awake_text == "true"
-        if role == "plant":
-            result[clock]["plant_wake_early_us"] = early
-            result[clock]["plant_keep_awake"] = awake
+    for clock, roles_node in document.items():
+        line = yaml_files.where(path, document, clock)
+        if clock not in CLOCKS:
+            raise PlacementError(f"{line}: '{clock}': must be one of {', '.join(CLOCKS)}")
+        if not isinstance(roles_node, dict):
+            raise PlacementError(f"{line}: {clock}: must be a mapping of roles to "
+                                 f"{{cpus: [N, ...], fifo_priority: P}}")
+        roles = result[clock] = {}
+        for role, spec in roles_node.items():
+            key = f"{clock}.{role}"
+            here = yaml_files.where(path, roles_node, role)
+            if role not in ROLES:
+                raise PlacementError(f"{here}: {key}: unknown role; must be one of {', '.join(ROLES)}")
+            if not isinstance(spec, dict):
+                raise PlacementError(f"{here}: {key}: expected {{cpus: [N, ...], fifo_priority: P}}, got {spec!r}")
+            unknown = [k for k in spec if k not in ROLE_KEYS]
+            if unknown:
+                raise PlacementError(f"{here}: {key}.{unknown[0]}: unknown key; must be one of {', '.join(ROLE_KEYS)}")
+            for required in ("cpus", "fifo_priority"):
+                if required not in spec:
+                    raise PlacementError(f"{here}: {key}.{required}: missing")
+            cpus = spec["cpus"]
+            if not isinstance(cpus, list):
+                raise PlacementError(f"{here}: {key}.cpus: must be a list of CPU numbers, got {cpus!r}")
+            for item in cpus:
+                if type(item) is not int or item < 0:
+                    raise PlacementError(f"{here}: {key}.cpus: '{item}' is not a CPU number (0, 1, ...)")
+            if not cpus:
+                raise PlacementError(f"{here}: {key}.cpus: must name at least one CPU")
+            priority = _integer(spec["fifo_priority"], here, f"{key}.fifo_priority", 0, 99)
+            roles[role] = (tuple(cpus), priority)
+            early, awake = 0, False
+            if "wake_early_us" in spec:
+                if role != "plant":
+                    raise PlacementError(f"{here}: {key}.wake_early_us: only the plant has a release to wake for")
+                early = _integer(spec["wake_early_us"], here, f"{key}.wake_early_us", 0, 400)
+            if "keep_awake" in spec:
+                if role != "plant":
+                    raise PlacementError(f"{here}: {key}.keep_awake: only the plant keeps its CPU awake")
+                awake = spec["keep_awake"]
+                if not isinstance(awake, bool):
+                    raise PlacementError(f"{here}: {key}.keep_awake: must be true or false, got {awake!r}")
+            if role == "plant":
+                roles["plant_wake_early_us"] = early
+                roles["plant_keep_awake"] = awake
     for clock, roles in result.items():
         roles.setdefault("plant_wake_early_us", 0)
         roles.setdefault("plant_keep_awake", False)
@@ -131,14 +136,15 @@ def fifo_permitted():
     return os.waitstatus_to_exitcode(status) == 0
 
 
-def resolve(path, clock):
-    """The placement to apply for `clock`, or None; says on stderr what it decided and why."""
+def resolve(path, clock, prog="deploy/launch"):
+    """The placement to apply for `clock`, or None; says on stderr what it decided and why. A bad
+    file is refused (exit 2) naming file, line, key and rule."""
     if path is None:
         return None
     try:
         table = load(path)
     except PlacementError as error:
-        sys.exit(f"deploy/launch: --placement: {error}")
+        exit_codes.refuse(prog, f"--placement: {error}")
     if clock not in table:
         return None
     roles = table[clock]
@@ -236,7 +242,7 @@ def main():
     parser.add_argument("--clock", required=True, choices=["realtime", "lockstep"])
     parser.add_argument("--role", required=True, choices=list(ROLES))
     args = parser.parse_args()
-    roles = resolve(args.file, args.clock)
+    roles = resolve(args.file, args.clock, prog="deploy/lib/placement.py")
     if roles is None:
         print("none")
     else:
