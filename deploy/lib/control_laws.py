@@ -5,23 +5,40 @@ registered in the controller core is accepted everywhere without editing a list.
 """
 import os
 import subprocess
-import sys
+
+import exit_codes
 
 _CACHE = {}
 
 
-def names(build_dir, prog="deploy/launch"):
-    """The laws' names in registry order, read from `scara_inproc --list-control-laws`."""
-    build_dir = os.path.abspath(build_dir)
-    if build_dir not in _CACHE:
-        exe = os.path.join(build_dir, "components", "inproc", "scara_inproc")
+def inproc_exe(build_dir):
+    return os.path.join(os.path.abspath(build_dir), "components", "inproc", "scara_inproc")
+
+
+def names_if_built(build_dir, prog="deploy/launch"):
+    """The laws' names in registry order, read from `scara_inproc --list-control-laws`; None when
+    there is no build to ask (a help text can still be printed: it then says how to get them)."""
+    exe = inproc_exe(build_dir)
+    if exe not in _CACHE:
         if not os.access(exe, os.X_OK):
-            sys.exit(f"{prog}: {exe} not found or not executable; build first: "
-                     f"cmake -S . -B build && cmake --build build -j2")
+            return None
         try:
             listed = subprocess.run([exe, "--list-control-laws"], check=True, capture_output=True, text=True,
                                     timeout=60).stdout
         except (subprocess.SubprocessError, OSError) as error:
-            sys.exit(f"{prog}: could not list the control laws with {exe}: {error}")
-        _CACHE[build_dir] = [line.split("\t", 1)[0] for line in listed.splitlines() if line.strip()]
-    return _CACHE[build_dir]
+            exit_codes.refuse(prog, f"could not list the control laws with {exe}: {error}")
+        _CACHE[exe] = [line.split("\t", 1)[0] for line in listed.splitlines() if line.strip()]
+    return _CACHE[exe]
+
+
+def build_first(build_dir):
+    return (f"{inproc_exe(build_dir)} not found or not executable; build first: "
+            f"cmake -S . -B build && cmake --build build -j2")
+
+
+def names(build_dir, prog="deploy/launch"):
+    """names_if_built, or refuse (exit 2) naming the missing binary and how to build it."""
+    kinds = names_if_built(build_dir, prog)
+    if kinds is None:
+        exit_codes.refuse(prog, build_first(build_dir))
+    return kinds
