@@ -6,7 +6,7 @@ target_link_libraries(scara_inproc_loop PUBLIC scara::plant_core scara::controll
 scara_set_warnings(scara_inproc_loop)
 
 add_executable(scara_inproc src/inproc_main.cpp)
-target_link_libraries(scara_inproc PRIVATE scara::inproc_loop scara::scenario scara::monitor_report
+target_link_libraries(scara_inproc PRIVATE scara::inproc_loop scara::scenario scara::monitor_report scara::provenance
                                           CLI11::CLI11 spdlog::spdlog)
 scara_set_warnings(scara_inproc)
 

@@ -9,3 +9,6 @@ add_library(scara_monitor_report src/report.cpp)
 add_library(scara::monitor_report ALIAS scara_monitor_report)
 target_link_libraries(scara_monitor_report PUBLIC scara::monitor_core scara::loop_core nlohmann_json::nlohmann_json)
 scara_set_warnings(scara_monitor_report)
+
+# Where a report came from (report.json "provenance"): node side, for the mains.
+add_subdirectory(provenance)

@@ -24,6 +24,7 @@
 #include "scara/inproc/closed_loop.hpp"
 #include "scara/loop/swap_schedule.hpp"
 #include "scara/monitor/report.hpp"
+#include "scara/provenance/gather.hpp"
 #include "scara/scenario/factory.hpp"
 #include "scara/scenario/scenario.hpp"
 
@@ -170,8 +171,10 @@ int check(const Options& o) {
   return 0;
 }
 
-int run(const Options& o) {
+int run(const Options& o, const scara::provenance::ProcessStart& start) {
   PreparedRun p = prepare(o);
+  // Hashed now, as loaded (not after a run the file may have been edited during); no middleware linked.
+  const scara::Provenance provenance = scara::provenance::gather(start, p.scenario.source_path, o.overrides);
   const scara::Scenario& scenario = p.scenario;
   const double period_s = p.period_s;
 
@@ -184,7 +187,8 @@ int run(const Options& o) {
       [&](const scara::LoopSample& s) { trace.write(s.time_s, s.state->position, s.reference->position, *s.torque); });
   trace.flush();
 
-  const scara::RunDescription run{scenario.name, o.controller, o.trajectory, "inproc", o.disturbance == "on"};
+  const scara::RunDescription run{scenario.name, o.controller, o.trajectory, "inproc", o.disturbance == "on",
+                                  provenance};
   nlohmann::json report = decisions_report(scara::make_report(run, result.metrics, result.periods), result, period_s);
   report["diverged"] = result.diverged;
   if (result.diverged) report["diverged_at_s"] = result.diverged_at_s;
@@ -199,6 +203,7 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const scara::provenance::ProcessStart start = scara::provenance::process_start(argc, argv);  // once, first
   CLI::App app{"SCARA closed loop, all cores in one process (no DDS)"};
   Options o;
   app.add_option("--scenario", o.scenario, "scenario name (in --scenario-dir) or path to a .yaml");
@@ -251,7 +256,7 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    return run(o);
+    return run(o, start);
   } catch (const std::exception& error) {
     spdlog::error("{}", error.what());
     return 2;

@@ -6,5 +6,5 @@ target_link_libraries(scara_monitor_node PUBLIC scara::monitor_core scara::monit
 scara_set_warnings(scara_monitor_node)
 
 add_executable(scara_monitor main.cpp)
-target_link_libraries(scara_monitor PRIVATE scara_monitor_node CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(scara_monitor PRIVATE scara_monitor_node scara::provenance CLI11::CLI11 spdlog::spdlog)
 scara_set_warnings(scara_monitor)

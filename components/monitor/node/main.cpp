@@ -4,14 +4,20 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <fastrtps/config.h>
 #include <spdlog/spdlog.h>
 
 #include "monitor_node.hpp"
 #include "scara/controller/control_laws.hpp"
 #include "scara/dds/node_main.hpp"
 #include "scara/dds/signals.hpp"
+#include "scara/provenance/gather.hpp"
 
 namespace {
+
+// The command line and start time report.json records, read first thing in main(): node_main's
+// run callback is a plain function, so it reaches run_monitor through here.
+scara::provenance::ProcessStart process_start;
 
 struct MonitorCli {
   scara::dds::CommonOptions common;
@@ -53,6 +59,8 @@ int run_monitor(MonitorCli& o) {
   options.run.clock = o.common.clock;
   options.run.scenario = c.scenario.name;
   options.run.disturbance = o.common.disturbance == "on";
+  options.run.provenance = scara::provenance::gather(process_start, o.common.scenario_path, o.common.overrides);
+  options.run.provenance.fastdds = FASTRTPS_VERSION_STR;  // the headers it was built against; no Cyclone here
   if (options.watch && !o.out_given) options.out_dir = "runs/watch-" + std::to_string(options.domain);
   std::filesystem::create_directories(options.out_dir);
   scara::monitor_node::MonitorNode node(c.scenario, c.config, options);
@@ -71,6 +79,7 @@ int run_monitor(MonitorCli& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  process_start = scara::provenance::process_start(argc, argv);
   return scara::dds::node_main<MonitorCli>(argc, argv, "scara_monitor",
                                            "SCARA monitor node: tracking metrics, trace and report of the distributed loop",
                                            add_monitor_options, run_monitor);

@@ -83,6 +83,18 @@ nlohmann::json command_loss_json(const loop::DecisionRecord& f, double period_s)
                              : nlohmann::json(nullptr)}};
 }
 
+nlohmann::json provenance_json(const Provenance& p) {
+  const auto optional = [](const auto& value) { return value ? nlohmann::json(*value) : nlohmann::json(nullptr); };
+  return {{"scenario", {{"file", p.scenario_file}, {"sha256", p.scenario_sha256}}},
+          {"overrides", p.overrides},
+          {"commit", {{"id", p.commit}, {"dirty", optional(p.commit_dirty)}}},
+          {"command_line", p.command_line},
+          {"versions", {{"fastdds", optional(p.fastdds)}, {"cyclonedds", optional(p.cyclonedds)},
+                        {"eigen", p.eigen}, {"compiler", p.compiler}}},
+          {"host", p.host},
+          {"started_utc", p.started_utc}};
+}
+
 nlohmann::json make_report(const RunDescription& run, const TrackingMetrics& metrics,
                            std::int64_t periods) {
   nlohmann::json joints = nlohmann::json::array();
@@ -90,7 +102,8 @@ nlohmann::json make_report(const RunDescription& run, const TrackingMetrics& met
   for (int j = 0; j < kJointCount; ++j) {
     joints.push_back({{"mape", metrics.mape()(j)}, {"iae", metrics.iae()(j)}, {"iae_mean", iae_mean(j)}});
   }
-  return {{"scenario", run.scenario},   {"controller", run.controller},
+  return {{"schema_version", kReportSchemaVersion}, {"provenance", provenance_json(run.provenance)},
+          {"scenario", run.scenario},   {"controller", run.controller},
           {"trajectory", run.trajectory}, {"clock", run.clock},
           {"disturbance", run.disturbance}, {"duration_s", metrics.duration_s()},
           {"periods", periods},          {"joints", joints}};

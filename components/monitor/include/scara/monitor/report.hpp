@@ -1,8 +1,8 @@
 #pragma once
 // report.json and trace.csv: the run's outputs, the same schema for every clock mode.
-// Schema (docs/report-schema.md); later work adds fields, never renames these:
-//   {"scenario", "controller", "trajectory", "clock", "duration_s", "periods",
-//    "joints": [{"mape", "iae", "iae_mean"} × 4], ...}
+// Schema (docs/report-schema.md, docs/report.schema.json); later work adds fields, never renames these:
+//   {"schema_version", "provenance", "scenario", "controller", "trajectory", "clock", "duration_s",
+//    "periods", "joints": [{"mape", "iae", "iae_mean"} × 4], ...}
 
 #include <sys/types.h>
 
@@ -15,6 +15,7 @@
 #include "scara/common/types.hpp"
 #include "scara/loop/decision_record.hpp"
 #include "scara/monitor/latency_histogram.hpp"
+#include "scara/monitor/provenance.hpp"
 #include "scara/monitor/timing_monitor.hpp"
 #include "scara/monitor/tracking_metrics.hpp"
 
@@ -26,8 +27,10 @@ struct RunDescription {
   int trajectory = 1;
   std::string clock;  // "inproc", "lockstep", "realtime"
   bool disturbance = true;
+  Provenance provenance;  // gathered by the main (scara/provenance/gather.hpp)
 };
 
+/// The in-process part of report.json, with "schema_version" and "provenance".
 nlohmann::json make_report(const RunDescription& run, const TrackingMetrics& metrics,
                            std::int64_t periods);
 
@@ -50,6 +53,10 @@ void write_report(const std::string& path, const nlohmann::json& report);
 // (at most `list_cap` events per source), "monitor_latency_us", "plant_wake_jitter_us",
 // "controller_compute_us", "arrivals".
 nlohmann::json timing_report(const TimingMonitor& timing, std::size_t list_cap = 1000);
+/// report.json "provenance": {"scenario": {"file", "sha256"}, "overrides", "commit": {"id", "dirty"},
+/// "command_line", "versions": {"fastdds", "cyclonedds", "eigen", "compiler"}, "host", "started_utc"}
+/// (null for a version the binary does not link, and for "dirty" when it is not known).
+nlohmann::json provenance_json(const Provenance& provenance);
 // Percentiles of a histogram in microseconds: {"p50", "p90", "p99", "p999", "max", "samples"}.
 nlohmann::json percentiles_us(const LatencyHistogram& histogram);
 
