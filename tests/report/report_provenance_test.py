@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Real report.json files against docs/report.schema.json, and their provenance against the run.
 
 An in-process run (deploy/launch --inproc, and scara_inproc started directly) and a short lockstep
@@ -8,10 +8,11 @@ source tree's `git rev-parse HEAD` and dirty state, the command line as given, t
 build found, this host, a start time within the run. The schema itself must refuse a report with
 a field missing, renamed or re-typed. build_commit.cmake is run on scratch git repositories.
 
-Run by ctest (tests/report/CMakeLists.txt) with /usr/bin/python3, the Debian interpreter that has
-python3-jsonschema and python3-yaml (a pyenv python3 usually has neither, hence the shebang):
+Run by ctest (tests/report/CMakeLists.txt, label report) with /usr/bin/python3, the Debian
+interpreter that has python3-jsonschema; any python3 with jsonschema runs it too:
 
-  /usr/bin/python3 tests/report/report_provenance_test.py --build-dir build --domain 199 [TestClass ...]
+  /usr/bin/python3 tests/report/report_provenance_test.py --build-dir build --eigen-version 3.4.0 \
+      --compiler-version 12.2.0 [--domain 199 --fastdds-version 2.9.1] [InprocReport|LockstepReport|BuildCommitScript]
 """
 import argparse
 import copy
@@ -212,6 +213,8 @@ class LockstepReport(ProvenanceChecks, unittest.TestCase):
 
     @classmethod
     def setUpClass(cls):
+        if OPTIONS.fastdds_version is None:
+            raise AssertionError("LockstepReport needs --fastdds-version (the version the build found)")
         cls.folder = tempfile.mkdtemp(prefix="scara-report-lockstep-")
         cls.scenario = make_scenario_copy(cls.folder)
         cls.overrides = ["controllers.fadsc.k=0.2", "loop.command_loss.hold_periods=25"]
