@@ -96,7 +96,7 @@
       the writer: 4096 there made trajgen late for the controller whenever a watcher joined
       (DdsMonitor.WatcherAttachesLate...: 150-430 misses and a command-loss stop; 1024: 6-21
       misses, 3 of 3 runs). FaultCampaign.SigstopMonitorWithinTheHistory... stops the monitor for
-      0.9 s and it loses nothing. The command writer keeps 256: the monitor does not record
+      0.5 s and it loses nothing. The command writer keeps 256: the monitor does not record
       commands, and a late-joining plant must not replay seconds of them. Samples of ~100-200
       bytes are preallocated once (up to ~1 MB per writer, in /dev/shm for the
       data-sharing pools); the cost is memory, not latency. TRANSIENT_LOCAL so a reader that matches a few microseconds

@@ -1,5 +1,5 @@
 # DDS Security of the command path (label security; docs/security.md). Each test uses its own DDS
-# domain id (180..199) and generates its own keys and certificates into build/test-runs/.
+# domain id (180..187) and generates its own keys and certificates into build/test-runs/.
 if(NOT TARGET scara_plant OR NOT TARGET scara_rogue_commander)
   return()
 endif()
