@@ -39,7 +39,12 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   std::vector<std::string> overrides;
   app.add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    // --help prints its text and is 0; any refused command line is bad input, 2 (docs/exit-codes.md).
+    return app.exit(error) == 0 ? 0 : 2;
+  }
 
   scara::dds::install_stop_signals();
   try {

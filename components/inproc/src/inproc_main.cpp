@@ -235,10 +235,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    // A check refuses any bad input with 2 (docs/exit-codes.md); the flag itself may not be parsed yet.
-    const bool checking = std::any_of(argv + 1, argv + argc, [](const char* a) { return std::strcmp(a, "--check") == 0; });
-    return checking && code != 0 ? 2 : code;
+    // --help prints its text and is 0; any refused command line is bad input, 2 (docs/exit-codes.md).
+    return app.exit(error) == 0 ? 0 : 2;
   }
   if (list_laws) {
     for (const scara::ControlLaw& law : scara::control_laws()) {

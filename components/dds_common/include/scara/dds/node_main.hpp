@@ -75,14 +75,19 @@ NodeConfiguration configure(const CommonOptions& options);
 int run_node(const char* name, const std::function<int()>& body);
 
 /// The whole of a node's main: parse the command line into `Cli` (add_options declares it), then
-/// run_node(name, run). CLI11 prints --help and refuses a bad option itself.
+/// run_node(name, run). CLI11 prints --help (exit 0) and the error of a refused command line,
+/// which is bad input: kExitBadInput, like every other refusal (docs/exit-codes.md).
 template <typename Cli>
 int node_main(int argc, char** argv, const char* name, const char* description,
               void (*add_options)(CLI::App&, Cli&), int (*run)(Cli&)) {
   CLI::App app{description};
   Cli cli;
   add_options(app, cli);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return app.exit(error) == 0 ? kExitOk : kExitBadInput;
+  }
   return run_node(name, [&] { return run(cli); });
 }
 
