@@ -84,29 +84,19 @@
     <!--
       Loop topics (state, command, reference): RELIABLE so a lost packet is repaired instead of
       silently costing a period (on SHM/loopback repairs are rare and cheap); KEEP_LAST so a slow
-      reader can never make the writer block or grow memory. The writer depth is what a reader
-      may fall behind before it loses samples: the controller only needs the newest, but the
-      monitor records every period, and a monitor that a stalled host or a stalled transport held
-      back must catch up by the reliability protocol instead of losing samples. Issue 13: with 256
-      everywhere, one suite run lost 694 references when the monitor's shared-memory path from
-      trajgen stood still for ~0.7 s after a controller left. So: 4096 periods (4 s of the
-      realtime loop) on the state and decision writers, whose late joiners read the history from
-      the data-sharing pool; 1024 (1 s) on the reference writer, which has data sharing off and
-      replays its history to a late-joining reader over the shared-memory transport while holding
-      the writer: 4096 there made trajgen late for the controller whenever a watcher joined
-      (DdsMonitor.WatcherAttachesLate...: 150-430 misses and a command-loss stop; 1024: 6-21
-      misses, 3 of 3 runs). FaultCampaign.SigstopMonitorWithinTheHistory... stops the monitor for
-      0.5 s and it loses nothing. The command writer keeps 256: the monitor does not record
-      commands, and a late-joining plant must not replay seconds of them. Samples of ~100-200
-      bytes are preallocated once (up to ~1 MB per writer, in /dev/shm for the
-      data-sharing pools); the cost is memory, not latency. TRANSIENT_LOCAL so a reader that matches a few microseconds
+      reader can never make the writer block or grow memory. The writer depth (256) is what a
+      reader may fall behind before it loses samples: the controller only needs the newest, but
+      the monitor records every period, and a lockstep loop runs at ~5-10 periods per ms, so a
+      depth of 8 lost samples to the monitor on a busy 2-core machine (measured). 256 samples of
+      ~100 bytes are preallocated once; the cost is memory, not latency. Deeper histories were
+      tried for issue 13 and taken back (docs/dds.md, "Not done / known limits"). TRANSIENT_LOCAL so a reader that matches a few microseconds
       after the first write (discovery is asymmetric) still gets sample 0 instead of stalling the
       lockstep loop. SYNCHRONOUS publish mode: write() hands the sample to the transport in the
       caller's thread, no hand-off to an asynchronous sender thread (lower latency).
     -->
     <data_writer profile_name="state_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -208,11 +198,11 @@
 
     <!--
       References are published ahead of the loop (trajgen keeps a lookahead of L periods), so the
-      depth must cover the lookahead for late joiners: 1024 on the writer (see the loop topics above), 64 on the reader > L = 32.
+      depth must cover the lookahead for late joiners: 256 on the writer, 64 on the reader > L = 32.
     -->
     <data_writer profile_name="reference_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
       </topic>
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
@@ -268,7 +258,7 @@
     -->
     <data_reader profile_name="monitor_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
       </topic>
       <qos>
         <!-- Data sharing stays on (AUTO) for the monitor's readers. With it OFF (samples over the

@@ -231,7 +231,7 @@ TEST(DdsMonitor, DistributedRunProducesTheTimingFilesAndFigures) {
 
 TEST(DdsMonitor, KilledMonitorRestartedMidRunResumesAndSaysWhatIsMissing) {
   const std::string dir = fresh_dir("monitor_restart");
-  Child dds(launch(dir, 143, "realtime", "8"), dir + "/launch.log");
+  Child dds(launch(dir, 143, "realtime", "4"), dir + "/launch.log");
   ASSERT_TRUE(wait_for_period(dir, 1000, 60)) << read_file(dir + "/launch.log") << read_file(dir + "/monitor.log");
   const pid_t monitor = read_json(dir + "/pids.json")["monitor"].get<pid_t>();
   ASSERT_EQ(::kill(-monitor, SIGKILL), 0);  // its own process group (the launcher made it a session leader)
@@ -247,10 +247,10 @@ TEST(DdsMonitor, KilledMonitorRestartedMidRunResumesAndSaysWhatIsMissing) {
       EXPECT_EQ(i + 1, before.size()) << "only the last row may be partial";
     }
   }
-  // Wait a little more than the writers' history (4096 periods) so that the restart has a gap.
-  std::this_thread::sleep_for(std::chrono::milliseconds(4500));
+  // Wait a little more than the writers' history (256 periods) so that the restart has a gap.
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
   Child again({kBuild + "/components/monitor/node/scara_monitor", "--scenario", kSource + "/deploy/scenarios/default.yaml",
-               "--dds-config", kTopics, "--domain", "143", "--out", dir, "--clock", "realtime", "--duration", "8",
+               "--dds-config", kTopics, "--domain", "143", "--out", dir, "--clock", "realtime", "--duration", "4",
                "--resume"},
               dir + "/monitor2.log");
   dds.wait(120);  // the launcher reports the killed monitor as failed; its exit code is not the point
@@ -267,7 +267,7 @@ TEST(DdsMonitor, KilledMonitorRestartedMidRunResumesAndSaysWhatIsMissing) {
   EXPECT_GE(first, static_cast<std::int64_t>(complete_rows));
   EXPECT_NE(log.find("figures start at period " + std::to_string(first)), std::string::npos) << log;
   const auto periods = r["periods"].get<std::int64_t>();
-  if (periods != 8000) {
+  if (periods != 4000) {
     EXPECT_TRUE(r["diverged"].get<bool>() && r["safe_stop"].get<bool>());  // loaded machine
   }
   const auto gap = r["monitor_lost"]["before_join"].get<std::int64_t>();

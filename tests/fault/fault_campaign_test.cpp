@@ -41,11 +41,10 @@ struct Outcome {
   TraceCheck trace;
 };
 
-Outcome inject(const std::string& name, int domain, Victim victim, int sig, int stop_ms = 200,
-               const std::string& duration_s = "4") {
+Outcome inject(const std::string& name, int domain, Victim victim, int sig, int stop_ms = 200) {
   Outcome o;
   o.dir = fresh_dir("fault/" + name);
-  Child dds(launch(o.dir, domain, "realtime", duration_s, {"--controller", "fadsc", "--standby", "fadsc"}),
+  Child dds(launch(o.dir, domain, "realtime", "4", {"--controller", "fadsc", "--standby", "fadsc"}),
             o.dir + "/launch.log");
   EXPECT_TRUE(wait_for_text(o.dir + "/plant.log", "starting the loop", 60)) << read_file(o.dir + "/launch.log");
   const auto live = wait_for_periods(o.dir, 1000, 30);  // past standby_eligible_after: the standby may serve
@@ -244,11 +243,7 @@ TEST(FaultCampaign, SigkillMonitorLoopCarriesOnTraceReadableToTheLastCompleteRow
 }
 
 TEST(FaultCampaign, SigstopMonitorWithinTheHistoryLosesNoSample) {
-  // 0.5 s, twice what the writers' history of 256 covered, well within what it holds now (4096
-  // states and decisions, 1024 references less trajgen's 32-period lookahead): the stopped monitor
-  // catches up by the reliability protocol when it runs again (issue 13, docs/dds.md). A 0.9 s
-  // stop lost 2 references once with a compile beside the suite: the margin is the repair time.
-  const Outcome o = inject("stop_monitor", 155, Victim::kMonitor, SIGSTOP, 500);
+  const Outcome o = inject("stop_monitor", 155, Victim::kMonitor, SIGSTOP);
   ASSERT_TRUE(o.report.is_object()) << o.log;
   if (o.code != 0) {
     EXPECT_TRUE(o.report["diverged"].get<bool>()) << o.log;
@@ -258,9 +253,8 @@ TEST(FaultCampaign, SigstopMonitorWithinTheHistoryLosesNoSample) {
 }
 
 TEST(FaultCampaign, SigstopMonitorBeyondTheHistoryCountsAndLocatesTheLostSamples) {
-  // 5 s > the writers' KEEP_LAST (4096 states, 1024 references): samples are gone before the
-  // monitor reads them.
-  const Outcome o = inject("stop_monitor_long", 156, Victim::kMonitor, SIGSTOP, 5000, "8");
+  // 600 ms > the writers' KEEP_LAST 256 periods: some samples are gone before the monitor reads.
+  const Outcome o = inject("stop_monitor_long", 156, Victim::kMonitor, SIGSTOP, 600);
   ASSERT_TRUE(o.report.is_object()) << o.log;
   const auto n = o.report["periods"].get<std::int64_t>();
   const auto lost = o.report["lost_samples_detail"]["state"].get<std::int64_t>();
@@ -276,7 +270,7 @@ TEST(FaultCampaign, SigstopMonitorBeyondTheHistoryCountsAndLocatesTheLostSamples
   EXPECT_GE(o.report["lost_samples_detail"]["first_missing_state"].get<std::int64_t>(), o.at - 300);
   EXPECT_FALSE(o.report["complete"].get<bool>() && lost > 0);
   EXPECT_EQ(o.code == 0, lost == 0) << "a run with lost samples must not end with status 0\n" << o.log;
-  std::printf("[ fault ] monitor SIGSTOP 5 s: %lld rows + %lld lost states = %lld periods, first missing %s\n",
+  std::printf("[ fault ] monitor SIGSTOP 600 ms: %lld rows + %lld lost states = %lld periods, first missing %s\n",
               static_cast<long long>(rows), static_cast<long long>(lost), static_cast<long long>(n),
               o.report["lost_samples_detail"]["first_missing_state"].dump().c_str());
 }
