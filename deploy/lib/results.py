@@ -16,10 +16,12 @@ def run_header(report):
 
 
 def tracking_table(report):
-    """The per-joint MAPE, IAE, IAE/T lines, printf formats as in print_summary ("  %d     %9.5f    %9.5f   %9.5f")."""
-    lines = ["  joint      MAPE          IAE       IAE/T"]
+    """The per-joint MAPE, IAE, IAE/T, tau RMS, tau TV/s lines, printf formats as in print_summary
+    ("  %d     %9.5f    %9.5f   %9.5f  %9.3f  %9.1f")."""
+    lines = ["  joint      MAPE          IAE       IAE/T     tau RMS   tau TV/s"]
     for index, joint in enumerate(report.get("joints") or [], 1):
-        lines.append(f"  {index}     {joint['mape']:9.5f}    {joint['iae']:9.5f}   {joint['iae_mean']:9.5f}")
+        lines.append(f"  {index}     {joint['mape']:9.5f}    {joint['iae']:9.5f}   {joint['iae_mean']:9.5f}"
+                     f"  {joint['tau_rms']:9.3f}  {joint['tau_tv_per_s']:9.1f}")
     return lines
 
 

@@ -131,7 +131,7 @@ inline std::vector<std::string> inproc(const std::string& out, const std::string
 inline double max_metric_difference(const nlohmann::json& a, const nlohmann::json& b) {
   double worst = 0.0;
   for (std::size_t j = 0; j < 4; ++j) {
-    for (const char* key : {"mape", "iae", "iae_mean"}) {
+    for (const char* key : {"mape", "iae", "iae_mean", "tau_rms", "tau_tv_per_s"}) {
       const double d = std::abs(a["joints"][j][key].get<double>() - b["joints"][j][key].get<double>());
       if (d > worst) worst = d;
     }

@@ -10,21 +10,22 @@ import results
 REPORT = {"scenario": "default", "controller": "fadsc", "trajectory": 1, "disturbance": True, "clock": "lockstep",
           "periods": 2000, "deadline_misses": 0, "lost_samples": 0,
           "loop_latency_us": {"p50": 170.025, "p99": 3583.832, "max": 9033.025},
-          "joints": [{"mape": 0.03989661881511042, "iae": 0.024131541675056666, "iae_mean": 0.012065770837528994},
-                     {"mape": 0.1, "iae": 12.345678, "iae_mean": 1.0},
-                     {"mape": 0.0, "iae": 0.0, "iae_mean": 0.0},
-                     {"mape": 0.000004999, "iae": 0.000005, "iae_mean": 0.5}]}
+          "joints": [{"mape": 0.03989661881511042, "iae": 0.024131541675056666, "iae_mean": 0.012065770837528994,
+                      "tau_rms": 61.23456, "tau_tv_per_s": 2345.67},
+                     {"mape": 0.1, "iae": 12.345678, "iae_mean": 1.0, "tau_rms": 0.0, "tau_tv_per_s": 0.0},
+                     {"mape": 0.0, "iae": 0.0, "iae_mean": 0.0, "tau_rms": 123.4567, "tau_tv_per_s": 0.05},
+                     {"mape": 0.000004999, "iae": 0.000005, "iae_mean": 0.5, "tau_rms": 1.0005, "tau_tv_per_s": 99999.94}]}
 
 
 class TheTrackingTable(unittest.TestCase):
     def test_it_is_print_summarys_printf_format(self):
-        # printf("  %d     %9.5f    %9.5f   %9.5f\n") of components/inproc/src/inproc_main.cpp, by hand
+        # printf("  %d     %9.5f    %9.5f   %9.5f  %9.3f  %9.1f\n") of components/inproc/src/inproc_main.cpp, by hand
         self.assertEqual(results.tracking_table(REPORT), [
-            "  joint      MAPE          IAE       IAE/T",
-            "  1       0.03990      0.02413     0.01207",
-            "  2       0.10000     12.34568     1.00000",
-            "  3       0.00000      0.00000     0.00000",
-            "  4       0.00000      0.00001     0.50000",
+            "  joint      MAPE          IAE       IAE/T     tau RMS   tau TV/s",
+            "  1       0.03990      0.02413     0.01207     61.235     2345.7",
+            "  2       0.10000     12.34568     1.00000      0.000        0.0",
+            "  3       0.00000      0.00000     0.00000    123.457        0.1",
+            "  4       0.00000      0.00001     0.50000      1.000    99999.9",
         ])
 
     def test_the_header(self):

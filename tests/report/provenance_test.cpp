@@ -83,7 +83,7 @@ TEST(Provenance, GatheredAndWrittenIntoTheReport) {
   scara::RunDescription run{"s", "fadsc", 1, "inproc", true, {}};
   run.provenance = scara::provenance::gather({"scara_inproc --set a=1", "2024-02-29T23:59:59Z"}, scenario, {"a=1", "b=2"});
   run.provenance.fastdds = "2.9.1";
-  const nlohmann::json report = scara::make_report(run, scara::TrackingMetrics{}, 0);
+  const nlohmann::json report = scara::make_report(run, scara::TrackingMetrics{}, scara::ControlEffort{}, 0);
   EXPECT_EQ(report["schema_version"], scara::kReportSchemaVersion);
   const nlohmann::json& p = report["provenance"];
   EXPECT_EQ(p["scenario"]["file"], scenario);

@@ -57,6 +57,7 @@ LoopResult run_closed_loop(ScaraPlant& plant, std::span<const LoopController> co
     arbiter.applied(applied.torque);
     if (applied.mode == loop::CommandMode::kApplied) result.adaptive_weight_norm = decision.adaptive_weight_norm;
     result.metrics.add(state.position - reference.position, period_s);
+    result.effort.add(applied.torque, period_s);
     result.periods = k + 1;
     if (observer) {
       observer(LoopSample{k, t, &state, &reference, &applied.torque,

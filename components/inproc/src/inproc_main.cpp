@@ -85,10 +85,15 @@ void print_summary(const scara::RunDescription& run, const scara::LoopResult& re
                 e.kind == scara::loop::EventKind::kSwap ? "swap" : "failover", static_cast<long long>(e.period),
                 e.from, e.to, e.torque_step);
   }
-  std::printf("  joint      MAPE          IAE       IAE/T\n");
+  // Tracking (the paper's Tables 2 and 3), then what it costs the drives: RMS torque and the
+  // torque's total variation per second (chattering), N·m (N for joint 3).
+  std::printf("  joint      MAPE          IAE       IAE/T     tau RMS   tau TV/s\n");
   const scara::JointVector mean = result.metrics.iae_mean();
+  const scara::JointVector rms = result.effort.rms();
+  const scara::JointVector tv = result.effort.total_variation_per_s();
   for (int j = 0; j < scara::kJointCount; ++j) {
-    std::printf("  %d     %9.5f    %9.5f   %9.5f\n", j + 1, result.metrics.mape()(j), result.metrics.iae()(j), mean(j));
+    std::printf("  %d     %9.5f    %9.5f   %9.5f  %9.3f  %9.1f\n", j + 1, result.metrics.mape()(j), result.metrics.iae()(j),
+                mean(j), rms(j), tv(j));
   }
   std::printf("  wrote %s/report.json and %s/trace.csv\n", out_dir.c_str(), out_dir.c_str());
 }
@@ -189,7 +194,7 @@ int run(const Options& o, const scara::provenance::ProcessStart& start) {
 
   const scara::RunDescription run{scenario.name, o.controller, o.trajectory, "inproc", o.disturbance == "on",
                                   provenance};
-  nlohmann::json report = decisions_report(scara::make_report(run, result.metrics, result.periods), result, period_s);
+  nlohmann::json report = decisions_report(scara::make_report(run, result.metrics, result.effort, result.periods), result, period_s);
   report["diverged"] = result.diverged;
   if (result.diverged) report["diverged_at_s"] = result.diverged_at_s;
   report["adaptive_weight_norm"] = result.adaptive_weight_norm;

@@ -51,6 +51,13 @@ std::string cell(const scara::LoopResult& r, double value) {
   return text;
 }
 
+// A control-effort figure, with † when the run diverged (figures up to then).
+std::string effort_cell(const scara::LoopResult& r, double value, const char* format) {
+  char text[32];
+  std::snprintf(text, sizeof text, format, value);
+  return std::string(text) + (r.diverged ? "†" : "");
+}
+
 struct KnownRun {
   std::string_view law;
   const scara::LoopResult* result;
@@ -79,6 +86,23 @@ void print_every_law(const scara::Scenario& scenario, int trajectory, const std:
     const scara::JointVector mean = r.metrics.iae_mean();
     for (int j = 0; j < scara::kJointCount; ++j) std::printf(" %s |", cell(r, r.metrics.mape()(j)).c_str());
     for (int j = 0; j < scara::kJointCount; ++j) std::printf(" %s |", cell(r, mean(j)).c_str());
+    std::printf("\n");
+  }
+  // What the tracking costs the drives (the paper scores tracking only): RMS torque and the
+  // torque's total variation per second, which is how much the command chatters.
+  std::printf("\nControl effort of every law on this run (RMS torque / total variation of the torque per second; "
+              "N·m and N·m/s, N and N/s for joint 3; † diverged):\n\n| law |");
+  for (int j = 1; j <= scara::kJointCount; ++j) std::printf(" τ RMS %d |", j);
+  for (int j = 1; j <= scara::kJointCount; ++j) std::printf(" TV/s %d |", j);
+  std::printf("\n|---|");
+  for (int j = 0; j < 2 * scara::kJointCount; ++j) std::printf("---|");
+  std::printf("\n");
+  for (const auto& [name, r] : rows) {
+    std::printf("| %.*s |", static_cast<int>(name.size()), name.data());
+    const scara::JointVector rms = r.effort.rms();
+    const scara::JointVector tv = r.effort.total_variation_per_s();
+    for (int j = 0; j < scara::kJointCount; ++j) std::printf(" %s |", effort_cell(r, rms(j), "%.2f").c_str());
+    for (int j = 0; j < scara::kJointCount; ++j) std::printf(" %s |", effort_cell(r, tv(j), "%.0f").c_str());
     std::printf("\n");
   }
 }

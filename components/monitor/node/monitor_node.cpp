@@ -70,6 +70,7 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
     // goes on after the last of them.
     for (const TraceRow& row : read_trace(options_.out_dir + "/trace.csv")) {
       metrics_.add(row.q - row.qd, period_s_);
+      effort_.add(row.tau, period_s_);
       held_torque_ = row.tau;
       resume_next_ = std::llround(row.t / period_s_) + 1;
       ++resumed_rows_;
@@ -259,6 +260,7 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
     if (!row.has_reference) ++missing_reference_;
     if (row.has_state && row.has_reference) {
       metrics_.add(row.position - row.desired, period_s_);
+      effort_.add(held_torque_, period_s_);  // the trace row's torque
       current_error_ = (row.position - row.desired).cwiseAbs();
       ++rows_written_;
       last_error_ = (row.position - row.desired).cwiseAbs().maxCoeff();
@@ -466,7 +468,7 @@ nlohmann::json MonitorNode::run() {
 nlohmann::json MonitorNode::report_locked(const Recording& recording) {
   const std::uint64_t periods = recording.periods;
   const bool complete = recording.complete;
-  nlohmann::json report = make_report(options_.run, metrics_, static_cast<std::int64_t>(periods));
+  nlohmann::json report = make_report(options_.run, metrics_, effort_, static_cast<std::int64_t>(periods));
   const PlantFigures f = final_.value_or(PlantFigures{});
   // Complete: this monitor (with the rows it resumed) saw every period from 0 on.
   // ... and none of them was lost (a gap the straggler timeout gave up on is not "complete").

@@ -139,6 +139,7 @@ class MonitorNode {
   JointVector held_torque_ = JointVector::Zero();
   double last_weight_norm_ = 0.0;
   TrackingMetrics metrics_;
+  ControlEffort effort_;  ///< of the trace rows' torques, as the in-process loop computes it
   std::uint64_t missing_state_ = 0, missing_reference_ = 0, missing_decision_ = 0;
   std::int32_t recorded_active_ = -1;  // the plant's active after the newest recorded row
   std::int64_t first_missing_state_ = -1;

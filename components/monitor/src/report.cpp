@@ -96,11 +96,14 @@ nlohmann::json provenance_json(const Provenance& p) {
 }
 
 nlohmann::json make_report(const RunDescription& run, const TrackingMetrics& metrics,
-                           std::int64_t periods) {
+                           const ControlEffort& effort, std::int64_t periods) {
   nlohmann::json joints = nlohmann::json::array();
   const JointVector iae_mean = metrics.iae_mean();
+  const JointVector tau_rms = effort.rms();
+  const JointVector tau_tv = effort.total_variation_per_s();
   for (int j = 0; j < kJointCount; ++j) {
-    joints.push_back({{"mape", metrics.mape()(j)}, {"iae", metrics.iae()(j)}, {"iae_mean", iae_mean(j)}});
+    joints.push_back({{"mape", metrics.mape()(j)}, {"iae", metrics.iae()(j)}, {"iae_mean", iae_mean(j)},
+                      {"tau_rms", tau_rms(j)}, {"tau_tv_per_s", tau_tv(j)}});
   }
   return {{"schema_version", kReportSchemaVersion}, {"provenance", provenance_json(run.provenance)},
           {"scenario", run.scenario},   {"controller", run.controller},

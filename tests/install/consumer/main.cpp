@@ -77,7 +77,7 @@ void run_fadsc_loop(const std::string& scenario_path, std::int64_t periods, cons
   scara::ScaraPlant plant(scenario.plant);
   const scara::LoopResult result = scara::run_closed_loop(plant, *controller, trajectory, scenario, periods);
   const scara::RunDescription run{scenario.name, "fadsc", 1, "inproc", true};
-  scara::write_report(out, scara::make_report(run, result.metrics, result.periods));
+  scara::write_report(out, scara::make_report(run, result.metrics, result.effort, result.periods));
   std::printf("closed loop: scenario %s, %lld periods, MAPE joint 1 %.17g, diverged %d; wrote %s\n",
               scenario_path.c_str(), static_cast<long long>(result.periods), result.metrics.mape()(0),
               result.diverged ? 1 : 0, out.c_str());

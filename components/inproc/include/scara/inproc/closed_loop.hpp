@@ -59,6 +59,7 @@ struct LoopDecisions {
 
 struct LoopResult {
   TrackingMetrics metrics;
+  ControlEffort effort;  ///< of the applied torque, period by period (the trace's tau)
   std::int64_t periods = 0;
   bool diverged = false;
   double diverged_at_s = 0.0;

@@ -2,7 +2,7 @@
 // report.json and trace.csv: the run's outputs, the same schema for every clock mode.
 // Schema (docs/report-schema.md, docs/report.schema.json); later work adds fields, never renames these:
 //   {"schema_version", "provenance", "scenario", "controller", "trajectory", "clock", "duration_s",
-//    "periods", "joints": [{"mape", "iae", "iae_mean"} × 4], ...}
+//    "periods", "joints": [{"mape", "iae", "iae_mean", "tau_rms", "tau_tv_per_s"} × 4], ...}
 
 #include <sys/types.h>
 
@@ -32,7 +32,7 @@ struct RunDescription {
 
 /// The in-process part of report.json, with "schema_version" and "provenance".
 nlohmann::json make_report(const RunDescription& run, const TrackingMetrics& metrics,
-                           std::int64_t periods);
+                           const ControlEffort& effort, std::int64_t periods);
 
 /// report.json "arbitration": {"final_active_id", "served_by_standby", "promotion_requests",
 /// "events": [{"kind", "period", "t_s", "from", "to", "torque_step", "last_from_period",

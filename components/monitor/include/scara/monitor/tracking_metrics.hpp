@@ -38,4 +38,37 @@ class TrackingMetrics {
   std::int64_t samples_ = 0;
 };
 
+/// What the tracking costs the drives, per joint, over the applied torque sequence τ_k (the trace's
+/// tau columns; the paper scores tracking only):
+///   RMS torque        sqrt( Σ_k τ_k² / N )
+///   total variation   Σ_{k≥1} |τ_k − τ_{k−1}| / (N T)   per second: how much the command chatters
+/// Fed in period order by both loops (in-process and the monitor) with the same torques, so a
+/// lockstep run reports the same figures to the last bit.
+class ControlEffort {
+ public:
+  void add(const JointVector& torque, double period_s) noexcept {
+    if (samples_ > 0) total_variation_ += (torque - previous_).cwiseAbs();
+    sum_of_squares_ += torque.cwiseAbs2();
+    previous_ = torque;
+    duration_s_ += period_s;
+    ++samples_;
+  }
+
+  JointVector rms() const noexcept {
+    return samples_ > 0 ? JointVector((sum_of_squares_ / static_cast<double>(samples_)).cwiseSqrt())
+                        : JointVector::Zero();
+  }
+  JointVector total_variation_per_s() const noexcept {
+    return duration_s_ > 0.0 ? JointVector(total_variation_ / duration_s_) : JointVector::Zero();
+  }
+  std::int64_t samples() const noexcept { return samples_; }
+
+ private:
+  JointVector sum_of_squares_ = JointVector::Zero();
+  JointVector total_variation_ = JointVector::Zero();
+  JointVector previous_ = JointVector::Zero();
+  double duration_s_ = 0.0;
+  std::int64_t samples_ = 0;
+};
+
 }  // namespace scara
