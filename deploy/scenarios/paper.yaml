@@ -22,6 +22,7 @@ plant:
   torque_limit: [.inf, .inf, .inf, .inf]
   stroke_limits: [-.inf, .inf]
   divergence_velocity: 1000.0        # |q̇| above this counts as diverged and stops the run
+  link_mass_scale: [1.0, 1.0, 1.0, 1.0]   # the arm's link masses / model.link_mass (DSC and CTC keep the model's)
   friction:
     enabled: true
     coulomb: [3.1, 2.7, 0.75, 16.0]            # f_c

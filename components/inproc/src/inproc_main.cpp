@@ -13,7 +13,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +38,7 @@ struct Options {
   int trajectory = 1;
   double duration_s = 0.0;
   bool quiet = false;
+  bool no_trace = false;  // report.json only (studies: deploy/sweep runs thousands)
   int settle = 1000;
   std::vector<std::string> overrides, standbys, swaps, faults;
 };
@@ -65,7 +68,8 @@ Swap parse_swap(const std::string& text) {
   return swap;
 }
 
-void print_summary(const scara::RunDescription& run, const scara::LoopResult& result, const std::string& out_dir) {
+void print_summary(const scara::RunDescription& run, const scara::LoopResult& result, const std::string& out_dir,
+                   bool wrote_trace) {
   std::printf("scenario %s, controller %s, trajectory %d, disturbance %s, clock %s: %lld periods\n",
               run.scenario.c_str(), run.controller.c_str(), run.trajectory, run.disturbance ? "on" : "off",
               run.clock.c_str(), static_cast<long long>(result.periods));
@@ -95,7 +99,11 @@ void print_summary(const scara::RunDescription& run, const scara::LoopResult& re
     std::printf("  %d     %9.5f    %9.5f   %9.5f  %9.3f  %9.1f\n", j + 1, result.metrics.mape()(j), result.metrics.iae()(j),
                 mean(j), rms(j), tv(j));
   }
-  std::printf("  wrote %s/report.json and %s/trace.csv\n", out_dir.c_str(), out_dir.c_str());
+  if (wrote_trace) {
+    std::printf("  wrote %s/report.json and %s/trace.csv\n", out_dir.c_str(), out_dir.c_str());
+  } else {
+    std::printf("  wrote %s/report.json (no trace: --no-trace)\n", out_dir.c_str());
+  }
 }
 
 nlohmann::json decisions_report(nlohmann::json report, const scara::LoopResult& result, double period_s) {
@@ -186,11 +194,15 @@ int run(const Options& o, const scara::provenance::ProcessStart& start) {
   std::filesystem::create_directories(o.out);
   scara::ScaraPlant plant(scenario.plant);
   const scara::TrajectoryGenerator reference = scara::make_trajectory(o.trajectory, scenario);
-  scara::TraceWriter trace(o.out + "/trace.csv");
-  const scara::LoopResult result = scara::run_closed_loop(
-      plant, p.controllers, p.decisions, reference, scenario.initial_state, period_s, p.periods,
-      [&](const scara::LoopSample& s) { trace.write(s.time_s, s.state->position, s.reference->position, *s.torque); });
-  trace.flush();
+  std::optional<scara::TraceWriter> trace;
+  if (!o.no_trace) trace.emplace(o.out + "/trace.csv");
+  const std::function<void(const scara::LoopSample&)> record = [&](const scara::LoopSample& s) {
+    trace->write(s.time_s, s.state->position, s.reference->position, *s.torque);
+  };
+  const scara::LoopResult result =
+      scara::run_closed_loop(plant, p.controllers, p.decisions, reference, scenario.initial_state, period_s,
+                             p.periods, trace ? record : std::function<void(const scara::LoopSample&)>{});
+  if (trace) trace->flush();
 
   const scara::RunDescription run{scenario.name, o.controller, o.trajectory, "inproc", o.disturbance == "on",
                                   provenance};
@@ -201,7 +213,7 @@ int run(const Options& o, const scara::provenance::ProcessStart& start) {
   report["plant_solver_fallbacks"] = plant.fallback_steps();
   report["faults"] = p.decisions.faults.specs();
   scara::write_report(o.out + "/report.json", report);
-  if (!o.quiet) print_summary(run, result, o.out);
+  if (!o.quiet) print_summary(run, result, o.out, !o.no_trace);
   return result.diverged || result.decisions.stop_period >= 0 ? 3 : 0;
 }
 
@@ -228,6 +240,7 @@ int main(int argc, char** argv) {
   app.add_option("--disturbance", o.disturbance, "on: friction and model uncertainty as in the scenario; off: none")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_flag("--quiet", o.quiet, "print nothing on success");
+  app.add_flag("--no-trace", o.no_trace, "write report.json only, no trace.csv (deploy/sweep)");
   app.add_option("--set", o.overrides, "override a scenario value: dotted.key=value (repeatable)");
   bool list_laws = false;
   app.add_flag("--list-control-laws", list_laws,

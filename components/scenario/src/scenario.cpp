@@ -171,8 +171,18 @@ void read_model(const Reader& r, ScaraParameters& m) {
 }
 
 void read_plant(const Reader& r, PlantParameters& p) {
-  r.expect_keys({"substeps", "torque_limit", "stroke_limits", "divergence_velocity", "friction", "uncertainty"});
+  r.expect_keys({"substeps", "torque_limit", "stroke_limits", "divergence_velocity", "link_mass_scale", "friction",
+                 "uncertainty"});
   p.substeps = r.integer("substeps", 1, 100000);
+  // The arm's link masses against the nominal model's (model.link_mass, which DSC and CTC keep):
+  // a robustness study draws them (deploy/sweep --draws). Optional; 1 = the model's mass.
+  if (r.has("link_mass_scale")) {
+    const JointVector scale = r.joints("link_mass_scale", kPositive, "every mass scale must be finite and > 0");
+    p.model.link1_mass *= scale(0);
+    p.model.link2_mass *= scale(1);
+    p.model.link3_mass *= scale(2);
+    p.model.link4_mass *= scale(3);
+  }
   p.torque_limit = r.joints("torque_limit", [](double v) { return v > 0.0; },
                             "every torque limit must be > 0 (.inf for none)");
   const std::vector<double> stroke = r.numbers("stroke_limits", 2, 2, [](double v) { return !std::isnan(v); },
@@ -364,10 +374,11 @@ Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioO
   s.initial_state.position = initial.joints("position", kFinite, "must be finite");
   s.initial_state.velocity = initial.joints("velocity", kFinite, "must be finite");
   read_model(r.child("model"), s.plant.model);
+  const ScaraParameters nominal = s.plant.model;  // before plant.link_mass_scale makes the arm differ
   read_plant(r.child("plant"), s.plant);
   read_controllers(r.child("controllers"), s);
-  s.controllers.dsc.nominal_model = s.plant.model;
-  s.controllers.ctc.nominal_model = s.plant.model;
+  s.controllers.dsc.nominal_model = nominal;
+  s.controllers.ctc.nominal_model = nominal;
   read_trajectories(r.child("trajectories"), s.trajectories);
   read_loop(r.child("loop"), s.loop);
   // Backstop: the cores' own validators (they cover cross-field rules too).
