@@ -272,5 +272,21 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
+    <!--
+      A watcher (scara_monitor --watch, deploy/watch) joins a running loop: VOLATILE, so that no
+      writer replays its history to it. A TRANSIENT_LOCAL watcher had trajgen replay its reference
+      history over the shared-memory transport in the loop's time, and the deployment's own monitor
+      lost a reference (DdsMonitor.WatcherAttachesLateAndSaysWhereItStarts, once).
+    -->
+    <data_reader profile_name="monitor_watch_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+    </data_reader>
   </profiles>
 </dds>

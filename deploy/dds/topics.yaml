@@ -43,6 +43,7 @@ topics:
     writer_profile: state_writer
     reader_profile: state_reader
 monitor_reader_profile: monitor_reader   # the monitor's readers of the loop topics
+watch_reader_profile: monitor_watch_reader  # a watcher's (scara_monitor --watch) readers: nothing replayed to it
 loop:
   reference_lookahead: 32          # trajgen keeps references k .. k+L-1 published ahead of state k
   lockstep_monitor_window: 128     # lockstep: the plant runs at most this many periods ahead of the monitor

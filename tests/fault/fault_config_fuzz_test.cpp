@@ -256,6 +256,8 @@ const std::set<std::string> kAcceptedScenario = {
     "plant.torque_limit[0] .inf",
     // H = 0: no hold, the ramp starts at the first period without a command (docs/loop-decisions.md)
     "loop.command_loss.hold_periods zero",
+    // optional: without it the arm's link masses are the model's (docs/scenarios.md)
+    "plant.link_mass_scale removed",
 };
 
 TEST(FaultConfigFuzz, ScenarioEveryKeyVariantIsRefusedNamingFileAndKey) {

@@ -87,7 +87,9 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
   decision_listener_ = std::make_unique<Listener<msg::LoopDecision>>(*this);
   participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_monitor");
   auto& p = *participant_;
-  const std::string& deep = config_.monitor_reader_profile;
+  // A watcher joins a running loop: it asks for no history (VOLATILE), so that the writers replay
+  // nothing to it in the loop's threads; it says from which period its figures start.
+  const std::string& deep = options_.watch ? config_.watch_reader_profile : config_.monitor_reader_profile;
   loop_readers_ = {
       p.reader(p.topic(config_.state, TypeSupport(new msg::JointStatePubSubType())), deep, state_listener_.get()),
       p.reader(p.topic(config_.reference, TypeSupport(new msg::JointReferencePubSubType())), deep,

@@ -40,6 +40,10 @@ struct DdsConfig {
   TopicConfig arbitration;
   TopicConfig decision;
   std::string monitor_reader_profile;
+  /// A watcher's readers (scara_monitor --watch, deploy/watch): VOLATILE, so that joining late
+  /// replays no history through the loop's writers (a replay to a late watcher cost the
+  /// deployment's own monitor a reference, DdsMonitor.WatcherAttachesLate...).
+  std::string watch_reader_profile;
   int reference_lookahead = 32;
   int lockstep_monitor_window = 128;
   std::vector<std::int32_t> accepted_controller_ids;
