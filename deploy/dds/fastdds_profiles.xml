@@ -37,7 +37,7 @@
              shared-memory port before it counts it as broken. A controller killed or stopped
              mid-run was followed, in about one suite run in five, by trajgen's references
              stopping for 0.7-2 s (docs/dds.md "Not done / known limits"); the default timeout
-             is the one wait of that length in the transport. A mitigation, not a proven cause. -->
+             is a wait of that length in the transport. A mitigation, not a proven cause. -->
         <healthy_check_timeout_ms>50</healthy_check_timeout_ms>
       </transport_descriptor>
       <!-- Discovery (and data if SHM is unavailable): UDP on the loopback interface only. -->
