@@ -45,14 +45,7 @@ scara::LoopResult run(const scara::Scenario& scenario, const std::string& contro
                                 scara::period_count(scenario.duration_s, scenario.control_period_s));
 }
 
-std::string cell(const scara::LoopResult& r, double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, r.diverged ? "%.4f†" : "%.4f", value);
-  return text;
-}
-
-// A control-effort figure, with † when the run diverged (figures up to then).
-std::string effort_cell(const scara::LoopResult& r, double value, const char* format) {
+std::string cell(const scara::LoopResult& r, double value, const char* format = "%.4f") {
   char text[32];
   std::snprintf(text, sizeof text, format, value);
   return std::string(text) + (r.diverged ? "†" : "");
@@ -63,11 +56,31 @@ struct KnownRun {
   const scara::LoopResult* result;
 };
 
+using LawRows = std::vector<std::pair<std::string_view, scara::LoopResult>>;
+using Cell = std::string (*)(const scara::LoopResult&, int joint);
+
+// One markdown table, a row per law: `first` and `second` per joint (columns "<name> <joint>").
+void print_law_table(const LawRows& rows, const char* what, const char* first_name, const char* second_name,
+                     Cell first, Cell second) {
+  std::printf("\nEvery registered control law on this run (%s):\n\n| law |", what);
+  for (int j = 1; j <= scara::kJointCount; ++j) std::printf(" %s %d |", first_name, j);
+  for (int j = 1; j <= scara::kJointCount; ++j) std::printf(" %s %d |", second_name, j);
+  std::printf("\n|---|");
+  for (int j = 0; j < 2 * scara::kJointCount; ++j) std::printf("---|");
+  std::printf("\n");
+  for (const auto& [name, r] : rows) {
+    std::printf("| %.*s |", static_cast<int>(name.size()), name.data());
+    for (int j = 0; j < scara::kJointCount; ++j) std::printf(" %s |", first(r, j).c_str());
+    for (int j = 0; j < scara::kJointCount; ++j) std::printf(" %s |", second(r, j).c_str());
+    std::printf("\n");
+  }
+}
+
 // Every registered control law (scara/controller/control_laws.hpp) on the same run, MAPE and
 // IAE/T per joint: the paper's two and any baseline beside them (ctc). Runs already made for the
 // paper's table are reused.
 void print_every_law(const scara::Scenario& scenario, int trajectory, const std::vector<KnownRun>& known) {
-  std::vector<std::pair<std::string_view, scara::LoopResult>> rows;
+  LawRows rows;
   for (const scara::ControlLaw& law : scara::control_laws()) {
     const KnownRun* done = nullptr;
     for (const KnownRun& k : known) {
@@ -75,36 +88,16 @@ void print_every_law(const scara::Scenario& scenario, int trajectory, const std:
     }
     rows.emplace_back(law.name, done != nullptr ? *done->result : run(scenario, std::string(law.name), trajectory));
   }
-  std::printf("\nEvery registered control law on this run (MAPE / IAE/T per joint; † diverged):\n\n| law |");
-  for (int j = 1; j <= scara::kJointCount; ++j) std::printf(" MAPE %d |", j);
-  for (int j = 1; j <= scara::kJointCount; ++j) std::printf(" IAE/T %d |", j);
-  std::printf("\n|---|");
-  for (int j = 0; j < 2 * scara::kJointCount; ++j) std::printf("---|");
-  std::printf("\n");
-  for (const auto& [name, r] : rows) {
-    std::printf("| %.*s |", static_cast<int>(name.size()), name.data());
-    const scara::JointVector mean = r.metrics.iae_mean();
-    for (int j = 0; j < scara::kJointCount; ++j) std::printf(" %s |", cell(r, r.metrics.mape()(j)).c_str());
-    for (int j = 0; j < scara::kJointCount; ++j) std::printf(" %s |", cell(r, mean(j)).c_str());
-    std::printf("\n");
-  }
+  print_law_table(rows, "MAPE / IAE/T per joint; † diverged", "MAPE", "IAE/T",
+                  [](const scara::LoopResult& r, int j) { return cell(r, r.metrics.mape()(j)); },
+                  [](const scara::LoopResult& r, int j) { return cell(r, r.metrics.iae_mean()(j)); });
   // What the tracking costs the drives (the paper scores tracking only): RMS torque and the
   // torque's total variation per second, which is how much the command chatters.
-  std::printf("\nControl effort of every law on this run (RMS torque / total variation of the torque per second; "
-              "N·m and N·m/s, N and N/s for joint 3; † diverged):\n\n| law |");
-  for (int j = 1; j <= scara::kJointCount; ++j) std::printf(" τ RMS %d |", j);
-  for (int j = 1; j <= scara::kJointCount; ++j) std::printf(" TV/s %d |", j);
-  std::printf("\n|---|");
-  for (int j = 0; j < 2 * scara::kJointCount; ++j) std::printf("---|");
-  std::printf("\n");
-  for (const auto& [name, r] : rows) {
-    std::printf("| %.*s |", static_cast<int>(name.size()), name.data());
-    const scara::JointVector rms = r.effort.rms();
-    const scara::JointVector tv = r.effort.total_variation_per_s();
-    for (int j = 0; j < scara::kJointCount; ++j) std::printf(" %s |", effort_cell(r, rms(j), "%.2f").c_str());
-    for (int j = 0; j < scara::kJointCount; ++j) std::printf(" %s |", effort_cell(r, tv(j), "%.0f").c_str());
-    std::printf("\n");
-  }
+  print_law_table(rows,
+                  "control effort: RMS torque / total variation of the torque per second; N·m and N·m/s, N and N/s "
+                  "for joint 3; † diverged",
+                  "τ RMS", "TV/s", [](const scara::LoopResult& r, int j) { return cell(r, r.effort.rms()(j), "%.2f"); },
+                  [](const scara::LoopResult& r, int j) { return cell(r, r.effort.total_variation_per_s()(j), "%.0f"); });
 }
 
 void print_table(const scara::Scenario& scenario, int trajectory, bool disturbance) {
