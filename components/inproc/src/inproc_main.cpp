@@ -8,10 +8,8 @@
 // --check validates all of it and prints the resolved run as JSON instead of running (deploy/launch
 // calls it before it starts any process, in both modes).
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <memory>
