@@ -9,8 +9,8 @@
   127.0.0.1 for participant indices 0..MaxAutoParticipantIndex: the Fast DDS participants of the
   loop (initial peers 127.0.0.1, no multicast locator) sit on those same ports, so each side finds
   the other. ParticipantIndex=auto gives every Cyclone process its own index (its own ports).
-  Cyclone cannot use Fast DDS's shared-memory transport: the two vendors exchange data over UDP
-  on 127.0.0.1 (the Fast DDS profile keeps a UDPv4 transport whitelisted to 127.0.0.1 next to SHM).
+  Cyclone cannot use Fast DDS's data sharing: the two vendors exchange data over UDP on 127.0.0.1,
+  the one transport of the Fast DDS profile.
   Domain id "any": the id comes from deploy/dds/topics.yaml or --domain.
 -->
 <CycloneDDS xmlns="https://cdds.io/config">

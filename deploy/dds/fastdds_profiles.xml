@@ -5,10 +5,11 @@
   Which topic uses which profile is in deploy/dds/topics.yaml.
 
   Loopback only: every packet stays on 127.0.0.1. The builtin transports (UDPv4 on every interface
-  with multicast discovery to 239.255.0.1) are switched off; the participant gets exactly one
-  shared-memory transport (data between local processes) and one UDPv4 transport whitelisted to
-  127.0.0.1 (discovery and fallback). Discovery is unicast to 127.0.0.1 (initial peers), with no
-  multicast locator at all. DdsLoop.EveryPacketStaysOnLoopback (tests/dds/dds_loop_test.cpp) proves it
+  with multicast discovery to 239.255.0.1, and the shared-memory transport) are switched off; the
+  participant gets exactly one UDPv4 transport whitelisted to 127.0.0.1. The loop's samples between
+  local processes still go through shared memory, by data sharing (below), not by the SHM
+  transport: see the comment at scara_participant for why the SHM transport is gone. Discovery is
+  unicast to 127.0.0.1 (initial peers), with no multicast locator at all. DdsLoop.EveryPacketStaysOnLoopback (tests/dds/dds_loop_test.cpp) proves it
   under strace, SecureLoopStaysOnLoopback (tests/security/security_test.cpp) for the secure profiles.
 
   Data-sharing delivery (Fast DDS turns it on by itself, AUTO, between local endpoints of these
@@ -29,18 +30,8 @@
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
-      <!-- Data between processes on this host: no syscall per sample, no socket. -->
-      <transport_descriptor>
-        <transport_id>scara_shm</transport_id>
-        <type>SHM</type>
-        <!-- 50 ms, not the default 1000: the longest a process spends checking another's
-             shared-memory port before it counts it as broken. A controller killed or stopped
-             mid-run was followed, in about one suite run in five, by trajgen's references
-             stopping for 0.7-2 s (docs/dds.md "Not done / known limits"); the default timeout
-             is a wait of that length in the transport. A mitigation, not a proven cause. -->
-        <healthy_check_timeout_ms>50</healthy_check_timeout_ms>
-      </transport_descriptor>
-      <!-- Discovery (and data if SHM is unavailable): UDP on the loopback interface only. -->
+      <!-- Discovery, references, status and every reliability message: UDP on the loopback
+           interface only. -->
       <transport_descriptor>
         <transport_id>scara_udp_loopback</transport_id>
         <type>UDPv4</type>
@@ -62,8 +53,18 @@
       <rtps>
         <name>scara</name>
         <useBuiltinTransports>false</useBuiltinTransports>
+        <!-- No shared-memory transport (issue 13). In Fast DDS 2.9.1 it couples every sender to
+             every receiver's port: a receiving process that dies or stops leaves its port's ring
+             buffer holding the senders' buffers (a cell is freed only when every registered
+             listener has popped it, and a dead listener that was not waiting at the moment of death
+             is never detected by the port watchdog), and a process killed inside the port's
+             interprocess mutex makes every sender wait for boost's 1 s lock timeout, twice (push,
+             then the port's regeneration). Seen here as trajgen's references stopping for 0.7-2 s
+             after a controller's SIGKILL or SIGSTOP, and as a monitor restarted after a SIGKILL
+             receiving no reference at all (it reopened the dead one's port id: CI, stop 22).
+             The loop's critical path never used it: state, command and decision go by data
+             sharing; measured with and without it (docs/dds.md, "Shared memory"): the same p50. -->
         <userTransports>
-          <transport_id>scara_shm</transport_id>
           <transport_id>scara_udp_loopback</transport_id>
         </userTransports>
         <builtin>
@@ -89,7 +90,7 @@
 
     <!--
       Loop topics (state, command, reference): RELIABLE so a lost packet is repaired instead of
-      silently costing a period (on SHM/loopback repairs are rare and cheap); KEEP_LAST so a slow
+      silently costing a period (on loopback repairs are rare and cheap); KEEP_LAST so a slow
       reader can never make the writer block or grow memory. The writer depth (256) is what a
       reader may fall behind before it loses samples: the controller only needs the newest, but
       the monitor records every period, and a lockstep loop runs at ~5-10 periods per ms, so a
@@ -109,8 +110,8 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
-      <!-- Heartbeat every 20 ms instead of 3 s: a sample dropped on the way (e.g. a full shared-
-           memory port queue) is repaired while it is still in the writer's history. -->
+      <!-- Heartbeat every 20 ms instead of 3 s: a sample dropped on the way (e.g. a full socket
+           buffer) is repaired while it is still in the writer's history. -->
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
       </times>
@@ -179,8 +180,8 @@
         <ownership><kind>SHARED</kind></ownership>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
-      <!-- Heartbeat every 20 ms instead of 3 s: a sample dropped on the way (e.g. a full shared-
-           memory port queue) is repaired while it is still in the writer's history. -->
+      <!-- Heartbeat every 20 ms instead of 3 s: a sample dropped on the way (e.g. a full socket
+           buffer) is repaired while it is still in the writer's history. -->
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
       </times>
@@ -216,8 +217,8 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
-      <!-- Heartbeat every 20 ms instead of 3 s: a sample dropped on the way (e.g. a full shared-
-           memory port queue) is repaired while it is still in the writer's history. -->
+      <!-- Heartbeat every 20 ms instead of 3 s: a sample dropped on the way (e.g. a full socket
+           buffer) is repaired while it is still in the writer's history. -->
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
       </times>
@@ -268,7 +269,8 @@
       </topic>
       <qos>
         <!-- Data sharing stays on (AUTO) for the monitor's readers. With it OFF (samples over the
-             SHM transport) a SIGSTOPped monitor made the realtime plant's reliable writers stall:
+             SHM transport, since removed) a SIGSTOPped monitor made the realtime plant's reliable
+             writers stall (the stopped listener held the plant's buffers, see scara_participant):
              FaultCampaign.SigstopMonitorBeyondTheHistory... froze the plant at ~70 periods after the
              stop in 2 of 2 suite runs (exit 8 from the shutdown guard); with data sharing on it passed
              2 of 2, the lapped monitor counting and locating what it lost (the monitor no longer
@@ -279,9 +281,9 @@
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
     <!--
-      A watcher (scara_monitor --watch, deploy/watch) joins a running loop: VOLATILE, so that no
+      A watcher (scara_monitor in watch mode, deploy/watch) joins a running loop: VOLATILE, so that no
       writer replays its history to it. A TRANSIENT_LOCAL watcher had trajgen replay its reference
-      history over the shared-memory transport in the loop's time, and the deployment's own monitor
+      history over the (since removed) shared-memory transport in the loop's time, and the deployment's own monitor
       lost a reference (DdsMonitor.WatcherAttachesLateAndSaysWhereItStarts, once).
     -->
     <data_reader profile_name="monitor_watch_reader">

@@ -60,7 +60,7 @@ class Proc:
             self.expected = True
             self.signal(signal.SIGTERM)
             if self.stopped():
-                self.signal(signal.SIGCONT)  # only then: a stray signal can abort Fast DDS's SHM waits (EINTR)
+                self.signal(signal.SIGCONT)  # only then: a stray signal can abort Fast DDS's interprocess waits (EINTR)
             try:
                 self.code = self.popen.wait(timeout=grace)
             except subprocess.TimeoutExpired:

@@ -18,7 +18,7 @@
     MAC per reader, and on this 2-core machine that overloaded the loop's CPU: 9 s realtime runs
     lost thousands of monitor samples in 2 of 4 runs, against none in 8 with NONE
     (docs/security.md "Why the payload and not the submessage"). What NONE gives up: a local
-    process able to write to the loopback/SHM ports can forge reliability traffic (a GAP that
+    process able to write to the loopback ports or to data-sharing segments can forge reliability traffic (a GAP that
     makes the monitor skip samples, ACKNACKs that cause repair traffic) or replay a recorded DATA
     submessage; without a key it cannot make the plant apply a torque no controller computed (a
     replayed command carries an old period and is rejected as stale). The payload key is the
