@@ -277,6 +277,8 @@ TEST(DdsMonitor, KilledMonitorRestartedMidRunResumesAndSaysWhatIsMissing) {
   // The trace: the old rows, then the new ones from `first` on, in time order, no duplicate, all complete.
   const auto after = csv_rows(dir + "/trace.csv");
   EXPECT_EQ(after.size(), c["trace_rows"].get<std::size_t>());
+  // The restarted monitor recorded rows of its own (a deaf one wrote none: CI, stop 22).
+  ASSERT_GT(after.size(), complete_rows) << log;
   double previous_t = -1.0;
   for (const auto& line : after) {
     ASSERT_EQ(field_count(line), 13) << line;
