@@ -59,15 +59,24 @@
              listener has popped it, and a dead listener that was not waiting at the moment of death
              is never detected by the port watchdog), and a process killed inside the port's
              interprocess mutex makes every sender wait for boost's 1 s lock timeout, twice (push,
-             then the port's regeneration). Seen here as trajgen's references stopping for 0.7-2 s
-             after a controller's SIGKILL or SIGSTOP, and as a monitor restarted after a SIGKILL
-             receiving no reference at all (it reopened the dead one's port id: CI, stop 22).
+             then the port's regeneration). That is the pattern of trajgen's references stopping
+             for 0.7-2 s after a controller's SIGKILL or SIGSTOP (about one suite run in five).
              The loop's critical path never used it: state, command and decision go by data
              sharing; measured with and without it (docs/dds.md, "Shared memory"): the same p50. -->
         <userTransports>
           <transport_id>scara_udp_loopback</transport_id>
         </userTransports>
         <builtin>
+          <!-- A participant announces itself every 0.5 s instead of every 3 s (the lease stays the
+               default 20 s). A participant started while the others run (a restarted monitor, a
+               swapped-in controller, a watcher) often matched trajgen's reference writer only at
+               one of these periodic announcements, not at its initial ones: a monitor restarted
+               after a SIGKILL, 8 restarts each, got its first reference 0-3.0 s after its first
+               state with 3 s, 0-0.46 s with 0.5 s (docs/dds.md "Joining a running loop"; CI at
+               stop 22: the restarted monitor of the 4 s run got none in the 2.4 s left). -->
+          <discovery_config>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
           <!-- Discovery traffic is received on 127.0.0.1 only (no multicast locator). -->
           <metatrafficUnicastLocatorList>
             <locator>
