@@ -36,7 +36,10 @@ def _number(value, digits=3):
 def dds_figures(report, domain):
     """Misses, lost samples and loop latency of a multi-process run."""
     latency = report.get("loop_latency_us") or {}  # null when the plant was killed
-    return (f"  deadline misses {_count(report.get('deadline_misses'))}, "
+    causes = report.get("deadline_miss_causes") or {}  # the plant's: the host or the loop (loop/miss_cause.hpp)
+    by_cause = (f" (host {causes['host']}, loop {causes['loop']})"
+                if report.get("deadline_misses") and "host" in causes else "")
+    return (f"  deadline misses {_count(report.get('deadline_misses'))}{by_cause}, "
             f"lost samples {_count(report.get('lost_samples'))}, "
             f"loop latency p50 {_number(latency.get('p50'))} us, p99 {_number(latency.get('p99'))} us, "
             f"max {_number(latency.get('max'))} us (DDS domain {domain})")

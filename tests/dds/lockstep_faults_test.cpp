@@ -84,6 +84,9 @@ TEST(LockstepFaults, SilentOnlyControllerHoldsRampsAndStops) {
   EXPECT_EQ(r.dds["command_loss"]["safe_stop_period"], 2000 + H + R);
   EXPECT_EQ(r.dds["safe_stop"], true);
   EXPECT_EQ(r.dds["deadline_misses"], 500);
+  // Lockstep has no clock: a silent controller's misses are the loop's, none the host's.
+  EXPECT_EQ(r.dds["deadline_miss_causes"]["host"], 0);
+  EXPECT_EQ(r.dds["deadline_miss_causes"]["loop"], 500);
   EXPECT_EQ(torque_row(r.dds_rows, 2000 + H - 1), torque_row(r.dds_rows, 1999)) << "held";
   EXPECT_LT(max_abs_torque(r.dds_rows, 2000 + H + 10), max_abs_torque(r.dds_rows, 1999)) << "ramping";
   for (int k = 2000 + H + R; k < 4000; k += 97) EXPECT_EQ(max_abs_torque(r.dds_rows, k), 0.0) << k;

@@ -177,6 +177,9 @@ TEST(DdsMonitor, DistributedRunProducesTheTimingFilesAndFigures) {
   ASSERT_TRUE(ran(dds.wait(120), dir));
   const auto r = read_json(dir + "/report.json");
   const auto periods = r["periods"].get<std::int64_t>();
+  // Every miss has exactly one cause (loop/miss_cause.hpp).
+  EXPECT_EQ(r["deadline_miss_causes"]["host"].get<std::int64_t>() + r["deadline_miss_causes"]["loop"].get<std::int64_t>(),
+            r["deadline_misses"].get<std::int64_t>());
   // latency_histogram.csv: the monitor's histogram of the plant's per-period latency.
   const auto bins = csv_rows(dir + "/latency_histogram.csv");
   ASSERT_FALSE(bins.empty());

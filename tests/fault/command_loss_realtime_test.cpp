@@ -69,6 +69,13 @@ TEST(CommandLossRealtime, SigstopOfTheOnlyControllerHoldsRampsAndLatchesAStop) {
   // At least the stop's own H and R: isolated misses earlier in a loaded run are held too.
   EXPECT_GE(loss["held_periods"].get<int>(), H);
   EXPECT_GE(loss["ramped_periods"].get<int>(), R);
+  // The silent periods are the loop's misses (the plant woke in time, no answer came): at least
+  // the H + R before the stop. A slow host adds a host miss per stall at most (a stall of more
+  // than 2 periods re-anchors the schedule), so this holds on a loaded machine too.
+  const auto& causes = report["deadline_miss_causes"];
+  EXPECT_EQ(causes["host"].get<std::int64_t>() + causes["loop"].get<std::int64_t>(),
+            report["deadline_misses"].get<std::int64_t>());
+  EXPECT_GE(causes["loop"].get<std::int64_t>(), H + R);
 
   // The trace (the plant's own decisions): held, ramped to zero, zero to the end.
   const auto rows = read_trace(dir + "/trace.csv");

@@ -46,6 +46,12 @@ class TheMultiProcessSummary(unittest.TestCase):
         self.assertEqual(lines[-1], f"  run folder {out}: report.json, monitor.log, plant.log")
         self.assertNotIn("trace.csv", "\n".join(lines))
 
+    def test_misses_are_split_by_cause_when_there_are_any(self):
+        report = dict(REPORT, deadline_misses=5, deadline_miss_causes={"host": 1, "loop": 4})
+        self.assertTrue(results.dds_figures(report, 185).startswith("  deadline misses 5 (host 1, loop 4), lost samples 0"))
+        killed = dict(REPORT, deadline_misses=None, deadline_miss_causes=None)  # the plant's figures are null
+        self.assertTrue(results.dds_figures(killed, 185).startswith("  deadline misses no, lost samples"))
+
     def test_a_report_the_launcher_wrote_says_so_and_claims_no_figures(self):
         out = launcher_env.scratch(self)
         open(os.path.join(out, "report.json"), "w").close()

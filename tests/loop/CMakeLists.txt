@@ -2,6 +2,7 @@
 scara_add_test(arbiter_test SOURCES arbiter_test.cpp LIBS scara::loop_core LABELS core)
 scara_add_test(command_loss_test SOURCES command_loss_test.cpp LIBS scara::loop_core LABELS core)
 scara_add_test(release_schedule_test SOURCES release_schedule_test.cpp LIBS scara::loop_core LABELS core)
+scara_add_test(miss_cause_test SOURCES miss_cause_test.cpp LIBS scara::loop_core LABELS core)
 scara_add_test(fault_schedule_test SOURCES fault_schedule_test.cpp LIBS scara::loop_core LABELS core)
 scara_add_test(lockstep_wait_test SOURCES lockstep_wait_test.cpp LIBS scara::loop_core LABELS core)
 scara_add_test(swap_schedule_test SOURCES swap_schedule_test.cpp LIBS scara::loop_core LABELS core)

@@ -38,6 +38,8 @@ PlantFigures from_msg(const msg::Metrics& m) noexcept {
   f.answered_after_longest_gap = m.answered_after_longest_gap();
   f.release_slips = m.release_slips();
   f.slipped_periods = m.slipped_periods();
+  f.misses_host = m.misses_host();
+  f.misses_loop = m.misses_loop();
   f.diverged = m.diverged();
   f.diverged_at_s = m.diverged_at_s();
   f.safe_stop = m.safe_stop();

@@ -496,6 +496,8 @@ nlohmann::json MonitorNode::report_locked(const Recording& recording) {
                                    {"first_missing_state", first_missing_state_}};
   report["release_slips"] =
       plant_figure(nlohmann::json{{"count", f.release_slips}, {"slipped_periods", f.slipped_periods}});
+  // The plant's classification of its misses (loop/miss_cause.hpp): host + loop = deadline_misses.
+  report["deadline_miss_causes"] = plant_figure(nlohmann::json{{"host", f.misses_host}, {"loop", f.misses_loop}});
   report["rejected_commands"] = plant_figure(rejected_commands_json(f.decisions.rejected));
   // The plant's own record of its decisions (over DDS, in the final Metrics); null without it.
   report["arbitration"] = plant_figure(arbitration_json(f.decisions, period_s_, f.clock_mode == 2));

@@ -41,6 +41,7 @@ struct PlantFigures {
   std::uint64_t periods = 0;
   std::uint64_t answered_after_longest_gap = 0;
   std::uint64_t release_slips = 0, slipped_periods = 0;
+  std::uint64_t misses_host = 0, misses_loop = 0;  // deadline misses by cause (loop/miss_cause.hpp)
   bool diverged = false;
   double diverged_at_s = 0.0;
   bool safe_stop = false;

@@ -64,6 +64,8 @@ void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& 
   out.rejected_out_of_range(d.rejected.out_of_range);
   out.release_slips(figures.release_slips);
   out.slipped_periods(figures.slipped_periods);
+  out.misses_host(figures.miss_causes.host);
+  out.misses_loop(figures.miss_causes.loop);
   out.diverged(figures.diverged);
   out.diverged_at_s(figures.diverged_at_s);
   out.safe_stop(figures.safe_stop);

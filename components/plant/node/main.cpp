@@ -155,9 +155,9 @@ void log_figures(const scara::plant_node::RunFigures& f, double lockstep_timeout
                  e.kind == EventKind::kFailover ? fmt::format(", takeover {:.3f} ms", static_cast<double>(e.takeover_ns) / 1e6)
                                                 : std::string());
   }
-  spdlog::info("scara_plant: {} periods, {} deadline misses, rejected: {} non-finite, {} stale/duplicate, "
+  spdlog::info("scara_plant: {} periods, {} deadline misses ({} host, {} loop), rejected: {} non-finite, {} stale/duplicate, "
                "{} unknown controller, {} late, {} out of range; latency p50 {:.1f} us p99 {:.1f} us max {:.1f} us",
-               f.periods, f.decisions.misses, f.decisions.rejected.non_finite, f.decisions.rejected.stale,
+               f.periods, f.decisions.misses, f.miss_causes.host, f.miss_causes.loop, f.decisions.rejected.non_finite, f.decisions.rejected.stale,
                f.decisions.rejected.unknown_controller, f.decisions.rejected.late, f.decisions.rejected.out_of_range, static_cast<double>(f.latency.p50_ns) / 1e3,
                static_cast<double>(f.latency.p99_ns) / 1e3, static_cast<double>(f.latency.max_ns) / 1e3);
   if (f.release_slips > 0) {

@@ -350,7 +350,13 @@ RunFigures PlantNode::run() {
       figures.interrupted = true;
       break;
     }
+    const std::uint64_t misses_before = arbiter_.misses();
     const loop::PeriodDecision decision = arbiter_.close_period();
+    if (arbiter_.misses() > misses_before) {  // loop/miss_cause.hpp: did the host or the loop lose k?
+      figures.miss_causes.add(realtime_ ? loop::classify_miss(wake_late_ns, schedule.deadline_ns(k, options_.deadline_fraction) -
+                                                                               schedule.release_ns(k))
+                                        : loop::MissCause::kLoop);
+    }
     const loop::CommandLossPolicy::Output applied =
         command_loss_.on_period(k, decision.controller_id >= 0 ? &decision.torque : nullptr);
     arbiter_.applied(applied.torque);

@@ -35,6 +35,7 @@
 #include "scara/loop/decision_record.hpp"
 #include "scara/loop/fault_schedule.hpp"
 #include "scara/loop/lockstep_wait.hpp"
+#include "scara/loop/miss_cause.hpp"
 #include "scara/loop/swap_schedule.hpp"
 #include "scara/plant/plant.hpp"
 #include "scara/scenario/scenario.hpp"
@@ -85,6 +86,7 @@ struct RunFigures {
   std::uint64_t plant_solver_fallbacks = 0;
   std::uint64_t release_slips = 0;     // realtime re-anchorings of the schedule
   std::uint64_t slipped_periods = 0;   // wall-clock periods they skipped
+  loop::MissCauseCounts miss_causes;   // decisions.misses by cause: the host or the loop
   bool interrupted = false;      // stopped by a signal before the last period
   bool controller_silent = false;  // lockstep watchdog fired
   std::uint64_t watchdog_expiries = 0;
