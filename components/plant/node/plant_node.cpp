@@ -319,6 +319,8 @@ RunFigures PlantNode::run() {
   command_loss_.reset();
   publish_arbitration(arbiter_.active(), -1, 0, 0);
   const auto wake_early_ns = static_cast<std::int64_t>(std::llround(options_.wake_early_s * 1e9));
+  // Every period's slack d_k - r_k = f·T (the same for every k, re-anchored or not).
+  const std::int64_t slack_ns = schedule.deadline_ns(0, options_.deadline_fraction) - schedule.release_ns(0);
   for (std::int64_t k = 0; k < periods_; ++k) {
     std::int64_t wake_late_ns = 0;
     if (realtime_) {
@@ -353,9 +355,7 @@ RunFigures PlantNode::run() {
     const std::uint64_t misses_before = arbiter_.misses();
     const loop::PeriodDecision decision = arbiter_.close_period();
     if (arbiter_.misses() > misses_before) {  // loop/miss_cause.hpp: did the host or the loop lose k?
-      figures.miss_causes.add(realtime_ ? loop::classify_miss(wake_late_ns, schedule.deadline_ns(k, options_.deadline_fraction) -
-                                                                               schedule.release_ns(k))
-                                        : loop::MissCause::kLoop);
+      figures.miss_causes.add(realtime_ ? loop::classify_miss(wake_late_ns, slack_ns) : loop::MissCause::kLoop);
     }
     const loop::CommandLossPolicy::Output applied =
         command_loss_.on_period(k, decision.controller_id >= 0 ? &decision.torque : nullptr);
