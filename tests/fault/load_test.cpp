@@ -213,6 +213,11 @@ bool owned_by_run(const std::string& name, const std::set<pid_t>& pids, int doma
 
 TEST(Load, AFinishedRunLeavesNoSharedMemorySegmentOfItsOwn) {
   const std::string dir = fresh_dir("load/shm");
+  // What is there before the run is not the run's, whatever its name says: with pid_max 32768
+  // process ids wrap, and a node of this run once got the pid of a process SIGKILLed half an hour
+  // earlier whose two pools were still in /dev/shm (fresh-clone suite, this machine).
+  const std::vector<std::string> listed = shm_entries();
+  const std::set<std::string> before(listed.begin(), listed.end());
   Child dds(launch(dir, 215, "realtime", "2", {"--controller", "fadsc", "--standby", "dsc"}), dir + "/launch.log");
   ASSERT_EQ(dds.wait(150), 0) << read_file(dir + "/launch.log");
   const std::vector<pid_t> nodes = run_pids(dir);
@@ -221,7 +226,7 @@ TEST(Load, AFinishedRunLeavesNoSharedMemorySegmentOfItsOwn) {
   const std::set<pid_t> pids(nodes.begin(), nodes.end());
   std::string left;
   for (const auto& name : shm_entries()) {
-    if (owned_by_run(name, pids, 215)) left += " " + name;
+    if (before.count(name) == 0 && owned_by_run(name, pids, 215)) left += " " + name;
   }
   EXPECT_TRUE(left.empty()) << "segments of this run left in /dev/shm:" << left;
 }
