@@ -289,7 +289,15 @@ TEST(DdsMonitor, KilledMonitorRestartedMidRunResumesAndSaysWhatIsMissing) {
     EXPECT_GT(t, previous_t);
     previous_t = t;
   }
-  EXPECT_NEAR(std::atof(after[complete_rows].c_str()), static_cast<double>(first) * 1e-3, 1e-9);
+  // The first new row is the first period it recorded, unless the periods right after it were
+  // lost: the restarted monitor runs unplaced (SCHED_OTHER), and beside stress-ng --cpu 2 its
+  // data-sharing readers were lapped there (first at 2845, first row at 2899). A row is written
+  // only with its state and reference, so each period skipped is a counted lost state or reference.
+  const auto first_row = std::llround(std::atof(after[complete_rows].c_str()) * 1e3);
+  EXPECT_GE(first_row, first);
+  const auto& lost = r["lost_samples_detail"];
+  EXPECT_LE(first_row - first, lost["state"].get<std::int64_t>() + lost["reference"].get<std::int64_t>())
+      << "periods between the first recorded one and the first row that are not counted as lost";
   EXPECT_EQ(c["metrics_periods"].get<std::size_t>(), after.size());
   std::printf("[ restart ] killed after %zu rows; restarted monitor starts at period %lld (gap %lld periods), "
               "trace %zu rows\n",
