@@ -113,6 +113,18 @@ TEST(Arbiter, ActivesAnswerAfterCloseIsLateButCountsAsAlive) {
   EXPECT_EQ(arbiter.misses(), 1u);
 }
 
+TEST(Arbiter, ADecisionIsMissedExactlyWhenTheArbiterCountsAMiss) {
+  // The plant classifies a miss by its cause from the decision alone (loop/miss_cause.hpp).
+  Arbiter arbiter(params(3));
+  const std::vector<std::vector<std::int32_t>> answering = {{1, 2}, {}, {2}, {1}, {}, {2}};
+  for (std::size_t k = 0; k < answering.size(); ++k) {
+    const auto before = arbiter.misses();
+    const auto d = period(arbiter, static_cast<std::int64_t>(k), answering[k]);
+    EXPECT_EQ(d.missed(), arbiter.misses() == before + 1) << "period " << k;
+    EXPECT_EQ(d.missed(), d.controller_id < 0) << "period " << k;
+  }
+}
+
 TEST(Arbiter, UnsettledStandbyDoesNotServeASettledOneDoes) {
   Arbiter arbiter(params(3));
   period(arbiter, 0, {2});  // active 1 silent, standby 2 has 1 answer: not eligible

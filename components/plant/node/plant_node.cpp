@@ -352,9 +352,8 @@ RunFigures PlantNode::run() {
       figures.interrupted = true;
       break;
     }
-    const std::uint64_t misses_before = arbiter_.misses();
     const loop::PeriodDecision decision = arbiter_.close_period();
-    if (arbiter_.misses() > misses_before) {  // loop/miss_cause.hpp: did the host or the loop lose k?
+    if (decision.missed()) {  // loop/miss_cause.hpp: did the host or the loop lose k?
       figures.miss_causes.add(realtime_ ? loop::classify_miss(wake_late_ns, slack_ns) : loop::MissCause::kLoop);
     }
     const loop::CommandLossPolicy::Output applied =

@@ -120,6 +120,9 @@ struct PeriodDecision {
   std::int64_t received_ns = -1;
   double adaptive_weight_norm = 0.0;  ///< that answer's (0 when none)
   double blend_weight = 1.0;          ///< w of a bumpless swap's blend (1: the answer alone)
+
+  /// No answer applied: the period is a deadline miss (the arbiter counts it in misses()).
+  constexpr bool missed() const noexcept { return controller_id < 0; }
 };
 
 class Arbiter {
