@@ -11,7 +11,7 @@
   the other. ParticipantIndex=auto gives every Cyclone process its own index (its own ports).
   Cyclone cannot use Fast DDS's data sharing: the two vendors exchange data over UDP on 127.0.0.1,
   the one transport of the Fast DDS profile.
-  Domain id "any": the id comes from deploy/dds/topics.yaml or --domain.
+  Domain id "any": the id comes from deploy/dds/topics.yaml or the node's domain option.
 -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain id="any">

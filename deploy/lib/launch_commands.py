@@ -28,6 +28,10 @@ def node_binary(build_dir, node):
     return os.path.join(build_dir, "components", node, "node", "scara_" + node)
 
 
+def cyclone_controller_binary(build_dir):
+    return os.path.join(build_dir, "components", "controller", "cyclone", "scara_cyclone_controller")
+
+
 def inproc_binary(build_dir):
     return os.path.join(build_dir, "components", "inproc", "scara_inproc")
 
@@ -117,6 +121,7 @@ class Deployment:
     plant_status: str      # the plant's live status file
     roles: dict = None     # the placement for the clock (placement.resolve), or None
     scripted: list = field(default_factory=list)
+    hosts: object = None   # --hosts: the hosts file (deploy/lib/hosts.py), or None: everything here
 
 
 def initial_controllers(args):
@@ -154,6 +159,8 @@ class NodeCommands:
 
     def controller(self, kind, controller_id, promote_after=0, join_at=None):
         a = self.args
+        if controller_id == self.d.ids[0] and getattr(a, "controller_vendor", "fastdds") == "cyclone":
+            return self.cyclone_controller(kind, controller_id)
         command = [self.binary("controller"), *self.common, *self.discovery, "--kind", kind, "--id", str(controller_id),
                    "--clock", a.clock, "--disturbance", a.disturbance, *self.overrides, *self.faults]
         if promote_after > 0:
@@ -161,6 +168,14 @@ class NodeCommands:
         if join_at is not None:
             command += ["--join-at", repr(join_at)]
         return command
+
+    def cyclone_controller(self, kind, controller_id):
+        """scara_cyclone_controller as the active controller: it waits for the plant's and the
+        monitor's command readers (no clock option: it answers every state, docs/interop.md)."""
+        a = self.args
+        return [cyclone_controller_binary(self.d.build_dir), *self.common, *self.discovery, "--kind", kind,
+                "--id", str(controller_id), "--role", "active", "--expect-command-readers", "2",
+                "--disturbance", a.disturbance, *self.overrides]
 
     def monitor(self):
         a = self.args

@@ -27,6 +27,8 @@ MULTIPROCESS_DEFAULTS = {
     "security_dir": None,           # <build>/security
     "placement": None,              # deploy/placement.yaml
     "dds_config": None,             # deploy/dds/topics.yaml
+    "hosts": None,                  # every process on this host, on 127.0.0.1
+    "controller_vendor": "fastdds",
 }
 SETTLE_DEFAULT = 1000
 
@@ -137,6 +139,14 @@ def build_parser(kinds, repo, description=None):
                             "default: deploy/placement.yaml")
     multi.add_argument("--dds-config", default=None, metavar="FILE",
                        help="topics, QoS profiles and domain for every node; default: deploy/dds/topics.yaml")
+    multi.add_argument("--hosts", default=None, metavar="FILE",
+                       help="place each role on a host of FILE (deploy/hosts/*.yaml, docs/multi-host.md): network "
+                            "namespaces on this machine (made when missing, removed after) or real hosts; "
+                            "default: every process on this host, loopback only")
+    multi.add_argument("--controller-vendor", choices=["fastdds", "cyclone"], default=None,
+                       help=f"the active controller's DDS: fastdds (scara_controller) or cyclone "
+                            f"(scara_cyclone_controller, docs/interop.md); standbys are Fast DDS; default: "
+                            f"{d['controller_vendor']}")
     return parser
 
 
@@ -185,6 +195,13 @@ def check(parser, args, kinds):
         if not FAULT.fullmatch(spec):
             raise InputError(f"--fault '{spec}': expected silent:ID@P+N, nan:ID@P+N, drop-state@P+N or "
                              f"drop-reference@P+N (P >= 0, N >= 1)")
+    if args.controller_vendor == "cyclone":
+        if args.fault or args.swap_at or args.secure:
+            raise InputError("--controller-vendor cyclone: scara_cyclone_controller takes no --fault, --swap-at or "
+                             "--secure (docs/interop.md)")
+        if kinds is not None and args.controller not in ("dsc", "fadsc", "ctc"):
+            raise InputError(f"--controller-vendor cyclone: scara_cyclone_controller has dsc, fadsc and ctc, "
+                             f"not {args.controller}")
     if args.settle is not None and args.settle < 1:
         raise InputError(f"--settle: must be >= 1, got {args.settle}")
     if args.domain is not None and not 0 <= args.domain <= 232:

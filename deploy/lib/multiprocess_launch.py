@@ -33,7 +33,9 @@ import types
 
 import dds_config
 import exit_codes
+import hosts as hosts_file
 import launch_commands
+import netns
 import placement
 import results
 import supervision
@@ -46,10 +48,8 @@ def failed_before_start(message):
     sys.exit(exit_codes.FAILED)
 
 
-def refresh_secure_profile(profile, base, repo):
-    """A secure profile is a copy of fastdds_profiles.xml plus the security properties, made by
-    deploy/security/setup: after a QoS change in the base it would silently keep the old QoS.
-    Rewrites it from the current base with the same identity, CA, governance and permissions."""
+def security_material(profile):
+    """The identity, CA, governance and permissions files a secure profile names."""
     with open(profile, encoding="utf-8") as handle:
         text = handle.read()
     keys = {"ca": "PKI-DH.identity_ca", "cert": "PKI-DH.identity_certificate", "key": "PKI-DH.private_key",
@@ -59,15 +59,34 @@ def refresh_secure_profile(profile, base, repo):
     for name, prop in keys.items():
         match = re.search(re.escape(prop) + r"</name><value>file://([^<]+)</value>", text)
         if match is None:
-            exit_codes.refuse("deploy/launch", f"--secure: {profile} is older than {base} and has no {prop} property "
-                                               f"to keep; rerun deploy/security/setup --force")
+            exit_codes.refuse("deploy/launch", f"--secure: {profile} has no {prop} property to keep; rerun "
+                                               f"deploy/security/setup --force")
         paths[name] = match.group(1)
+    return paths
+
+
+def security_setup(repo):
+    """deploy/security/setup as a module (its secure_profile writes a secure profiles file)."""
     loader = importlib.machinery.SourceFileLoader("scara_security_setup", os.path.join(repo, "deploy", "security", "setup"))
     setup = types.ModuleType(loader.name)
     setup.__file__ = loader.path
     loader.exec_module(setup)
-    setup.secure_profile(profile, paths["ca"], paths["cert"], paths["key"], paths["governance"], paths["permissions"],
-                         paths["permissions_ca"], base=base)
+    return setup
+
+
+def secure_copy(profile, base, out_path, repo):
+    """`profile`'s security properties (identity, CA, governance, permissions) on the QoS of `base`,
+    written to `out_path`."""
+    paths = security_material(profile)
+    security_setup(repo).secure_profile(out_path, paths["ca"], paths["cert"], paths["key"], paths["governance"],
+                                        paths["permissions"], paths["permissions_ca"], base=base)
+
+
+def refresh_secure_profile(profile, base, repo):
+    """A secure profile is a copy of fastdds_profiles.xml plus the security properties, made by
+    deploy/security/setup: after a QoS change in the base it would silently keep the old QoS.
+    Rewrites it from the current base with the same identity, CA, governance and permissions."""
+    secure_copy(profile, base, profile, repo)
     print(f"deploy/launch: --secure: {profile} was older than {base}; rewritten from it (same identity)",
           file=sys.stderr, flush=True)
 
@@ -110,6 +129,70 @@ def secure_environments(env, security_dir, repo, owned):
         if os.path.getmtime(profile) < os.path.getmtime(base):
             refresh_secure_profile(profile, base, repo)
         result[node] = dict(env, FASTRTPS_DEFAULT_PROFILES_FILE=profile)
+    return result
+
+
+def resolve_hosts(path):
+    """--hosts FILE: the file, checked, and the namespaces it needs, made when none of them exists
+    (returned as `made`: the launcher removes them at the end). Refuses (exit 2) a bad file, a
+    namespaces file without root, and half of a file's namespaces present (someone else's run, or
+    the remains of one: deploy/netns down FILE)."""
+    refuse = lambda message: exit_codes.refuse("deploy/launch", message)  # noqa: E731
+    try:
+        hosts = hosts_file.load(os.path.abspath(path))
+    except hosts_file.HostsError as error:
+        refuse(f"--hosts: {error}")
+    made = []
+    if hosts.namespaces:
+        if os.geteuid() != 0:
+            refuse(f"--hosts {path}: its hosts are network namespaces, which need root; run as root")
+        wanted = set(hosts.namespace_names())
+        present = wanted & netns.existing()
+        if present and present != wanted:
+            refuse(f"--hosts {path}: namespace(s) {', '.join(sorted(present))} exist but "
+                   f"{', '.join(sorted(wanted - present))} do not; remove them first: deploy/netns down {path}")
+        if not present:
+            try:
+                made = netns.up(hosts)
+            except netns.NetnsError as error:
+                failed_before_start(f"--hosts: {error}")
+            print(f"deploy/launch: --hosts: made namespaces {', '.join(made)} (removed at the end)", flush=True)
+    return hosts, made
+
+
+def host_environments(env, hosts, out, repo, secure_profiles=None):
+    """--hosts: the environment of each (node, role): its host's Fast DDS profiles and Cyclone
+    configuration (deploy/lib/hosts.py), written to <out>/hosts/; with --secure, the node's secure
+    profile rebased on its host's profiles. `secure_profiles`: node -> its secure profiles file."""
+    folder = os.path.join(out, "hosts")
+    os.makedirs(folder, exist_ok=True)
+    dds = os.path.join(repo, "deploy", "dds")
+    with open(os.path.join(dds, "fastdds_profiles.xml"), encoding="utf-8") as handle:
+        fastdds_base = handle.read()
+    with open(os.path.join(dds, "cyclonedds.xml"), encoding="utf-8") as handle:
+        cyclone_base = handle.read()
+    written, result = {}, {}
+    for role in hosts_file.ROLES:
+        host = hosts.host_of(role)
+        if host.name not in written:
+            profile = os.path.join(folder, f"{host.name}-fastdds.xml")
+            cyclone = os.path.join(folder, f"{host.name}-cyclonedds.xml")
+            try:
+                fastdds_text = hosts_file.fastdds_profile(fastdds_base, hosts, host.name)
+                cyclone_text = hosts_file.cyclone_config(cyclone_base, hosts, host.name)
+            except hosts_file.HostsError as error:
+                failed_before_start(f"--hosts: {error}")
+            for path, text in ((profile, fastdds_text), (cyclone, cyclone_text)):
+                with open(path, "w", encoding="utf-8") as handle:
+                    handle.write(text)
+            written[host.name] = (profile, cyclone)
+        profile, cyclone = written[host.name]
+        node = "controller" if role in ("controller", "standby") else role
+        if secure_profiles is not None:
+            secure = os.path.join(folder, f"{node}@{host.name}-secure.xml")
+            secure_copy(secure_profiles[node], profile, secure, repo)
+            profile = secure
+        result[(node, role)] = dict(env, FASTRTPS_DEFAULT_PROFILES_FILE=profile, CYCLONEDDS_URI="file://" + cyclone)
     return result
 
 
@@ -161,31 +244,57 @@ def resolve_deployment(args, repo, scenario_path):
         path = launch_commands.node_binary(build_dir, node)
         if not os.access(path, os.X_OK):
             refuse(f"{path} not found or not executable; build first: cmake -S . -B build && cmake --build build -j2")
+    if args.controller_vendor == "cyclone":
+        path = launch_commands.cyclone_controller_binary(build_dir)
+        if not os.access(path, os.X_OK):
+            refuse(f"--controller-vendor cyclone: {path} not found or not executable (built with Cyclone DDS, "
+                   f"docs/interop.md)")
     placement_file = (None if args.placement == "none"
                       else os.path.abspath(args.placement or os.path.join(repo, "deploy", "placement.yaml")))
     roles = placement.resolve(placement_file, args.clock)
     why = prepare_out(out)
     if why is not None:
         refuse(why)
+    hosts, made = resolve_hosts(args.hosts) if args.hosts else (None, [])
     if roles is not None:
         print(f"deploy/launch: placement ({os.path.relpath(placement_file, repo)}, {args.clock}): "
               f"{placement.describe(roles)}", flush=True)
     return launch_commands.Deployment(
         build_dir=build_dir, scenario=scenario_path, topics=topics,
         domain=args.domain if args.domain is not None else config["domain_id"], ids=ids, out=out,
-        plant_status=os.path.join(out, "live_plant.json"), roles=roles, scripted=scripted)
+        plant_status=os.path.join(out, "live_plant.json"), roles=roles, scripted=scripted, hosts=hosts), made
 
 
 def main(args, repo, kinds, checked, scenario_path):
     """One multi-process run. `checked`: what scara_inproc --check resolved (duration_s, ...);
     `scenario_path`: the scenario file it checked, which every node loads."""
-    deployment = resolve_deployment(args, repo, scenario_path)
+    deployment, made = resolve_deployment(args, repo, scenario_path)
+    try:
+        return run(args, repo, checked, deployment, kinds)
+    finally:
+        if made:
+            try:
+                netns.down(deployment.hosts)
+                print(f"deploy/launch: --hosts: removed namespaces {', '.join(made)}", flush=True)
+            except netns.NetnsError as error:
+                print(f"deploy/launch: --hosts: {error}", file=sys.stderr, flush=True)
+
+
+def run(args, repo, checked, deployment, kinds):
     env = dict(os.environ)
     env["FASTRTPS_DEFAULT_PROFILES_FILE"] = os.path.join(repo, "deploy", "dds", "fastdds_profiles.xml")
+    env["CYCLONEDDS_URI"] = "file://" + os.path.join(repo, "deploy", "dds", "cyclonedds.xml")
     node_env = {node: env for node in launch_commands.NODES}
     if args.secure:
         node_env = secure_environments(env, args.security_dir or os.path.join(deployment.build_dir, "security"), repo,
                                        owned=args.security_dir is None)
+    if deployment.hosts is not None:
+        node_env = host_environments(env, deployment.hosts, deployment.out, repo,
+                                     {n: e["FASTRTPS_DEFAULT_PROFILES_FILE"] for n, e in node_env.items()}
+                                     if args.secure else None)
+        print(f"deploy/launch: --hosts {deployment.hosts.path}: " + ", ".join(
+            f"{role} on {deployment.hosts.host_of(role).name} ({deployment.hosts.host_of(role).address})"
+            for role in hosts_file.ROLES), flush=True)
     commands = launch_commands.NodeCommands(args, deployment)
     plan = launch_commands.start_plan(args, deployment)
     sup = supervision.Supervisor(args, deployment, commands, node_env, repo, kinds)

@@ -11,6 +11,7 @@ import subprocess
 import sys
 import time
 
+import hosts
 import placement
 import swap_machine
 from launch_commands import StartSpec
@@ -113,8 +114,11 @@ class Supervisor:
     # --- starting -------------------------------------------------------------------------------
     def start(self, spec):
         log = os.path.join(self.d.out, spec.name + ".log")
-        env_role = "controller" if spec.controller_id is not None else spec.name
-        proc = Proc(spec.name, spec.command, log, self.repo, self.node_env[env_role], spec.kind, spec.controller_id,
+        node = "controller" if spec.controller_id is not None else spec.name
+        # --hosts: the environment of the node on its role's host, and the prefix that runs it there.
+        env = self.node_env.get((node, spec.role)) or self.node_env[node]
+        command = hosts.role_prefix(getattr(self.d, "hosts", None), spec.role) + spec.command
+        proc = Proc(spec.name, command, log, self.repo, env, spec.kind, spec.controller_id,
                     placement.preexec(self.d.roles, spec.role))
         self.procs[spec.name] = proc
         if spec.controller_id is not None:

@@ -15,7 +15,8 @@ BOTH_MODES = ["--scenario", "--controller", "--trajectory", "--duration", "--out
               "--standby", "--swap-at", "--settle", "--fault", "--build-dir"]
 MULTI_PROCESS_ONLY = ["--clock", "--domain", "--failover-after", "--deadline-fraction", "--expect-command-writers",
                       "--expect-state-readers", "--rt-priority", "--cpu", "--discovery-timeout", "--status-interval",
-                      "--secure", "--security-dir", "--placement", "--dds-config"]
+                      "--secure", "--security-dir", "--placement", "--dds-config", "--hosts",
+                      "--controller-vendor"]
 EVERY_OPTION = ["--help", "--inproc"] + BOTH_MODES + MULTI_PROCESS_ONLY
 
 
