@@ -84,7 +84,8 @@ class InstallDepsTest(unittest.TestCase):
 
     def test_list_has_the_python_modules_and_no_duplicates(self):
         packages = self.listed()
-        for needed in ("python3-yaml", "python3-jsonschema", "openssl", "valgrind", "stress-ng", "rt-tests", "strace"):
+        for needed in ("python3-yaml", "python3-jsonschema", "openssl", "valgrind", "stress-ng", "rt-tests", "strace",
+                       "iproute2"):
             self.assertIn(needed, packages)
         self.assertEqual(len(packages), len(set(packages)), packages)
         self.assertEqual(self.calls(), [])
