@@ -209,9 +209,10 @@ class MultiHost(unittest.TestCase):
                      and e["last_from_period"] >= at - 1000]
         self.assertEqual(len(takeovers), 1, json.dumps(arbitration, indent=1))
         takeover = takeovers[0]
-        # loop.failover_after_periods (5) unanswered periods, then the standby's answer is applied;
-        # a slipped period (host stall) is skipped, not counted, so the count is in periods run.
-        self.assertLessEqual(takeover["period"] - takeover["last_from_period"], 5 + 1, takeover)
+        # loop.failover_after_periods (5) unanswered periods run, then the promotion. Periods a host
+        # stall made the release schedule skip are not run (nor counted), so they may lie between.
+        skipped = report["release_slips"]["slipped_periods"]
+        self.assertLessEqual(takeover["period"] - takeover["last_from_period"], 5 + 1 + skipped, (takeover, skipped))
         self.assertEqual(arbitration["active_controller_final"], 2)
         self.assertGreater(arbitration["served_by_standby"], 0)
         print(f"[ link down ] cut at period >= {at}; takeover {takeover}")
