@@ -132,8 +132,9 @@ def build_parser(kinds, repo, description=None):
                        help="DDS Security (docs/security.md): each process gets its own secure profile from "
                             "--security-dir; default: off")
     multi.add_argument("--security-dir", default=None, metavar="DIR",
-                       help="the output folder of deploy/security/setup; default: <build-dir>/security (created "
-                            "there when missing)")
+                       help="the output folder of deploy/security/setup; default: <build-dir>/security, made with "
+                            "--protection access-only (one host), or <build-dir>/security-hosts, made with --protection "
+                            "encrypt (--hosts); either is (re)made when missing, stale or of the other protection")
     multi.add_argument("--placement", default=None, metavar="FILE|none",
                        help="CPU affinity and SCHED_FIFO per process and clock (none: leave it to the OS); "
                             "default: deploy/placement.yaml")

@@ -91,21 +91,51 @@ def refresh_secure_profile(profile, base, repo):
           file=sys.stderr, flush=True)
 
 
-def secure_environments(env, security_dir, repo, owned):
+# The protection of the launcher's own security material (docs/security.md, "Which protection"):
+# on one host the wire is the loopback interface and the material is access-only (authentication,
+# access control, protected discovery: data sharing keeps the loop in shared memory); across hosts
+# (--hosts) the wire is a network and every payload is encrypted and authenticated.
+OWNED_PROTECTION = {False: "access-only", True: "encrypt"}
+
+
+def owned_security_dir(build_dir, across_hosts):
+    return os.path.join(build_dir, "security-hosts" if across_hosts else "security")
+
+
+def protection_of(security_dir):
+    """The protection deploy/security/setup wrote into `security_dir`'s governance (its variant
+    comment; none is encrypt), or None when there is no governance."""
+    try:
+        with open(os.path.join(security_dir, "governance.xml"), encoding="utf-8") as handle:
+            text = handle.read()
+    except OSError:
+        return None
+    match = re.search(r"<!-- ([a-z-]+) variant \(deploy/security/setup --protection", text)
+    return match.group(1) if match else "encrypt"
+
+
+def secure_environments(env, security_dir, repo, owned, protection=None):
     """--secure: each node's environment names its own secure profiles file (deploy/security/setup).
-    `owned`: the launcher's default folder (<build>/security), which it may make anew; a folder the
-    user named (--security-dir) is never replaced: it may hold choices (--protection, --domains,
-    --days) a plain `setup --force` would drop."""
+    `owned`: the launcher's default folder (<build>/security, or <build>/security-hosts with
+    --hosts), which it may make anew, with `protection`; a folder the user named (--security-dir)
+    is never replaced: it may hold choices (--protection, --domains, --days) a plain
+    `setup --force` would drop."""
     security_dir = os.path.abspath(security_dir)
     setup = os.path.join(repo, "deploy", "security", "setup")
     ca = os.path.join(security_dir, "ca", "ca.pem")
     topics = os.path.join(repo, "deploy", "dds", "topics.yaml")
     template = os.path.join(repo, "deploy", "security", "governance.xml")
+    chosen = ["--protection", protection] if owned and protection else []
     if not os.path.isfile(ca):
-        print(f"deploy/launch: --secure: no security material in {security_dir}; creating it with {setup}",
-              file=sys.stderr)
-        if subprocess.run([sys.executable, setup, security_dir]).returncode != 0:
+        print(f"deploy/launch: --secure: no security material in {security_dir}; creating it with {setup}"
+              + (f" --protection {protection}" if chosen else ""), file=sys.stderr)
+        if subprocess.run([sys.executable, setup, *chosen, security_dir]).returncode != 0:
             failed_before_start(f"--secure: {setup} {security_dir} failed")
+    elif owned and protection and protection_of(security_dir) != protection:
+        print(f"deploy/launch: --secure: {security_dir} has {protection_of(security_dir)} protection, this run's "
+              f"material is {protection}; creating it anew", file=sys.stderr)
+        if subprocess.run([sys.executable, setup, "--force", *chosen, security_dir]).returncode != 0:
+            failed_before_start(f"--secure: {setup} --force {security_dir} failed")
     elif os.path.getmtime(ca) < max(os.path.getmtime(p) for p in (setup, topics, template)):
         # The signed permissions name the topics and the signed governance comes from the template:
         # material older than the grants, the topic list or the governance would refuse a topic
@@ -117,7 +147,7 @@ def secure_environments(env, security_dir, repo, owned):
                                                f"{security_dir}")
         print(f"deploy/launch: --secure: {security_dir} predates {setup}, {topics} or {template}; creating it anew",
               file=sys.stderr)
-        if subprocess.run([sys.executable, setup, "--force", security_dir]).returncode != 0:
+        if subprocess.run([sys.executable, setup, "--force", *chosen, security_dir]).returncode != 0:
             failed_before_start(f"--secure: {setup} --force {security_dir} failed")
     result = {}
     base = os.path.join(repo, "deploy", "dds", "fastdds_profiles.xml")
@@ -286,8 +316,9 @@ def run(args, repo, checked, deployment, kinds):
     env["CYCLONEDDS_URI"] = "file://" + os.path.join(repo, "deploy", "dds", "cyclonedds.xml")
     node_env = {node: env for node in launch_commands.NODES}
     if args.secure:
-        node_env = secure_environments(env, args.security_dir or os.path.join(deployment.build_dir, "security"), repo,
-                                       owned=args.security_dir is None)
+        across = deployment.hosts is not None
+        node_env = secure_environments(env, args.security_dir or owned_security_dir(deployment.build_dir, across),
+                                       repo, owned=args.security_dir is None, protection=OWNED_PROTECTION[across])
     if deployment.hosts is not None:
         node_env = host_environments(env, deployment.hosts, deployment.out, repo,
                                      {n: e["FASTRTPS_DEFAULT_PROFILES_FILE"] for n, e in node_env.items()}

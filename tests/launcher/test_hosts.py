@@ -152,3 +152,28 @@ class NamespaceCommands(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class OwnedSecurityMaterial(unittest.TestCase):
+    """deploy/launch --secure without --security-dir: access-only material on one host, encrypt
+    across hosts, each in its own folder (docs/security.md, "Which protection, and why")."""
+
+    def test_the_protection_follows_the_deployment(self):
+        import multiprocess_launch
+        self.assertEqual(multiprocess_launch.OWNED_PROTECTION, {False: "access-only", True: "encrypt"})
+        self.assertEqual(multiprocess_launch.owned_security_dir("/b", False), "/b/security")
+        self.assertEqual(multiprocess_launch.owned_security_dir("/b", True), "/b/security-hosts")
+
+    def test_the_protection_is_read_from_the_governance_setup_wrote(self):
+        import multiprocess_launch
+        folder = launcher_env.scratch(self)
+        self.assertIsNone(multiprocess_launch.protection_of(folder))
+        template = read(os.path.join(launcher_env.REPO, "deploy", "security", "governance.xml"))
+        path = os.path.join(folder, "governance.xml")
+        for comment, expected in (("", "encrypt"),
+                                  ("<!-- access-only variant (deploy/security/setup --protection access-only) -->\n",
+                                   "access-only"),
+                                  ("<!-- full variant (deploy/security/setup --protection full) -->\n", "full")):
+            with open(path, "w", encoding="utf-8") as handle:
+                handle.write(template.replace("<dds ", comment + "<dds ", 1))
+            self.assertEqual(multiprocess_launch.protection_of(folder), expected)
