@@ -116,6 +116,10 @@ int main(int argc, char** argv) {
   bool keep_cpu_awake = false;
   app.add_flag("--keep-cpu-awake", keep_cpu_awake, "ping: keep its CPU from going idle, as scara_plant --keep-cpu-awake");
   app.add_option("--periods", periods, "ping: round trips to measure at 1 kHz")->check(CLI::PositiveNumber);
+  bool back_to_back = false;
+  app.add_flag("--back-to-back", back_to_back,
+               "ping: the next round trip starts as soon as the answer is in, as a lockstep period does (no 1 kHz "
+               "pacing); prints mean_period_us, the floor a lockstep period of this method is compared with");
   CLI11_PARSE(app, argc, argv);
   scara::dds::install_stop_signals();
   try {
@@ -156,10 +160,13 @@ int main(int argc, char** argv) {
     round_trips.reserve(static_cast<std::size_t>(periods));
     long missed = 0;
     const std::int64_t period_ns = 1'000'000;
+    // Back to back: each round trip may take up to a second (a lost answer is a miss, not a hang).
+    const std::int64_t wait_ns = back_to_back ? 1'000'000'000 : period_ns;
     const std::int64_t start = scara::dds::monotonic_ns() + 50 * period_ns;
+    scara::dds::sleep_until_ns(start);
     for (long k = 0; k < periods && !scara::dds::stop_requested(); ++k) {
-      const std::int64_t tick = start + k * period_ns;
-      scara::dds::sleep_until_ns(tick);
+      const std::int64_t tick = back_to_back ? scara::dds::monotonic_ns() : start + k * period_ns;
+      if (!back_to_back) scara::dds::sleep_until_ns(tick);
       const std::uint32_t seen = listener.wake.load(std::memory_order_acquire);
       const std::int64_t send_ns = scara::dds::monotonic_ns();
       sample.seq(static_cast<unsigned long long>(k));
@@ -167,8 +174,8 @@ int main(int argc, char** argv) {
       writer->write(&sample);
       std::uint32_t observed = seen;
       while (listener.answered.load(std::memory_order_acquire) != static_cast<std::uint64_t>(k) &&
-             scara::dds::monotonic_ns() < tick + period_ns) {
-        scara::dds::futex_wait_until(listener.wake, observed, tick + period_ns);
+             scara::dds::monotonic_ns() < tick + wait_ns) {
+        scara::dds::futex_wait_until(listener.wake, observed, tick + wait_ns);
         observed = listener.wake.load(std::memory_order_acquire);
       }
       if (listener.answered.load(std::memory_order_acquire) == static_cast<std::uint64_t>(k)) {
@@ -177,11 +184,14 @@ int main(int argc, char** argv) {
         ++missed;
       }
     }
+    const double mean_period_us =
+        static_cast<double>(scara::dds::monotonic_ns() - start) / 1e3 / static_cast<double>(std::max(periods, 1L));
     std::sort(round_trips.begin(), round_trips.end());
     std::printf("{\"samples\": %zu, \"missed\": %ld, \"p50\": %.3f, \"p90\": %.3f, \"p99\": %.3f, \"p999\": %.3f, "
-                "\"max\": %.3f}\n",
+                "\"max\": %.3f, \"mean_period_us\": %.3f}\n",
                 round_trips.size(), missed, percentile_us(round_trips, 0.5), percentile_us(round_trips, 0.9),
-                percentile_us(round_trips, 0.99), percentile_us(round_trips, 0.999), percentile_us(round_trips, 1.0));
+                percentile_us(round_trips, 0.99), percentile_us(round_trips, 0.999), percentile_us(round_trips, 1.0),
+                mean_period_us);
     return 0;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "scara_bench_pingpong: %s\n", error.what());
