@@ -18,8 +18,9 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 
 import yaml_files
+from launch_commands import ROLE_NODE
 
-ROLES = ("plant", "controller", "standby", "trajgen", "monitor")
+ROLES = tuple(ROLE_NODE)
 # RFC 2544's network-benchmarking range: never routed, so namespace addresses from it cannot clash
 # with anything the machine's own interfaces reach.
 BENCHMARK_RANGE = ipaddress.ip_network("198.18.0.0/15")

@@ -10,6 +10,15 @@ import os
 from dataclasses import dataclass, field
 
 NODES = ("monitor", "trajgen", "controller", "plant")
+# The start plan's roles (StartSpec.role, deploy/placement.yaml, hosts files) and the node each runs.
+ROLE_NODE = {"plant": "plant", "controller": "controller", "standby": "controller", "trajgen": "trajgen",
+             "monitor": "monitor"}
+
+
+def per_role(per_node):
+    """{role: value} from {node: value}: every role gets its node's (both controller roles the
+    controller's)."""
+    return {role: per_node[node] for role, node in ROLE_NODE.items()}
 
 
 class PlanError(Exception):
@@ -159,7 +168,7 @@ class NodeCommands:
 
     def controller(self, kind, controller_id, promote_after=0, join_at=None):
         a = self.args
-        if controller_id == self.d.ids[0] and getattr(a, "controller_vendor", "fastdds") == "cyclone":
+        if controller_id == self.d.ids[0] and a.controller_vendor == "cyclone":
             return self.cyclone_controller(kind, controller_id)
         command = [self.binary("controller"), *self.common, *self.discovery, "--kind", kind, "--id", str(controller_id),
                    "--clock", a.clock, "--disturbance", a.disturbance, *self.overrides, *self.faults]

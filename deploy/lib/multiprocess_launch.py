@@ -191,9 +191,9 @@ def resolve_hosts(path):
 
 
 def host_environments(env, hosts, out, repo, secure_profiles=None):
-    """--hosts: the environment of each (node, role): its host's Fast DDS profiles and Cyclone
-    configuration (deploy/lib/hosts.py), written to <out>/hosts/; with --secure, the node's secure
-    profile rebased on its host's profiles. `secure_profiles`: node -> its secure profiles file."""
+    """--hosts: the environment of each role: its host's Fast DDS profiles and Cyclone
+    configuration (deploy/lib/hosts.py), written to <out>/hosts/; with --secure, the role's node's
+    secure profile rebased on its host's profiles. `secure_profiles`: node -> its secure profiles file."""
     folder = os.path.join(out, "hosts")
     os.makedirs(folder, exist_ok=True)
     dds = os.path.join(repo, "deploy", "dds")
@@ -217,12 +217,12 @@ def host_environments(env, hosts, out, repo, secure_profiles=None):
                     handle.write(text)
             written[host.name] = (profile, cyclone)
         profile, cyclone = written[host.name]
-        node = "controller" if role in ("controller", "standby") else role
+        node = launch_commands.ROLE_NODE[role]
         if secure_profiles is not None:
             secure = os.path.join(folder, f"{node}@{host.name}-secure.xml")
             secure_copy(secure_profiles[node], profile, secure, repo)
             profile = secure
-        result[(node, role)] = dict(env, FASTRTPS_DEFAULT_PROFILES_FILE=profile, CYCLONEDDS_URI="file://" + cyclone)
+        result[role] = dict(env, FASTRTPS_DEFAULT_PROFILES_FILE=profile, CYCLONEDDS_URI="file://" + cyclone)
     return result
 
 
@@ -319,8 +319,9 @@ def run(args, repo, checked, deployment, kinds):
         across = deployment.hosts is not None
         node_env = secure_environments(env, args.security_dir or owned_security_dir(deployment.build_dir, across),
                                        repo, owned=args.security_dir is None, protection=OWNED_PROTECTION[across])
+    role_env = launch_commands.per_role(node_env)
     if deployment.hosts is not None:
-        node_env = host_environments(env, deployment.hosts, deployment.out, repo,
+        role_env = host_environments(env, deployment.hosts, deployment.out, repo,
                                      {n: e["FASTRTPS_DEFAULT_PROFILES_FILE"] for n, e in node_env.items()}
                                      if args.secure else None)
         print(f"deploy/launch: --hosts {deployment.hosts.path}: " + ", ".join(
@@ -328,7 +329,7 @@ def run(args, repo, checked, deployment, kinds):
             for role in hosts_file.ROLES), flush=True)
     commands = launch_commands.NodeCommands(args, deployment)
     plan = launch_commands.start_plan(args, deployment)
-    sup = supervision.Supervisor(args, deployment, commands, node_env, repo, kinds)
+    sup = supervision.Supervisor(args, deployment, commands, role_env, repo, kinds)
     duration = checked["duration_s"]
     interrupted = []
 

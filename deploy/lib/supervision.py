@@ -97,8 +97,9 @@ class Proc:
 class Supervisor:
     """The children of one run and what the launcher knows about them."""
 
-    def __init__(self, args, deployment, commands, node_env, repo, kinds):
-        self.args, self.d, self.commands, self.node_env, self.repo = args, deployment, commands, node_env, repo
+    def __init__(self, args, deployment, commands, role_env, repo, kinds):
+        """`role_env`: each role's environment (launch_commands.ROLE_NODE's roles)."""
+        self.args, self.d, self.commands, self.role_env, self.repo = args, deployment, commands, role_env, repo
         self.procs = {}          # name -> Proc, every child ever started
         self.controllers = []    # Procs of controllers, in start order
         self.failures = []       # (label, code) of children that ended on their own and badly
@@ -114,11 +115,10 @@ class Supervisor:
     # --- starting -------------------------------------------------------------------------------
     def start(self, spec):
         log = os.path.join(self.d.out, spec.name + ".log")
-        node = "controller" if spec.controller_id is not None else spec.name
-        # --hosts: the environment of the node on its role's host, and the prefix that runs it there.
-        env = self.node_env.get((node, spec.role)) or self.node_env[node]
-        command = hosts.role_prefix(getattr(self.d, "hosts", None), spec.role) + spec.command
-        proc = Proc(spec.name, command, log, self.repo, env, spec.kind, spec.controller_id,
+        # --hosts: the prefix that runs the process on its role's host (its environment names that
+        # host's profiles).
+        command = hosts.role_prefix(self.d.hosts, spec.role) + spec.command
+        proc = Proc(spec.name, command, log, self.repo, self.role_env[spec.role], spec.kind, spec.controller_id,
                     placement.preexec(self.d.roles, spec.role))
         self.procs[spec.name] = proc
         if spec.controller_id is not None:

@@ -101,13 +101,13 @@ def supervisor(test, out, settle=1000):
     quiet(test)
     args = argparse.Namespace(clock="lockstep", status_interval=0.0, settle=settle, discovery_timeout=1.0,
                               controller="fadsc", trajectory=1, disturbance="on", set=[], fault=[],
-                              failover_after=None)
+                              failover_after=None, controller_vendor="fastdds")
     d = launch_commands.Deployment(build_dir="/nonexistent", scenario="/s.yaml", topics="/t.yaml", domain=189,
                                    ids=[1, 2, 3], out=out, plant_status=os.path.join(out, "live_plant.json"))
     os.makedirs(os.path.join(out, "swap-requests"), exist_ok=True)
     env = dict(os.environ)
     sup = supervision.Supervisor(args, d, launch_commands.NodeCommands(args, d),
-                                 {n: env for n in launch_commands.NODES}, out, ["dsc", "fadsc", "ctc"])
+                                 {role: env for role in launch_commands.ROLE_NODE}, out, ["dsc", "fadsc", "ctc"])
 
     def kill_everything():
         for p in sup.procs.values():
