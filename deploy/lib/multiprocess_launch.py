@@ -162,17 +162,15 @@ def secure_environments(env, security_dir, repo, owned, protection=None):
     return result
 
 
-def resolve_hosts(path):
-    """--hosts FILE: the file, checked, and the namespaces it needs, made when none of them exists
-    (returned as `made`: the launcher removes them at the end). Refuses (exit 2) a bad file, a
-    namespaces file without root, and half of a file's namespaces present (someone else's run, or
-    the remains of one: deploy/netns down FILE)."""
+def load_hosts(path):
+    """--hosts FILE, checked before anything starts. Refuses (exit 2) a bad file, a namespaces file
+    without root, and half of a file's namespaces present (someone else's run, or the remains of
+    one: deploy/netns down FILE)."""
     refuse = lambda message: exit_codes.refuse("deploy/launch", message)  # noqa: E731
     try:
         hosts = hosts_file.load(os.path.abspath(path))
     except hosts_file.HostsError as error:
         refuse(f"--hosts: {error}")
-    made = []
     if hosts.namespaces:
         if os.geteuid() != 0:
             refuse(f"--hosts {path}: its hosts are network namespaces, which need root; run as root")
@@ -181,13 +179,20 @@ def resolve_hosts(path):
         if present and present != wanted:
             refuse(f"--hosts {path}: namespace(s) {', '.join(sorted(present))} exist but "
                    f"{', '.join(sorted(wanted - present))} do not; remove them first: deploy/netns down {path}")
-        if not present:
-            try:
-                made = netns.up(hosts)
-            except netns.NetnsError as error:
-                failed_before_start(f"--hosts: {error}")
-            print(f"deploy/launch: --hosts: made namespaces {', '.join(made)} (removed at the end)", flush=True)
-    return hosts, made
+    return hosts
+
+
+def make_namespaces(hosts):
+    """The namespaces of a namespaces file, made when none of them exists; returns those made (the
+    launcher removes them at the end), none when they were there already or the hosts are real."""
+    if hosts is None or not hosts.namespaces or set(hosts.namespace_names()) & netns.existing():
+        return []
+    try:
+        made = netns.up(hosts)
+    except netns.NetnsError as error:
+        failed_before_start(f"--hosts: {error}")
+    print(f"deploy/launch: --hosts: made namespaces {', '.join(made)} (removed at the end)", flush=True)
+    return made
 
 
 def host_environments(env, hosts, out, repo, secure_profiles=None):
@@ -251,9 +256,10 @@ def prepare_out(out):
     return None
 
 
-def resolve_deployment(args, repo, scenario_path):
+def resolve_deployment(args, repo, scenario_path, hosts=None):
     """Everything the run needs besides the options, each input checked: --dds-config, the domain,
-    the ids for the controllers, the node binaries, --out. Refuses (exit 2) naming the input."""
+    the ids for the controllers, the node binaries, --out. Refuses (exit 2) naming the input.
+    `hosts`: the checked --hosts file (load_hosts), or None."""
     refuse = lambda message: exit_codes.refuse("deploy/launch", message)  # noqa: E731
     build_dir = os.path.abspath(args.build_dir)
     out = os.path.abspath(args.out or launch_commands.default_out(args, repo))
@@ -285,20 +291,21 @@ def resolve_deployment(args, repo, scenario_path):
     why = prepare_out(out)
     if why is not None:
         refuse(why)
-    hosts, made = resolve_hosts(args.hosts) if args.hosts else (None, [])
     if roles is not None:
         print(f"deploy/launch: placement ({os.path.relpath(placement_file, repo)}, {args.clock}): "
               f"{placement.describe(roles)}", flush=True)
     return launch_commands.Deployment(
         build_dir=build_dir, scenario=scenario_path, topics=topics,
         domain=args.domain if args.domain is not None else config["domain_id"], ids=ids, out=out,
-        plant_status=os.path.join(out, "live_plant.json"), roles=roles, scripted=scripted, hosts=hosts), made
+        plant_status=os.path.join(out, "live_plant.json"), roles=roles, scripted=scripted, hosts=hosts)
 
 
 def main(args, repo, kinds, checked, scenario_path):
     """One multi-process run. `checked`: what scara_inproc --check resolved (duration_s, ...);
     `scenario_path`: the scenario file it checked, which every node loads."""
-    deployment, made = resolve_deployment(args, repo, scenario_path)
+    hosts = load_hosts(args.hosts) if args.hosts else None
+    deployment = resolve_deployment(args, repo, scenario_path, hosts)
+    made = make_namespaces(hosts)
     try:
         return run(args, repo, checked, deployment, kinds)
     finally:
