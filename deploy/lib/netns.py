@@ -12,7 +12,12 @@ import hosts as hosts_file
 
 
 class NetnsError(Exception):
-    pass
+    """`refused`: bad input or a state that must be fixed first (no root, an unknown host,
+    namespaces that exist already): exit 2; otherwise an `ip` command failed: exit 1."""
+
+    def __init__(self, message, refused=False):
+        super().__init__(message)
+        self.refused = refused
 
 
 def existing():
@@ -25,7 +30,8 @@ def existing():
 
 def require_root(what):
     if os.geteuid() != 0:
-        raise NetnsError(f"{what}: network namespaces need root (CAP_SYS_ADMIN and CAP_NET_ADMIN); run as root")
+        raise NetnsError(f"{what}: network namespaces need root (CAP_SYS_ADMIN and CAP_NET_ADMIN); run as root",
+                         refused=True)
 
 
 def _run(command):
@@ -42,7 +48,7 @@ def up(hosts):
     taken = sorted(set(hosts.namespace_names()) & existing())
     if taken:
         raise NetnsError(f"{hosts.path}: namespace(s) {', '.join(taken)} exist already; remove them first: "
-                         f"deploy/netns down {hosts.path}")
+                         f"deploy/netns down {hosts.path}", refused=True)
     try:
         for command in hosts_file.netns_up(hosts):
             _run(command)
@@ -75,5 +81,5 @@ def down(hosts):
 def link(hosts, host_name, state):
     """Sets host `host_name`'s one link up or down (a cable pulled, a switch port lost)."""
     if host_name not in hosts.hosts:
-        raise NetnsError(f"{hosts.path}: no host '{host_name}' (hosts: {', '.join(hosts.hosts)})")
+        raise NetnsError(f"{hosts.path}: no host '{host_name}' (hosts: {', '.join(hosts.hosts)})", refused=True)
     _run(hosts_file.link_command(hosts, host_name, state))
