@@ -196,13 +196,12 @@ def check(parser, args, kinds):
         if not FAULT.fullmatch(spec):
             raise InputError(f"--fault '{spec}': expected silent:ID@P+N, nan:ID@P+N, drop-state@P+N or "
                              f"drop-reference@P+N (P >= 0, N >= 1)")
+    # The Cyclone controller has every registered law (the same registry), so --controller needs
+    # no check of its own here.
     if args.controller_vendor == "cyclone":
         if args.fault or args.swap_at or args.secure:
             raise InputError("--controller-vendor cyclone: scara_cyclone_controller takes no --fault, --swap-at or "
                              "--secure (docs/interop.md)")
-        if kinds is not None and args.controller not in ("dsc", "fadsc", "ctc"):
-            raise InputError(f"--controller-vendor cyclone: scara_cyclone_controller has dsc, fadsc and ctc, "
-                             f"not {args.controller}")
     if args.settle is not None and args.settle < 1:
         raise InputError(f"--settle: must be >= 1, got {args.settle}")
     if args.domain is not None and not 0 <= args.domain <= 232:
