@@ -158,6 +158,29 @@ def load(path):
     return Hosts(path, namespaces, switch if namespaces else None, prefix_length, hosts, result)
 
 
+def relocated_copy(source, destination, prefix, octet, first=1, roles=None, one_host=False):
+    """Writes namespaces hosts file `source` to `destination` with namespaces and addresses of its
+    own, for a test or a bench that must not meet another's: namespaces prefix + host name, the
+    switch prefix + "switch", addresses 198.18.<octet>.<first>, .<first + 1>, ... in file order.
+    `roles` overrides some roles; `one_host` keeps the first host only, with every role on it.
+    Returns `destination`."""
+    import yaml
+    with open(source, encoding="utf-8") as handle:
+        document = yaml.safe_load(handle)
+    if one_host:
+        name = next(iter(document["hosts"]))
+        document["hosts"] = {name: document["hosts"][name]}
+        document["roles"] = {role: name for role in document["roles"]}
+    document["switch"] = prefix + "switch"
+    for index, (name, entry) in enumerate(document["hosts"].items()):
+        entry["namespace"] = prefix + name
+        entry["address"] = f"198.18.{octet}.{first + index}"
+    document["roles"].update(roles or {})
+    with open(destination, "w", encoding="utf-8") as handle:
+        yaml.safe_dump(document, handle, sort_keys=False)
+    return destination
+
+
 # --- DDS configuration of one host --------------------------------------------------------------
 FASTDDS_NS = "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"
 

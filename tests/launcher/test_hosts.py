@@ -177,3 +177,26 @@ class OwnedSecurityMaterial(unittest.TestCase):
             with open(path, "w", encoding="utf-8") as handle:
                 handle.write(template.replace("<dds ", comment + "<dds ", 1))
             self.assertEqual(multiprocess_launch.protection_of(folder), expected)
+
+
+class RelocatedCopies(unittest.TestCase):
+    """The copies tests and benches make of a shipped file, so that their namespaces never meet."""
+
+    def test_a_copy_has_its_own_namespaces_and_subnet_and_loads(self):
+        folder = launcher_env.scratch(self)
+        path = hosts.relocated_copy(os.path.join(SHIPPED, "netns-4.yaml"), os.path.join(folder, "h.yaml"), "t9-", 9,
+                                    roles={"monitor": "standby-host"})
+        loaded = hosts.load(path)
+        self.assertEqual(loaded.namespace_names(),
+                         ["t9-plant-host", "t9-control-host", "t9-standby-host", "t9-ops-host", "t9-switch"])
+        self.assertEqual(loaded.addresses(), ["198.18.9.1", "198.18.9.2", "198.18.9.3", "198.18.9.4"])
+        self.assertEqual(loaded.roles["monitor"], "standby-host")
+        self.assertEqual(loaded.roles["trajgen"], "ops-host")
+
+    def test_one_host_keeps_the_first_with_every_role(self):
+        folder = launcher_env.scratch(self)
+        loaded = hosts.load(hosts.relocated_copy(os.path.join(SHIPPED, "netns-3.yaml"), os.path.join(folder, "h.yaml"),
+                                                 "t1-", 9, first=101, one_host=True))
+        self.assertEqual(list(loaded.hosts), ["plant-host"])
+        self.assertEqual(loaded.addresses(), ["198.18.9.101"])
+        self.assertEqual(set(loaded.roles.values()), {"plant-host"})

@@ -28,7 +28,6 @@ sys.path.insert(0, os.path.join(REPO, "deploy", "lib"))
 
 import hosts as hosts_file  # noqa: E402
 import netns  # noqa: E402
-import yaml  # noqa: E402
 
 BUILD = os.path.abspath(os.environ.get("SCARA_BUILD_DIR", os.path.join(REPO, "build")))
 LAUNCH = os.path.join(REPO, "deploy", "launch")
@@ -41,19 +40,8 @@ INET = re.compile(r'sa_family=AF_INET, sin_port=htons\((\d+)\), sin_addr=inet_ad
 def derived_hosts(source, domain, folder, roles=None):
     """A copy of the shipped hosts file `source` for one test: namespaces mh<domain>-*, subnet
     198.18.<domain>.0/24, optionally other roles. Returns its path."""
-    with open(os.path.join(SHIPPED, source), encoding="utf-8") as handle:
-        document = yaml.safe_load(handle)
-    prefix = f"mh{domain}-"
-    document["switch"] = prefix + "switch"
-    for index, (name, entry) in enumerate(document["hosts"].items()):
-        entry["namespace"] = prefix + name
-        entry["address"] = f"198.18.{domain}.{index + 1}"
-    if roles:
-        document["roles"].update(roles)
-    path = os.path.join(folder, f"hosts-{domain}.yaml")
-    with open(path, "w", encoding="utf-8") as handle:
-        yaml.safe_dump(document, handle, sort_keys=False)
-    return path
+    return hosts_file.relocated_copy(os.path.join(SHIPPED, source), os.path.join(folder, f"hosts-{domain}.yaml"),
+                                     f"mh{domain}-", domain, roles=roles)
 
 
 def remove_namespaces(path):
