@@ -43,6 +43,15 @@ def default_build_dir(repo):
     return os.environ.get("SCARA_BUILD_DIR", os.path.join(repo, "build"))
 
 
+def build_dir_of(argv, repo):
+    """--build-dir from the command line (or the default) before the real parse: the control laws
+    the parser offers come from that build."""
+    pre = argparse.ArgumentParser(add_help=False)
+    pre.add_argument("--build-dir", default=default_build_dir(repo))
+    known, _ = pre.parse_known_args(argv)
+    return known.build_dir
+
+
 def topics_domain(repo):
     """For the help text: the default domain as deploy/dds/topics.yaml has it now."""
     import dds_config

@@ -21,6 +21,7 @@ Exit status (docs/exit-codes.md): 0 when every process ended well; 2 when an inp
 before any process starts; 3 when the plant stopped the loop safely and nothing else failed; 1
 otherwise (a controller that died counts, even if a standby took over; an interrupted run too).
 """
+import functools
 import glob
 import importlib.machinery
 import os
@@ -65,6 +66,7 @@ def security_material(profile):
     return paths
 
 
+@functools.lru_cache(maxsize=None)
 def security_setup(repo):
     """deploy/security/setup as a module (its secure_profile writes a secure profiles file)."""
     loader = importlib.machinery.SourceFileLoader("scara_security_setup", os.path.join(repo, "deploy", "security", "setup"))
@@ -131,9 +133,9 @@ def secure_environments(env, security_dir, repo, owned, protection=None):
               + (f" --protection {protection}" if chosen else ""), file=sys.stderr)
         if subprocess.run([sys.executable, setup, *chosen, security_dir]).returncode != 0:
             failed_before_start(f"--secure: {setup} {security_dir} failed")
-    elif owned and protection and protection_of(security_dir) != protection:
-        print(f"deploy/launch: --secure: {security_dir} has {protection_of(security_dir)} protection, this run's "
-              f"material is {protection}; creating it anew", file=sys.stderr)
+    elif owned and protection and (current := protection_of(security_dir)) != protection:
+        print(f"deploy/launch: --secure: {security_dir} has {current} protection, this run's material is "
+              f"{protection}; creating it anew", file=sys.stderr)
         if subprocess.run([sys.executable, setup, "--force", *chosen, security_dir]).returncode != 0:
             failed_before_start(f"--secure: {setup} --force {security_dir} failed")
     elif os.path.getmtime(ca) < max(os.path.getmtime(p) for p in (setup, topics, template)):
