@@ -33,7 +33,7 @@ MULTIPROCESS_DEFAULTS = {
 SETTLE_DEFAULT = 1000
 
 SWAP_AT = re.compile(r"([0-9]*\.?[0-9]+):([a-z0-9_]+)")
-FAULT = re.compile(r"(silent|nan):\d+@\d+\+0*[1-9]\d*|(drop-state|drop-reference)@\d+\+0*[1-9]\d*")
+FAULT = re.compile(r"(silent|nan|late):\d+@\d+\+0*[1-9]\d*|(drop-state|drop-reference)@\d+\+0*[1-9]\d*")
 
 MODE_BOTH = "options of both modes (--inproc and multi-process)"
 MODE_MULTI = "multi-process only (without --inproc)"
@@ -107,7 +107,7 @@ def build_parser(kinds, repo, description=None):
     both.add_argument("--settle", type=int, default=None, metavar="N",
                       help=f"periods a swapped-in controller answers before its promotion; default: {SETTLE_DEFAULT}")
     both.add_argument("--fault", action="append", default=[], metavar="SPEC",
-                      help="inject a fault by period (repeatable): silent:ID@P+N, nan:ID@P+N, drop-state@P+N, "
+                      help="inject a fault by period (repeatable): silent:ID@P+N, nan:ID@P+N, late:ID@P+N, drop-state@P+N, "
                            "drop-reference@P+N (docs/loop-decisions.md); default: none")
     both.add_argument("--build-dir", default=default_build_dir(repo), metavar="DIR",
                       help="where the binaries are; default: $SCARA_BUILD_DIR, else <repo>/build")
@@ -203,7 +203,7 @@ def check(parser, args, kinds):
     args.swaps = swaps  # command-line order: the ids follow it, as scara_inproc numbers them
     for spec in args.fault:
         if not FAULT.fullmatch(spec):
-            raise InputError(f"--fault '{spec}': expected silent:ID@P+N, nan:ID@P+N, drop-state@P+N or "
+            raise InputError(f"--fault '{spec}': expected silent:ID@P+N, nan:ID@P+N, late:ID@P+N, drop-state@P+N or "
                              f"drop-reference@P+N (P >= 0, N >= 1)")
     # The Cyclone controller has every registered law (the same registry), so --controller needs
     # no check of its own here.

@@ -270,19 +270,153 @@ TEST(Arbiter, ABumplessSwapBlendsTheOldAnswerIntoTheNewInBPlusOneEqualSteps) {
   EXPECT_DOUBLE_EQ(arbiter.event(0).torque_step, 2.0) << "10 → 8: a fifth of the 10 N m gap";
 }
 
-TEST(Arbiter, ABlendWhoseOldAnswerIsMissingAppliesTheNewOneAlone) {
+// Issue "Bumpless under real timing": a late old answer during the blend (realtime) used to give
+// the new law's raw torque; now the blend takes the old law's last answer.
+TEST(Arbiter, ABlendWhoseOldAnswerIsMissingBlendsFromTheOldLawsLastAnswer) {
   ArbiterParameters p = params(1);
   p.swap_blend_periods = 4;
   Arbiter arbiter(p);
   for (int k = 0; k < 3; ++k) both(arbiter, k, 10.0, 0.0);
   arbiter.request_promotion(2);
-  both(arbiter, 3, 10.0, 0.0);
-  arbiter.open_period(4, 0);
+  EXPECT_DOUBLE_EQ(both(arbiter, 3, 10.0, 0.0).blend_weight, 0.2) << "the swap takes effect at 3";
+  arbiter.open_period(4, 0);  // the old active (1) misses 4
   arbiter.offer({2, 4, tau(0.0), 0});
   const PeriodDecision d = arbiter.close_period();
   EXPECT_EQ(d.controller_id, 2);
-  EXPECT_DOUBLE_EQ(d.torque(0), 0.0);
-  EXPECT_DOUBLE_EQ(d.blend_weight, 1.0);
+  EXPECT_DOUBLE_EQ(d.blend_weight, 0.4) << "w = 2/(B + 1)";
+  EXPECT_DOUBLE_EQ(d.torque(0), 6.0) << "0.4 * 0 + 0.6 * 10 (the old law's answer to 3), not 0";
+  arbiter.applied(d.torque);
+  // The old law answers again: its answer to the period is used.
+  arbiter.open_period(5, 0);
+  arbiter.offer({1, 5, tau(20.0), 0});
+  arbiter.offer({2, 5, tau(0.0), 0});
+  const PeriodDecision next = arbiter.close_period();
+  EXPECT_DOUBLE_EQ(next.torque(0), 0.6 * 0.0 + 0.4 * 20.0);
+}
+
+// A run of `periods` periods in which only the active (1) answers, its torque ramping by `slope`
+// per period from `start`; standby 2 answers `standby` (its id 2 is eligible after 1 answer).
+void ramp(Arbiter& arbiter, std::int64_t from, std::int64_t periods, double start, double slope, double standby) {
+  for (std::int64_t k = from; k < from + periods; ++k) {
+    arbiter.open_period(k, 0);
+    arbiter.offer({1, static_cast<std::uint64_t>(k), tau(start + slope * static_cast<double>(k - from)), 0});
+    arbiter.offer({2, static_cast<std::uint64_t>(k), tau(standby), 0});
+    arbiter.applied(arbiter.close_period().torque);
+  }
+}
+
+TEST(Arbiter, AStandbyServedPeriodMovesTheTorqueNoFasterThanTheLoopsOwnLevel) {
+  Arbiter arbiter(params(1));
+  ramp(arbiter, 0, 100, 0.0, 0.5, 100.0);  // |Δτ| = 0.5 every period: L = max(2 p99, max) = 1
+  arbiter.open_period(100, 0);
+  arbiter.offer({2, 100, tau(100.0), 0});  // the active is late: the standby, 50.5 N·m away, serves
+  const PeriodDecision d = arbiter.close_period();
+  EXPECT_EQ(d.controller_id, 2);
+  EXPECT_TRUE(d.from_standby);
+  EXPECT_TRUE(d.slew_limited);
+  EXPECT_DOUBLE_EQ(d.torque(0), 49.5 + 1.0) << "the last applied torque + L";
+  arbiter.applied(d.torque);
+  EXPECT_EQ(arbiter.slew_limited_periods(), 1U);
+  // The active is back with an answer within L of the applied torque: applied as is, limit released.
+  arbiter.open_period(101, 0);
+  arbiter.offer({1, 101, tau(51.0), 0});
+  const PeriodDecision back = arbiter.close_period();
+  EXPECT_FALSE(back.slew_limited);
+  EXPECT_DOUBLE_EQ(back.torque(0), 51.0);
+  arbiter.applied(back.torque);
+  // A later fallback whose standby is within the limit is applied raw.
+  arbiter.open_period(102, 0);
+  arbiter.offer({2, 102, tau(51.5), 0});
+  const PeriodDecision near = arbiter.close_period();
+  EXPECT_TRUE(near.from_standby);
+  EXPECT_FALSE(near.slew_limited);
+  EXPECT_DOUBLE_EQ(near.torque(0), 51.5);
+  EXPECT_EQ(arbiter.slew_limited_periods(), 1U);
+}
+
+TEST(Arbiter, AfterAFailoverTheLimitHoldsUntilTheNewActivesAnswerPassesUnclipped) {
+  Arbiter arbiter(params(1, 2));  // failover after 2 periods
+  ramp(arbiter, 0, 50, 0.0, 1.0, 20.0);  // L = 2 (2 p99 of |Δτ| = 1), last applied 49
+  for (std::int64_t k = 50; k < 53; ++k) {
+    arbiter.open_period(k, 0);
+    arbiter.offer({2, static_cast<std::uint64_t>(k), tau(20.0), 0});
+    const PeriodDecision d = arbiter.close_period();
+    EXPECT_TRUE(d.slew_limited) << k;
+    EXPECT_DOUBLE_EQ(d.torque(0), 49.0 - 2.0 * static_cast<double>(k - 49)) << k;
+    arbiter.applied(d.torque);
+  }
+  EXPECT_EQ(arbiter.active(), 2) << "failover after 2 standby-served periods";
+  // Still 23 N·m apart: the new active's answers stay limited until one passes unclipped.
+  for (std::int64_t k = 53; k < 64; ++k) {
+    arbiter.open_period(k, 0);
+    arbiter.offer({2, static_cast<std::uint64_t>(k), tau(20.0), 0});
+    const PeriodDecision d = arbiter.close_period();
+    EXPECT_FALSE(d.from_standby);
+    EXPECT_DOUBLE_EQ(d.torque(0), std::max(20.0, 49.0 - 2.0 * static_cast<double>(k - 49))) << k;
+    arbiter.applied(d.torque);
+  }
+  EXPECT_EQ(arbiter.slew_limited_periods(), 14U) << "periods 50 .. 63; at 64 the answer is within L";
+  arbiter.open_period(64, 0);
+  arbiter.offer({2, 64, tau(20.0), 0});
+  EXPECT_FALSE(arbiter.close_period().slew_limited);
+}
+
+TEST(Arbiter, EverySwapAndFailoverCarriesTheBumplessFiguresAroundItsSwitch) {
+  ArbiterParameters p = params(1, 2);
+  Arbiter arbiter(p);
+  // 1000 periods of |Δτ| = 1 (a ramp), then a swap to 2 at period 1000.
+  ramp(arbiter, 0, 1000, 0.0, 1.0, 999.0);
+  arbiter.request_promotion(2);
+  // From the swap on the new active ramps by 0.5, except one jump of 7 at period 1100.
+  for (std::int64_t k = 1000; k < 2600; ++k) {
+    arbiter.open_period(k, 0);
+    const double value = 999.0 + 0.5 * static_cast<double>(k - 1000) + (k >= 1100 ? 7.0 : 0.0);
+    arbiter.offer({1, static_cast<std::uint64_t>(k), tau(0.0), 0});
+    arbiter.offer({2, static_cast<std::uint64_t>(k), tau(value), 0});
+    arbiter.applied(arbiter.close_period().torque);
+  }
+  ASSERT_EQ(arbiter.event_count(), 1);
+  const ArbitrationEvent& swap = arbiter.event(0);
+  EXPECT_EQ(swap.period, 1000);
+  EXPECT_EQ(swap.switch_period, 1000);
+  EXPECT_EQ(swap.level_before_samples, 1000);
+  EXPECT_DOUBLE_EQ(swap.level_p99_before(0), 1.0);
+  EXPECT_DOUBLE_EQ(swap.level_max_before(0), 1.0);
+  EXPECT_EQ(swap.after_switch_samples, 500);
+  EXPECT_DOUBLE_EQ(swap.max_change_after_switch(0), 7.5) << "the jump at 1100, inside [S, S + 500)";
+  EXPECT_EQ(swap.level_settled_samples, 1000) << "[S + 600, S + 1600) is complete at 2599";
+  EXPECT_DOUBLE_EQ(swap.level_p99_settled(0), 0.5);
+  EXPECT_DOUBLE_EQ(swap.level_max_settled(0), 0.5);
+
+  // The active (2) falls silent; standby 1 serves from 2600 and takes over after 2 periods.
+  for (std::int64_t k = 2600; k < 3000; ++k) {
+    arbiter.open_period(k, 0);
+    arbiter.offer({1, static_cast<std::uint64_t>(k), tau(1798.5 + 7.0), 0});
+    arbiter.applied(arbiter.close_period().torque);
+  }
+  arbiter.finish();
+  ASSERT_EQ(arbiter.event_count(), 2);
+  const ArbitrationEvent& failover = arbiter.event(1);
+  EXPECT_EQ(failover.kind, EventKind::kFailover);
+  EXPECT_EQ(failover.first_served_period, 2600);
+  EXPECT_EQ(failover.switch_period, 2600) << "a failover's switch: its first standby-served period";
+  EXPECT_EQ(failover.after_switch_samples, 400) << "cut short by the end of the run";
+  EXPECT_EQ(failover.level_settled_samples, 0) << "the run ended before S + 600";
+  EXPECT_DOUBLE_EQ(failover.level_max_before(0), 0.5) << "[1600, 2600): the jump at 1100 is older";
+}
+
+TEST(Arbiter, ASilenceThatEndsWithoutAFailoverRecordsNoEvent) {
+  Arbiter arbiter(params(1, 5));
+  ramp(arbiter, 0, 100, 0.0, 1.0, 100.0);
+  for (std::int64_t k = 100; k < 102; ++k) {  // two late periods: the standby serves, no failover
+    arbiter.open_period(k, 0);
+    arbiter.offer({2, static_cast<std::uint64_t>(k), tau(100.0), 0});
+    arbiter.applied(arbiter.close_period().torque);
+  }
+  ramp(arbiter, 102, 2000, 101.0, 1.0, 100.0);
+  arbiter.finish();
+  EXPECT_EQ(arbiter.event_count(), 0);
+  EXPECT_EQ(arbiter.served_by_standby(), 2U);
 }
 
 TEST(Arbiter, ASwapsEventCarriesItsStepTheLargestChangeAfterAndTheP99Before) {

@@ -23,6 +23,12 @@ JointReference from_msg(const scara_msg_JointReference& in) noexcept {
   return out;
 }
 
+JointVector applied_torque_of(const scara_msg_JointState& in) noexcept {
+  JointVector out;
+  for (int j = 0; j < kJointCount; ++j) out(j) = in.applied_torque[j];
+  return out;
+}
+
 void to_msg(const JointVector& torque, const scara_msg_JointState& answered, std::uint64_t seq,
             std::int32_t controller_id, double adaptive_weight_norm, std::int64_t send_time_ns,
             scara_msg_TorqueCommand& out) noexcept {

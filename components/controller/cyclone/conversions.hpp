@@ -10,6 +10,8 @@
 namespace scara::cyclone_controller {
 
 JointState from_msg(const scara_msg_JointState& in) noexcept;
+/// The torque the plant applied over the period before this state (tracking mode).
+JointVector applied_torque_of(const scara_msg_JointState& in) noexcept;
 JointReference from_msg(const scara_msg_JointReference& in) noexcept;
 void to_msg(const JointVector& torque, const scara_msg_JointState& answered, std::uint64_t seq,
             std::int32_t controller_id, double adaptive_weight_norm, std::int64_t send_time_ns,

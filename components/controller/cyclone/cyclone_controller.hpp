@@ -36,6 +36,7 @@
 #include "cyclone_dds.hpp"
 #include "scara/controller/state_reference_pairing.hpp"
 #include "scara/controller/tracking_controller.hpp"
+#include "scara/controller/tracking_memory.hpp"
 #include "scara/dds/config.hpp"
 #include "scara/scenario/scenario.hpp"
 #include "scara_msgs.h"
@@ -103,6 +104,7 @@ class CycloneControllerNode {
 
   mutable std::mutex mutex_;  // guards everything below
   StateReferencePairing<scara_msg_JointState> pairing_;  // the same pairing core as the Fast DDS node
+  TrackingMemory tracking_;                              // tracking mode, the same core as the Fast DDS node
   std::int64_t last_written_ = -1;    // newest state whose command this controller wrote
   std::int64_t first_written_ = -1;
   bool writing_ = true;               // false: SHARED-ownership standby (computes, writes nothing)

@@ -120,6 +120,11 @@ void ControllerNode::write_status_locked(double sim_time_s) {
 void ControllerNode::on_state(const msg::JointState& state) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto k = static_cast<std::int64_t>(state.seq());
+  if (holding_ && k > static_cast<std::int64_t>(held_command_.state_seq())) {
+    // Injected late: the answer held back goes out now that a newer state shows its period closed.
+    command_writer_->write(&held_command_);
+    holding_ = false;
+  }
   if (options_.faults.state_dropped(k)) return;  // injected: this state never reached us
   if (const JointReference* reference = pairing_.on_state(k, state)) answer_locked(state, *reference);
 }
@@ -141,12 +146,19 @@ void ControllerNode::answer_locked(const msg::JointState& state, const JointRefe
   if (options_.faults.silent(id, k)) return;  // injected: stalled, the control law does not run
   const double t = static_cast<double>(k) * period_s_;  // t_k = k T, as in the in-process loop
   const std::int64_t compute_start_ns = dds::monotonic_ns();
+  tracking_.applied(*controller_, k - 1, applied_torque_of(state));  // tracking mode, if ours was not applied
   JointVector torque = controller_->update(t, from_msg(state), reference);
   const std::int64_t compute_end_ns = dds::monotonic_ns();
+  tracking_.answered(k, torque);
   if (options_.faults.non_finite(id, k)) torque.setConstant(std::numeric_limits<double>::quiet_NaN());
   to_msg(torque, state, commands_sent_, id, controller_->adaptive_weight_norm(), compute_end_ns, command_msg_);
   set_compute_time(compute_end_ns - compute_start_ns, command_msg_);  // the monitor's compute-time figures
-  command_writer_->write(&command_msg_);
+  if (options_.faults.late(id, k)) {
+    held_command_ = command_msg_;  // sent when the next state arrives (on_state)
+    holding_ = true;
+  } else {
+    command_writer_->write(&command_msg_);
+  }
   ++commands_sent_;
   if (options_.status_every > 0 && commands_sent_ % static_cast<std::uint64_t>(options_.status_every) == 0) {
     write_status_locked(t);

@@ -9,7 +9,13 @@
 // threads, so the pairing is guarded by one mutex that is uncontended in practice.
 // Injected faults (--fault, scara/loop/fault_schedule.hpp): this node drops the states and the
 // references the schedule drops, does not run for periods its id is silent, and sends non-finite
-// torques for periods its id is nan: the same effect as in the in-process loop.
+// torques for periods its id is nan, and holds back its answers to periods its id is late until
+// the next state arrives (the plant has closed the period by then): the same effect as in the
+// in-process loop.
+//
+// Tracking mode (scara/controller/tracking_memory.hpp): state k carries the torque the plant
+// applied over k − 1; if that was not this controller's answer to k − 1, the law is conditioned on
+// it before it answers k, as the in-process loop does.
 //
 // Active or standby is the plant's decision, not the controller's (docs/deployment.md): every
 // controller answers every state exactly the same way; the plant applies the active's answer. A
@@ -23,6 +29,7 @@
 #include <string>
 
 #include "scara/controller/state_reference_pairing.hpp"
+#include "scara/controller/tracking_memory.hpp"
 #include "scara/controller/tracking_controller.hpp"
 #include "scara/dds/config.hpp"
 #include "scara/dds/participant.hpp"
@@ -79,6 +86,9 @@ class ControllerNode {
   StateReferencePairing<msg::JointState> pairing_;
   std::uint64_t commands_sent_ = 0, status_seq_ = 0;
   msg::TorqueCommand command_msg_;
+  TrackingMemory tracking_;           // its last answer, for tracking mode
+  msg::TorqueCommand held_command_;   // an answer held back by a late fault
+  bool holding_ = false;
   msg::ControllerStatus status_msg_;
 
   std::unique_ptr<StateListener> state_listener_;

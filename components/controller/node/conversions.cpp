@@ -12,6 +12,12 @@ JointState from_msg(const msg::JointState& in) noexcept {
   return out;
 }
 
+JointVector applied_torque_of(const msg::JointState& in) noexcept {
+  JointVector out;
+  for (int j = 0; j < kJointCount; ++j) out(j) = in.applied_torque()[static_cast<std::size_t>(j)];
+  return out;
+}
+
 JointReference from_msg(const msg::JointReference& in) noexcept {
   JointReference out;
   out.time_s = in.sim_time_s();

@@ -9,6 +9,8 @@
 namespace scara::controller_node {
 
 JointState from_msg(const msg::JointState& in) noexcept;
+// The torque the plant applied over the period before this state (tracking mode).
+JointVector applied_torque_of(const msg::JointState& in) noexcept;
 JointReference from_msg(const msg::JointReference& in) noexcept;
 void to_msg(const JointVector& torque, const msg::JointState& answered, std::uint64_t seq, std::int32_t controller_id,
             double adaptive_weight_norm, std::int64_t send_time_ns, msg::TorqueCommand& out) noexcept;

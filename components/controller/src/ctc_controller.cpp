@@ -18,6 +18,7 @@ std::optional<std::string> validate(const CtcParameters& p, double control_perio
       return "kd" + joint + " must satisfy kd T < 2 with T = control_period_s (the sampled error loop diverges)";
     }
   }
+  if (auto error = validate_tracking_time_constant(p.tracking_time_constant)) return error;
   if (auto error = validate(p.nominal_model)) return "nominal model: " + *error;
   return std::nullopt;
 }
@@ -31,6 +32,8 @@ void CtcController::configure(double control_period_s) {
     throw std::invalid_argument("ctc: the control period must be finite and > 0");
   }
   if (auto error = validate(parameters_, control_period_s)) throw std::invalid_argument("ctc: " + *error);
+  bias_.configure(control_period_s, parameters_.tracking_time_constant);
+  bias_.reset();
   configured_ = true;
 }
 
@@ -42,8 +45,8 @@ JointVector CtcController::update(double /*time_s*/, const JointState& state,
   const JointVector error_rate = reference.velocity - state.velocity;
   const JointVector v = reference.acceleration + parameters_.derivative_gain.cwiseProduct(error_rate) +
                         parameters_.proportional_gain.cwiseProduct(error);
-  return mass_matrix(model, state.position) * v +
-         coriolis_matrix(model, state.position, state.velocity) * state.velocity + gravity_vector(model);
+  return bias_.output(mass_matrix(model, state.position) * v +
+                      coriolis_matrix(model, state.position, state.velocity) * state.velocity + gravity_vector(model));
 }
 
 }  // namespace scara

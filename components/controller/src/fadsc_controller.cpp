@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "scara/controller/tracking_bias.hpp"
+
 namespace scara {
 namespace {
 
@@ -58,6 +60,7 @@ std::optional<std::string> validate(const FadscParameters& p) {
   }
   if (!std::isfinite(p.adaptation_gain) || p.adaptation_gain <= 0.0) return "m must be > 0";
   if (!std::isfinite(p.leakage) || p.leakage < 0.0) return "the leakage k must be >= 0";
+  if (auto error = validate_tracking_time_constant(p.tracking_time_constant)) return error;
   if (p.inputs.empty() || p.inputs.size() > 12) return "the fuzzy system needs 1 to 12 inputs";
   for (const auto& input : p.inputs) {
     if (input.joint < 0 || input.joint >= kJointCount) return "fuzzy input joint out of range";
@@ -78,6 +81,7 @@ FadscController::FadscController(FadscParameters parameters)
       basis_(parameters_.sets, static_cast<int>(parameters_.inputs.size())) {
   firing_.resize(basis_.rule_count());
   weights_.setZero(basis_.rule_count(), kJointCount);
+  weights_before_.setZero(basis_.rule_count(), kJointCount);
   input_values_.resize(parameters_.inputs.size());
 }
 
@@ -90,6 +94,7 @@ void FadscController::configure(double control_period_s) {
     throw std::invalid_argument("fadsc: 2 k T must be < 2 for the discretised eq. 36 to be stable");
   }
   period_s_ = control_period_s;
+  release_decay_ = std::exp(-control_period_s / parameters_.tracking_time_constant);
   filter_.configure(parameters_.first_surface_gain, parameters_.filter_time_constant, control_period_s);
   reset();
 }
@@ -97,6 +102,8 @@ void FadscController::configure(double control_period_s) {
 void FadscController::reset() noexcept {
   filter_.reset();
   weights_.setZero();
+  releasing_ = false;
+  release_ = 1.0;
 }
 
 JointVector FadscController::update(double /*time_s*/, const JointState& state,
@@ -113,11 +120,34 @@ JointVector FadscController::update(double /*time_s*/, const JointState& state,
   const JointVector torque = -parameters_.second_surface_gain * s.second_surface - s.first_surface -
                              s.filter_error - fuzzy_output;
   // Eq. 36 over one period: ϕ_k += T (m γ S2_k − 2 k ϕ_k).
+  weights_before_ = weights_;  // same size: a copy, no allocation
+  last_torque_ = torque;
   const double decay = 1.0 - 2.0 * parameters_.leakage * period_s_;
+  // After tracking mode the adaptation comes back gradually: m_eff = m (1 − e^{−n T/T_r}) n periods
+  // after the last conditioning (exactly m for a law that was never conditioned).
+  double gain = parameters_.adaptation_gain;
+  if (releasing_) {
+    release_ = 1.0 - (1.0 - release_) * release_decay_;
+    gain *= release_;
+    if (release_ > 1.0 - 1e-12) releasing_ = false;
+  }
   for (int k = 0; k < kJointCount; ++k) {
-    weights_.col(k) = decay * weights_.col(k) + (period_s_ * parameters_.adaptation_gain * s.second_surface(k)) * firing_;
+    weights_.col(k) = decay * weights_.col(k) + (period_s_ * gain * s.second_surface(k)) * firing_;
   }
   return torque;
+}
+
+void FadscController::track(const JointVector& applied) noexcept {
+  if (period_s_ <= 0.0) return;
+  // firing_ still holds γ(x) of the last update().
+  const double energy = firing_.squaredNorm();
+  if (!(energy > 0.0)) return;
+  const JointVector error = applied - last_torque_;
+  weights_ = weights_before_;
+  for (int k = 0; k < kJointCount; ++k) weights_.col(k) -= (error(k) / energy) * firing_;
+  last_torque_ = applied;
+  releasing_ = true;
+  release_ = 0.0;
 }
 
 double FadscController::adaptive_weight_norm() const noexcept { return weights_.norm(); }

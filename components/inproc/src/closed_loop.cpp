@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "scara/controller/tracking_memory.hpp"
 #include "scara/scenario/factory.hpp"
 
 namespace scara {
@@ -34,6 +35,11 @@ LoopResult run_closed_loop(ScaraPlant& plant, std::span<const LoopController> co
     c.controller->reset();
   }
   const loop::FaultSchedule& faults = decisions.faults;
+  // Per controller: its last answer (tracking mode) and an answer held back by a late fault.
+  std::vector<TrackingMemory> memory(controllers.size());
+  std::vector<loop::Answer> held(controllers.size());
+  std::vector<char> holding(controllers.size(), 0);
+  JointVector previous_applied = JointVector::Zero();  // the torque applied over k − 1
   LoopResult result;
   plant.reset(initial_state);
   for (std::int64_t k = 0; k < periods; ++k) {
@@ -44,17 +50,33 @@ LoopResult run_closed_loop(ScaraPlant& plant, std::span<const LoopController> co
       if (c.promote_at == k) arbiter.request_promotion(c.id);
     }
     arbiter.open_period(k, 0);
-    for (const LoopController& c : controllers) {
+    // Answers held back by a late fault arrive now, after their period closed (as the plant
+    // receives them over DDS: the controller sends one when the next state reaches it).
+    for (std::size_t i = 0; i < controllers.size(); ++i) {
+      if (holding[i]) arbiter.offer(held[i]);
+      holding[i] = 0;
+    }
+    for (std::size_t i = 0; i < controllers.size(); ++i) {
+      const LoopController& c = controllers[i];
       if (k < c.first_period || !faults.runs(c.id, k)) continue;
+      // Tracking mode: the law is told what was applied over k − 1 if that was not its answer.
+      memory[i].applied(*c.controller, k - 1, previous_applied);
       loop::Answer answer{c.id, static_cast<std::uint64_t>(k), c.controller->update(t, state, reference), 0,
                           c.controller->adaptive_weight_norm()};
+      memory[i].answered(k, answer.torque);
       if (faults.non_finite(c.id, k)) answer.torque.setConstant(std::numeric_limits<double>::quiet_NaN());
+      if (faults.late(c.id, k)) {
+        held[i] = answer;
+        holding[i] = 1;
+        continue;
+      }
       arbiter.offer(answer);
     }
     const loop::PeriodDecision decision = arbiter.close_period();
     const loop::CommandLossPolicy::Output applied =
         command_loss.on_period(k, decision.controller_id >= 0 ? &decision.torque : nullptr);
     arbiter.applied(applied.torque);
+    previous_applied = applied.torque;
     if (applied.mode == loop::CommandMode::kApplied) result.adaptive_weight_norm = decision.adaptive_weight_norm;
     result.metrics.add(state.position - reference.position, period_s);
     result.effort.add(applied.torque, period_s);

@@ -209,6 +209,7 @@ int run(const Options& o, const scara::provenance::ProcessStart& start) {
   if (result.diverged) report["diverged_at_s"] = result.diverged_at_s;
   report["adaptive_weight_norm"] = result.adaptive_weight_norm;
   report["plant_solver_fallbacks"] = plant.fallback_steps();
+  report["torque_rate_limited_periods"] = plant.rate_limited_periods();
   report["faults"] = p.decisions.faults.specs();
   scara::write_report(o.out + "/report.json", report);
   if (!o.quiet) print_summary(run, result, o.out, !o.no_trace);
@@ -231,7 +232,7 @@ int main(int argc, char** argv) {
                                        "(repeatable)");
   app.add_option("--settle", o.settle, "periods a swapped-in controller answers before it asks for promotion")
       ->check(CLI::PositiveNumber);
-  app.add_option("--fault", o.faults, "silent:ID@P+N, nan:ID@P+N, drop-state@P+N, drop-reference@P+N (repeatable)");
+  app.add_option("--fault", o.faults, "silent:ID@P+N, nan:ID@P+N, late:ID@P+N, drop-state@P+N, drop-reference@P+N (repeatable)");
   app.add_option("--trajectory", o.trajectory, "1 = mixed sine, 2 = triangle")->check(CLI::IsMember({1, 2}));
   app.add_option("--duration", o.duration_s, "simulated seconds (default: the scenario's)")->check(CLI::PositiveNumber);
   app.add_option("--out", o.out, "output folder for report.json and trace.csv");

@@ -78,6 +78,12 @@ void Arbiter::reset() noexcept {
   misses_ = consecutive_ = max_consecutive_ = 0;
   last_miss_period_ = longest_gap_end_ = -1;
   served_by_standby_ = promotion_requests_ = 0;
+  windows_ = {};
+  fallback_started_now_ = false;
+  fallback_window_ = -1;
+  slewing_ = false;
+  slew_limit_.setZero();
+  slew_limited_periods_ = 0;
 }
 
 int Arbiter::index_of(std::int32_t controller_id) const noexcept {
@@ -117,9 +123,15 @@ std::uint64_t Arbiter::answers(std::int32_t controller_id) const noexcept {
   return i < 0 ? 0 : slots_[static_cast<std::size_t>(i)].answers;
 }
 
-void Arbiter::record(const ArbitrationEvent& event) noexcept {
-  if (event_count_ >= kMaxEvents) return;
-  events_[static_cast<std::size_t>(event_count_++)] = event;
+int Arbiter::record(const ArbitrationEvent& event) noexcept {
+  if (event_count_ >= kMaxEvents) return -1;
+  events_[static_cast<std::size_t>(event_count_)] = event;
+  return event_count_++;
+}
+
+void Arbiter::record_swap() noexcept {
+  attach_window(swap_event_.period, record(swap_event_));
+  swap_pending_ = false;
 }
 
 void Arbiter::request_promotion(std::int32_t controller_id) noexcept {
@@ -136,7 +148,10 @@ bool Arbiter::open_period(std::int64_t period, std::int64_t state_send_ns) noexc
   const int requested = index_of(requested_);
   if (requested >= 0 && requested_ != active_ && period > 0 &&
       slots_[static_cast<std::size_t>(requested)].answered_period == period - 1) {
-    if (swap_pending_) record(swap_event_);
+    if (swap_pending_) record_swap();
+    if (fallback_window_ >= 0) drop_window(fallback_window_);  // the silence ends in a swap, not a failover
+    fallback_window_ = -1;
+    slewing_ = false;
     swap_event_ = ArbitrationEvent{};
     swap_event_.kind = EventKind::kSwap;
     swap_event_.period = period;
@@ -217,13 +232,25 @@ PeriodDecision Arbiter::close_period() noexcept {
     decision.controller_id = parameters_.controller_ids[static_cast<std::size_t>(applied)];
     decision.from_standby = applied != active_index;
     decision.torque = slot.torque;
-    // Bumpless swap: blend from the old active's answer to k while the blend lasts.
-    if (blend_from_ >= 0 && applied == active_index && open_ < swap_event_.period + parameters_.swap_blend_periods &&
-        slots_[static_cast<std::size_t>(blend_from_)].answered_period == open_) {
+    // Bumpless swap: blend from the old active's answer to k while the blend lasts, or from its
+    // last answer when the one to k is missing (the slot keeps its newest accepted answer).
+    if (blend_from_ >= 0 && applied == active_index && open_ < swap_event_.period + parameters_.swap_blend_periods) {
       const double w = static_cast<double>(open_ - swap_event_.period + 1) /
                        static_cast<double>(parameters_.swap_blend_periods + 1);
       decision.torque = w * slot.torque + (1.0 - w) * slots_[static_cast<std::size_t>(blend_from_)].torque;
       decision.blend_weight = w;
+    } else if (decision.from_standby || slewing_) {
+      if (!slewing_) {  // a fallback begins: the loop's own level, once
+        JointVector p99, max;
+        recent_level(std::min<std::int64_t>(change_count_, parameters_.smoothness_before_periods), p99, max);
+        slew_limit_ = (2.0 * p99).cwiseMax(max);
+        slewing_ = true;
+      }
+      bool clipped = false;
+      decision.torque = slew_limited(slot.torque, clipped);
+      decision.slew_limited = clipped;
+      if (clipped) ++slew_limited_periods_;
+      if (!clipped && !decision.from_standby) slewing_ = false;  // the active's answer passed: caught up
     }
     decision.received_ns = slot.received_ns;
     decision.adaptive_weight_norm = slot.adaptive_weight_norm;
@@ -239,6 +266,8 @@ PeriodDecision Arbiter::close_period() noexcept {
     if (swap_pending_ && open_ < swap_event_.period + parameters_.swap_window_periods) ++swap_event_.missed_periods;
   }
   if (applied >= 0 && applied == active_index) {
+    if (fallback_window_ >= 0) drop_window(fallback_window_);  // the active is back: no switch happened
+    fallback_window_ = -1;
     active_silent_ = 0;
     last_active_period_ = open_;
     first_served_ = -1;
@@ -253,6 +282,7 @@ PeriodDecision Arbiter::close_period() noexcept {
   if (first_served_ < 0) {
     first_served_ = open_;
     first_served_ns_ = decision.received_ns;
+    fallback_started_now_ = true;  // applied() opens its bumpless window
   }
   const std::uint64_t needed = slots_[static_cast<std::size_t>(applied)].demoted
                                    ? parameters_.demoted_failover_factor * parameters_.failover_after_periods
@@ -260,10 +290,7 @@ PeriodDecision Arbiter::close_period() noexcept {
   if (active_silent_ < needed) return decision;
   // Failover: the serving standby becomes the active from the next period.
   blend_from_ = -1;
-  if (swap_pending_) {
-    record(swap_event_);
-    swap_pending_ = false;
-  }
+  if (swap_pending_) record_swap();
   failover_event_ = ArbitrationEvent{};
   failover_event_.kind = EventKind::kFailover;
   failover_event_.period = open_ + 1;
@@ -316,28 +343,136 @@ void Arbiter::applied(const JointVector& torque) noexcept {
   } else if (swap_pending_) {
     swap_event_.max_change_after = swap_event_.max_change_after.cwiseMax(change);
   }
+  if (swapped_now_) open_window(open_);  // both before this period's change joins the history
+  if (fallback_started_now_) {
+    open_window(open_);
+    fallback_window_ = open_;
+    fallback_started_now_ = false;
+  }
   changes_[static_cast<std::size_t>(change_count_ % kTorqueHistory)] = change;
   ++change_count_;
+  advance_windows(open_, change);
   if (failover_now_) {
     failover_event_.torque_step = step;
-    record(failover_event_);
+    attach_window(failover_event_.first_served_period, record(failover_event_));
+    fallback_window_ = -1;
     failover_now_ = false;
   }
   if (swap_pending_ && open_ + 1 >= swap_event_.period + std::max(parameters_.swap_window_periods,
                                                                    parameters_.smoothness_after_periods)) {
-    record(swap_event_);
-    swap_pending_ = false;
+    record_swap();
   }
+}
+
+void Arbiter::recent_level(std::int64_t n, JointVector& p99, JointVector& max) noexcept {
+  p99.setZero();
+  max.setZero();
+  if (n <= 0) return;
+  const auto rank = static_cast<std::int64_t>(std::ceil(0.99 * static_cast<double>(n)));
+  for (int j = 0; j < kJointCount; ++j) {
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::int64_t at = (change_count_ - 1 - i) % kTorqueHistory;
+      scratch_[static_cast<std::size_t>(i)] = changes_[static_cast<std::size_t>(at)](j);
+    }
+    max(j) = *std::max_element(scratch_.begin(), scratch_.begin() + n);
+    std::nth_element(scratch_.begin(), scratch_.begin() + (rank - 1), scratch_.begin() + n);
+    p99(j) = scratch_[static_cast<std::size_t>(rank - 1)];
+  }
+}
+
+JointVector Arbiter::slew_limited(const JointVector& torque, bool& clipped) noexcept {
+  JointVector out = torque;
+  for (int j = 0; j < kJointCount; ++j) {
+    const double limit = slew_limit_(j);
+    if (!(limit > 0.0)) continue;  // no history to judge by: not limited
+    const double change = torque(j) - last_applied_(j);
+    if (std::abs(change) > limit) {
+      out(j) = last_applied_(j) + std::copysign(limit, change);
+      clipped = true;
+    }
+  }
+  return out;
+}
+
+void Arbiter::open_window(std::int64_t start) noexcept {
+  for (Window& w : windows_) {
+    if (w.open) continue;
+    w = Window{};
+    w.open = true;
+    w.start = start;
+    w.figures.switch_period = start;
+    recent_level(std::min<std::int64_t>(change_count_, kSettledPeriods), w.figures.level_p99_before,
+                 w.figures.level_max_before);
+    w.figures.level_before_samples = std::min<std::int64_t>(change_count_, kSettledPeriods);
+    return;
+  }
+}
+
+void Arbiter::attach_window(std::int64_t start, int event) noexcept {
+  if (event < 0) return;
+  for (Window& w : windows_) {
+    if (w.open && w.start == start && w.event < 0) {
+      w.event = event;
+      return;
+    }
+  }
+}
+
+void Arbiter::drop_window(std::int64_t start) noexcept {
+  for (Window& w : windows_) {
+    if (w.open && w.start == start && w.event < 0) w.open = false;
+  }
+}
+
+void Arbiter::advance_windows(std::int64_t period, const JointVector& change) noexcept {
+  for (int i = 0; i < kMaxOpenWindows; ++i) {
+    Window& w = windows_[static_cast<std::size_t>(i)];
+    if (!w.open) continue;
+    const std::int64_t n = period - w.start;
+    if (n < kAfterSwitchPeriods) {
+      w.figures.max_change_after_switch = w.figures.max_change_after_switch.cwiseMax(change);
+      w.figures.after_switch_samples = n + 1;
+    }
+    if (n == kSettledFrom + kSettledPeriods - 1) close_window(i, kSettledPeriods);
+  }
+}
+
+void Arbiter::close_window(int i, std::int64_t settled_samples) noexcept {
+  Window& w = windows_[static_cast<std::size_t>(i)];
+  w.open = false;
+  if (settled_samples > 0) {
+    recent_level(settled_samples, w.figures.level_p99_settled, w.figures.level_max_settled);
+    w.figures.level_settled_samples = settled_samples;
+  }
+  if (w.event < 0) return;
+  ArbitrationEvent& e = events_[static_cast<std::size_t>(w.event)];
+  e.switch_period = w.figures.switch_period;
+  e.level_p99_before = w.figures.level_p99_before;
+  e.level_max_before = w.figures.level_max_before;
+  e.level_before_samples = w.figures.level_before_samples;
+  e.max_change_after_switch = w.figures.max_change_after_switch;
+  e.after_switch_samples = w.figures.after_switch_samples;
+  e.level_p99_settled = w.figures.level_p99_settled;
+  e.level_max_settled = w.figures.level_max_settled;
+  e.level_settled_samples = w.figures.level_settled_samples;
 }
 
 void Arbiter::finish() noexcept {
   if (failover_now_) {
-    record(failover_event_);
+    attach_window(failover_event_.first_served_period, record(failover_event_));
     failover_now_ = false;
   }
-  if (swap_pending_) {
-    record(swap_event_);
-    swap_pending_ = false;
+  if (swap_pending_) record_swap();
+  // Windows cut short by the end of the run: the settled level over what there is of it.
+  for (int i = 0; i < kMaxOpenWindows; ++i) {
+    const Window& w = windows_[static_cast<std::size_t>(i)];
+    if (!w.open) continue;
+    if (w.event < 0) {
+      windows_[static_cast<std::size_t>(i)].open = false;
+      continue;
+    }
+    const std::int64_t settled = std::clamp<std::int64_t>(open_ - (w.start + kSettledFrom) + 1, 0, kSettledPeriods);
+    close_window(i, settled);
   }
 }
 

@@ -10,6 +10,7 @@ DecisionRecord record_of(const Arbiter& arbiter, const CommandLossPolicy& comman
   r.longest_gap_end = arbiter.longest_gap_end();
   r.served_by_standby = arbiter.served_by_standby();
   r.promotion_requests = arbiter.promotion_requests();
+  r.slew_limited_periods = arbiter.slew_limited_periods();
   r.final_active_id = arbiter.active();
   r.rejected = arbiter.rejections();
   for (int i = 0; i < arbiter.event_count(); ++i) r.events.push_back(arbiter.event(i));

@@ -10,7 +10,7 @@ namespace {
 
 [[noreturn]] void bad(const std::string& spec, const std::string& rule) {
   throw std::invalid_argument("--fault '" + spec + "': " + rule +
-                              " (forms: silent:ID@P+N, nan:ID@P+N, drop-state@P+N, drop-reference@P+N)");
+                              " (forms: silent:ID@P+N, nan:ID@P+N, late:ID@P+N, drop-state@P+N, drop-reference@P+N)");
 }
 
 std::int64_t whole_number(const std::string& spec, const std::string& text, const char* what, std::int64_t minimum) {
@@ -27,7 +27,7 @@ std::int64_t whole_number(const std::string& spec, const std::string& text, cons
 
 void FaultSchedule::check_controllers(const std::vector<std::int32_t>& ids) const {
   for (const Fault& fault : faults_) {
-    if (fault.kind != FaultKind::kSilent && fault.kind != FaultKind::kNonFinite) continue;
+    if (fault.controller_id < 0) continue;  // the drops concern every controller
     if (std::find(ids.begin(), ids.end(), fault.controller_id) != ids.end()) continue;
     std::string known;
     for (const std::int32_t id : ids) known += (known.empty() ? "" : ", ") + std::to_string(id);
@@ -48,9 +48,9 @@ Fault parse_fault(const std::string& spec) {
   fault.periods = whole_number(spec, window.substr(plus + 1), "N", 1);
   const auto colon = head.find(':');
   const std::string kind = head.substr(0, colon);
-  if (kind == "silent" || kind == "nan") {
+  if (kind == "silent" || kind == "nan" || kind == "late") {
     if (colon == std::string::npos) bad(spec, "'" + kind + "' needs a controller id, as " + kind + ":ID@P+N");
-    fault.kind = kind == "silent" ? FaultKind::kSilent : FaultKind::kNonFinite;
+    fault.kind = kind == "silent" ? FaultKind::kSilent : kind == "nan" ? FaultKind::kNonFinite : FaultKind::kLate;
     fault.controller_id = static_cast<std::int32_t>(whole_number(spec, head.substr(colon + 1), "ID", 0));
   } else if (kind == "drop-state" || kind == "drop-reference") {
     if (colon != std::string::npos) bad(spec, "'" + kind + "' takes no controller id");
@@ -66,6 +66,7 @@ std::string to_string(const Fault& fault) {
   switch (fault.kind) {
     case FaultKind::kSilent: return "silent:" + std::to_string(fault.controller_id) + window;
     case FaultKind::kNonFinite: return "nan:" + std::to_string(fault.controller_id) + window;
+    case FaultKind::kLate: return "late:" + std::to_string(fault.controller_id) + window;
     case FaultKind::kDropState: return "drop-state" + window;
     case FaultKind::kDropReference: return "drop-reference" + window;
   }
@@ -99,6 +100,9 @@ bool FaultSchedule::silent(std::int32_t id, std::int64_t period) const noexcept 
 bool FaultSchedule::non_finite(std::int32_t id, std::int64_t period) const noexcept {
   return any(FaultKind::kNonFinite, id, period);
 }
+bool FaultSchedule::late(std::int32_t id, std::int64_t period) const noexcept {
+  return any(FaultKind::kLate, id, period);
+}
 bool FaultSchedule::state_dropped(std::int64_t period) const noexcept {
   return any(FaultKind::kDropState, -1, period);
 }
@@ -109,7 +113,7 @@ bool FaultSchedule::runs(std::int32_t id, std::int64_t period) const noexcept {
   return !silent(id, period) && !state_dropped(period) && !reference_dropped(period);
 }
 bool FaultSchedule::delivers_valid_answer(std::int32_t id, std::int64_t period) const noexcept {
-  return runs(id, period) && !non_finite(id, period);
+  return runs(id, period) && !non_finite(id, period) && !late(id, period);
 }
 
 }  // namespace scara::loop

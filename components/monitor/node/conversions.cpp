@@ -44,6 +44,7 @@ PlantFigures from_msg(const msg::Metrics& m) noexcept {
   f.diverged_at_s = m.diverged_at_s();
   f.safe_stop = m.safe_stop();
   f.plant_solver_fallbacks = m.plant_solver_fallbacks();
+  f.torque_rate_limited_periods = m.torque_rate_limited_periods();
   f.latency_samples = m.latency_samples();
   f.latency_ns = {m.latency_p50_ns(), m.latency_p90_ns(), m.latency_p99_ns(), m.latency_p999_ns(), m.latency_max_ns()};
   loop::DecisionRecord& d = f.decisions;
@@ -54,6 +55,7 @@ PlantFigures from_msg(const msg::Metrics& m) noexcept {
                 m.rejected_late()};
   d.served_by_standby = m.served_by_standby();
   d.promotion_requests = m.promotion_requests();
+  d.slew_limited_periods = m.slew_limited_periods();
   d.final_active_id = m.final_active_id();
   d.command_loss.hold_periods = m.hold_periods();
   d.command_loss.ramp_periods = m.ramp_periods();
@@ -77,10 +79,20 @@ PlantFigures from_msg(const msg::Metrics& m) noexcept {
     e.takeover_ns = r.takeover_ns();
     e.blend_periods = r.blend_periods();
     e.before_samples = r.before_samples();
+    e.switch_period = r.switch_period();
+    e.level_before_samples = r.level_before_samples();
+    e.after_switch_samples = r.after_switch_samples();
+    e.level_settled_samples = r.level_settled_samples();
     for (int j = 0; j < kJointCount; ++j) {
-      e.step(j) = r.step()[static_cast<std::size_t>(j)];
-      e.max_change_after(j) = r.max_change_after()[static_cast<std::size_t>(j)];
-      e.p99_change_before(j) = r.p99_change_before()[static_cast<std::size_t>(j)];
+      const auto i_ = static_cast<std::size_t>(j);
+      e.step(j) = r.step()[i_];
+      e.max_change_after(j) = r.max_change_after()[i_];
+      e.p99_change_before(j) = r.p99_change_before()[i_];
+      e.level_p99_before(j) = r.level_p99_before()[i_];
+      e.level_max_before(j) = r.level_max_before()[i_];
+      e.max_change_after_switch(j) = r.max_change_after_switch()[i_];
+      e.level_p99_settled(j) = r.level_p99_settled()[i_];
+      e.level_max_settled(j) = r.level_max_settled()[i_];
     }
     d.events.push_back(e);
   }

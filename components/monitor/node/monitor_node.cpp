@@ -484,6 +484,7 @@ nlohmann::json MonitorNode::report_locked(const Recording& recording) {
   if (f.diverged) report["diverged_at_s"] = f.diverged_at_s;
   report["safe_stop"] = plant_figure(f.safe_stop);
   report["plant_solver_fallbacks"] = plant_figure(f.plant_solver_fallbacks);
+  report["torque_rate_limited_periods"] = plant_figure(f.torque_rate_limited_periods);
   report["adaptive_weight_norm"] = last_weight_norm_;
   report["deadline_misses"] = plant_figure(f.decisions.misses);
   report["deadline_miss_detail"] =

@@ -46,6 +46,7 @@ struct PlantFigures {
   double diverged_at_s = 0.0;
   bool safe_stop = false;
   std::uint64_t plant_solver_fallbacks = 0;
+  std::uint64_t torque_rate_limited_periods = 0;  // the drive's slew limit clipped (plant.torque_rate_limit)
   std::uint64_t latency_samples = 0;
   std::array<std::int64_t, 5> latency_ns{};  // p50, p90, p99, p99.9, max
   loop::DecisionRecord decisions;            // misses, rejections, arbitration events, command loss

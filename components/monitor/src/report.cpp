@@ -17,8 +17,38 @@
 
 namespace scara {
 
+namespace {
+std::vector<double> joint_list(const JointVector& v) { return std::vector<double>(v.data(), v.data() + kJointCount); }
+}  // namespace
+
+nlohmann::json bumpless_json(const loop::ArbitrationEvent& e) {
+  // The laws' own level: max(2 p99, max) of |Δτ| over the 1000 periods before the switch and over
+  // the 1000 from 600 after it, per joint; the ratio is the largest |Δτ| of the 500 periods from the
+  // switch over that level (loop/arbiter.hpp; docs/deployment.md "Bumpless under real timing").
+  std::vector<double> level, ratio;
+  for (int j = 0; j < kJointCount; ++j) {
+    double l = std::max(2.0 * e.level_p99_before(j), e.level_max_before(j));
+    if (e.level_settled_samples > 0) l = std::max({l, 2.0 * e.level_p99_settled(j), e.level_max_settled(j)});
+    level.push_back(l);
+    ratio.push_back(l > 0.0 ? e.max_change_after_switch(j) / l : std::numeric_limits<double>::quiet_NaN());
+  }
+  const auto joints = joint_list;
+  return {{"switch_period", e.switch_period},
+          {"level", level},
+          {"max_change_after_switch", joints(e.max_change_after_switch)},
+          {"after_switch_periods", e.after_switch_samples},
+          {"ratio", ratio},
+          {"p99_change_before_switch", joints(e.level_p99_before)},
+          {"max_change_before_switch", joints(e.level_max_before)},
+          {"before_switch_periods", e.level_before_samples},
+          {"p99_change_settled", joints(e.level_p99_settled)},
+          {"max_change_settled", joints(e.level_max_settled)},
+          {"settled_periods", e.level_settled_samples}};
+}
+
 nlohmann::json arbitration_json(const loop::DecisionRecord& f, double period_s, bool wall_clock) {
   nlohmann::json events = nlohmann::json::array();
+  const auto joints = joint_list;
   for (const loop::ArbitrationEvent& e : f.events) {
     nlohmann::json smoothness = nullptr;
     if (e.kind == loop::EventKind::kSwap) {
@@ -28,7 +58,6 @@ nlohmann::json arbitration_json(const loop::DecisionRecord& f, double period_s, 
         ratio.push_back(e.p99_change_before(j) > 0.0 ? e.max_change_after(j) / e.p99_change_before(j)
                                                      : std::numeric_limits<double>::quiet_NaN());
       }
-      const auto joints = [](const JointVector& v) { return std::vector<double>(v.data(), v.data() + kJointCount); };
       smoothness = {{"blend_periods", e.blend_periods},
                     {"step", joints(e.step)},
                     {"max_change_after", joints(e.max_change_after)},
@@ -36,6 +65,10 @@ nlohmann::json arbitration_json(const loop::DecisionRecord& f, double period_s, 
                     {"before_periods", e.before_samples},
                     {"after_periods", 100},
                     {"max_after_over_p99_before", ratio}};
+    }
+    if (e.switch_period >= 0) {
+      if (smoothness.is_null()) smoothness = nlohmann::json::object();
+      smoothness.update(bumpless_json(e));
     }
     events.push_back({{"smoothness", smoothness},
                       {"kind", loop::to_string(e.kind)},
@@ -53,6 +86,7 @@ nlohmann::json arbitration_json(const loop::DecisionRecord& f, double period_s, 
   return {{"final_active_id", f.final_active_id},
           {"served_by_standby", f.served_by_standby},
           {"promotion_requests", f.promotion_requests},
+          {"slew_limited_periods", f.slew_limited_periods},
           {"events", events}};
 }
 

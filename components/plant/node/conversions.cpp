@@ -25,6 +25,10 @@ void set_timing(std::int64_t previous_latency_ns, std::uint64_t misses_before, s
   out.wake_late_ns(wake_late_ns);
 }
 
+void set_applied_torque(const JointVector& applied, msg::JointState& out) noexcept {
+  for (int j = 0; j < kJointCount; ++j) out.applied_torque()[static_cast<std::size_t>(j)] = applied(j);
+}
+
 JointVector torque_of(const msg::TorqueCommand& command) noexcept {
   JointVector torque;
   for (int j = 0; j < kJointCount; ++j) torque(j) = command.torque()[j];
@@ -87,6 +91,8 @@ void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& 
   out.waiting_periods(d.waiting_periods);
   out.command_loss_stop_period(d.stop_period);
   out.lockstep_watchdog_expiries(figures.watchdog_expiries);
+  out.slew_limited_periods(d.slew_limited_periods);
+  out.torque_rate_limited_periods(figures.torque_rate_limited_periods);
   const std::size_t capacity = out.events().size();
   const std::size_t count = std::min(capacity, d.events.size());
   out.event_count(static_cast<std::uint32_t>(count));
@@ -105,10 +111,20 @@ void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& 
     r.takeover_ns(e.takeover_ns);
     r.blend_periods(e.blend_periods);
     r.before_samples(e.before_samples);
+    r.switch_period(e.switch_period);
+    r.level_before_samples(e.level_before_samples);
+    r.after_switch_samples(e.after_switch_samples);
+    r.level_settled_samples(e.level_settled_samples);
     for (int j = 0; j < kJointCount; ++j) {
-      r.step()[static_cast<std::size_t>(j)] = e.step(j);
-      r.max_change_after()[static_cast<std::size_t>(j)] = e.max_change_after(j);
-      r.p99_change_before()[static_cast<std::size_t>(j)] = e.p99_change_before(j);
+      const auto i_ = static_cast<std::size_t>(j);
+      r.step()[i_] = e.step(j);
+      r.max_change_after()[i_] = e.max_change_after(j);
+      r.p99_change_before()[i_] = e.p99_change_before(j);
+      r.level_p99_before()[i_] = e.level_p99_before(j);
+      r.level_max_before()[i_] = e.level_max_before(j);
+      r.max_change_after_switch()[i_] = e.max_change_after_switch(j);
+      r.level_p99_settled()[i_] = e.level_p99_settled(j);
+      r.level_max_settled()[i_] = e.level_max_settled(j);
     }
   }
 }

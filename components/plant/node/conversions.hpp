@@ -17,6 +17,8 @@ void to_msg(const JointState& state, std::uint64_t period, double sim_time_s, st
 // The monitor's timing stamp on JointState k (docs/report-schema.md).
 void set_timing(std::int64_t previous_latency_ns, std::uint64_t misses_before, std::int64_t wake_late_ns,
                 msg::JointState& out) noexcept;
+// Tracking mode: the torque applied over the period before state k (arbiter and command loss).
+void set_applied_torque(const JointVector& applied, msg::JointState& out) noexcept;
 JointVector torque_of(const msg::TorqueCommand& command) noexcept;
 // LoopDecision k: whose answer the plant applied and how (the torque as applied, before saturation).
 void to_msg(std::int64_t period, double sim_time_s, std::int64_t send_time_ns, const loop::PeriodDecision& decision,

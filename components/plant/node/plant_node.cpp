@@ -296,6 +296,7 @@ void PlantNode::publish_state(std::int64_t period, std::int64_t send_ns, std::in
   to_msg(plant_.state(), static_cast<std::uint64_t>(period), plant_.state().time_s, send_ns, state_msg_);
   set_timing(period > 0 ? latency_ns_[static_cast<std::size_t>(period - 1)] : -1, arbiter_.misses(), wake_late_ns,
              state_msg_);
+  set_applied_torque(last_applied_, state_msg_);
   state_writer_->write(&state_msg_);
 }
 
@@ -315,6 +316,7 @@ RunFigures PlantNode::run() {
   loop::RealtimeSchedule schedule(period_ns, static_cast<std::int64_t>(std::llround(options_.wake_early_s * 1e9)),
                                   options_.slip_after_periods, dds::monotonic_ns() + 2 * period_ns);
   plant_.reset(scenario_.initial_state);
+  last_applied_.setZero();
   arbiter_.reset();
   command_loss_.reset();
   publish_arbitration(arbiter_.active(), -1, 0, 0);
@@ -359,6 +361,7 @@ RunFigures PlantNode::run() {
     const loop::CommandLossPolicy::Output applied =
         command_loss_.on_period(k, decision.controller_id >= 0 ? &decision.torque : nullptr);
     arbiter_.applied(applied.torque);
+    last_applied_ = applied.torque;
     if (decision.controller_id >= 0) latency_ns_[static_cast<std::size_t>(k)] = decision.received_ns - send_ns;
     if (arbiter_.active() != opened_with) {
       publish_arbitration(arbiter_.active(), opened_with, static_cast<std::uint64_t>(k + 1), 2);  // failover
@@ -405,6 +408,7 @@ void PlantNode::finish(RunFigures& figures) {
   rejected.out_of_range += rejected_out_of_range_.load();
   rejected.stale += ring_overflows_.load();
   figures.plant_solver_fallbacks = static_cast<std::uint64_t>(plant_.fallback_steps());
+  figures.torque_rate_limited_periods = static_cast<std::uint64_t>(plant_.rate_limited_periods());
   if (command_loss_.stopped()) figures.safe_stop = true;
   std::vector<std::int64_t> latencies;
   latencies.reserve(static_cast<std::size_t>(figures.periods));

@@ -84,6 +84,7 @@ struct RunFigures {
   double diverged_at_s = 0.0;
   bool safe_stop = false;
   std::uint64_t plant_solver_fallbacks = 0;
+  std::uint64_t torque_rate_limited_periods = 0;  // ScaraPlant::rate_limited_periods()
   std::uint64_t release_slips = 0;     // realtime re-anchorings of the schedule
   std::uint64_t slipped_periods = 0;   // wall-clock periods they skipped
   loop::MissCauseCounts miss_causes;   // decisions.misses by cause: the host or the loop
@@ -182,6 +183,7 @@ class PlantNode {
   std::vector<std::int64_t> latency_ns_;      // per period, -1 = no accepted command
 
   msg::JointState state_msg_;
+  JointVector last_applied_ = JointVector::Zero();  // the torque applied over the last period (state k carries it)
   msg::LoopDecision decision_msg_;
   msg::Metrics metrics_msg_;
   msg::ArbitrationStatus arbitration_msg_;

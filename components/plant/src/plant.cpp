@@ -169,6 +169,9 @@ std::optional<std::string> validate(const PlantParameters& p) {
     if (std::isnan(p.torque_limit(j)) || p.torque_limit(j) <= 0.0) {
       return "torque limit must be > 0 (infinity for none)";
     }
+    if (std::isnan(p.torque_rate_limit(j)) || p.torque_rate_limit(j) <= 0.0) {
+      return "torque rate limit must be > 0 (infinity for none)";
+    }
   }
   const UncertaintyParameters& u = p.uncertainty;
   if (!std::isfinite(u.inertia_fraction) || std::abs(u.inertia_fraction) >= 1.0) {
@@ -204,6 +207,7 @@ void ScaraPlant::reset(const JointState& initial) {
   applied_torque_.setZero();
   diverged_ = false;
   braked_ = false;
+  rate_limited_periods_ = 0;
 }
 
 void ScaraPlant::engage_brakes() noexcept {
@@ -212,11 +216,22 @@ void ScaraPlant::engage_brakes() noexcept {
 }
 
 void ScaraPlant::step(const JointVector& torque, double period_s) noexcept {
+  bool rate_limited = false;
   for (int j = 0; j < kJointCount; ++j) {
     const double limit = parameters_.torque_limit(j);
     // A non-finite command never reaches the arm (the nodes reject it before; this is the floor).
-    applied_torque_(j) = std::isfinite(torque(j)) ? std::clamp(torque(j), -limit, limit) : 0.0;
+    double held = std::isfinite(torque(j)) ? torque(j) : 0.0;
+    const double rate = parameters_.torque_rate_limit(j);
+    if (std::isfinite(rate)) {  // off (infinity) leaves the command untouched, bit for bit
+      const double previous = applied_torque_(j);
+      if (std::abs(held - previous) > rate) {
+        held = previous + std::copysign(rate, held - previous);
+        rate_limited = true;
+      }
+    }
+    applied_torque_(j) = std::clamp(held, -limit, limit);
   }
+  if (rate_limited) ++rate_limited_periods_;
   if (diverged_) return;  // a diverged state is held, not integrated further
   if (braked_) {           // brakes closed: the arm stands still, only time goes on
     applied_torque_.setZero();

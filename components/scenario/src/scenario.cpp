@@ -171,8 +171,8 @@ void read_model(const Reader& r, ScaraParameters& m) {
 }
 
 void read_plant(const Reader& r, PlantParameters& p) {
-  r.expect_keys({"substeps", "torque_limit", "stroke_limits", "divergence_velocity", "link_mass_scale", "friction",
-                 "uncertainty"});
+  r.expect_keys({"substeps", "torque_limit", "torque_rate_limit", "stroke_limits", "divergence_velocity",
+                 "link_mass_scale", "friction", "uncertainty"});
   p.substeps = r.integer("substeps", 1, 100000);
   // The arm's link masses against the nominal model's (model.link_mass, which DSC and CTC keep):
   // a robustness study draws them (deploy/sweep --draws). Optional; 1 = the model's mass.
@@ -185,6 +185,11 @@ void read_plant(const Reader& r, PlantParameters& p) {
   }
   p.torque_limit = r.joints("torque_limit", [](double v) { return v > 0.0; },
                             "every torque limit must be > 0 (.inf for none)");
+  // Optional, default off: the drive's slew limit per period (docs/plant.md "Drive slew limit").
+  if (r.has("torque_rate_limit")) {
+    p.torque_rate_limit = r.joints("torque_rate_limit", [](double v) { return v > 0.0; },
+                                   "every torque rate limit must be > 0 [N m per period] (.inf for none)");
+  }
   const std::vector<double> stroke = r.numbers("stroke_limits", 2, 2, [](double v) { return !std::isnan(v); },
                                                "must be numbers (-.inf/.inf for none)");
   if (!(stroke[0] < stroke[1])) r.fail("stroke_limits", "must satisfy min < max");
@@ -213,20 +218,25 @@ void read_plant(const Reader& r, PlantParameters& p) {
 const auto kFilterRule = [](double v) { return std::isfinite(v) && v > 0.0 && v < 2.0 / 3.0; };
 const char* const kFilterText = "must satisfy 0 < u < 2/3 (the paper's stability condition after eq. 28)";
 
+// Optional: the time constant T_b of the tracking bias (docs/controllers.md "Tracking mode").
+const char* const kTrackingText = "must be finite and > 0 [s] (the tracking bias's time constant)";
+
 void read_dsc(const Reader& d, Scenario& s) {
-  d.expect_keys({"c1", "c2", "u"});
+  d.expect_keys({"c1", "c2", "u", "tracking_time_constant"});
   s.controllers.dsc.first_surface_gain = d.number("c1", kPositive, "must be finite and > 0");
   s.controllers.dsc.second_surface_gain = d.number("c2", kPositive, "must be finite and > 0");
   s.controllers.dsc.filter_time_constant = d.number("u", kFilterRule, kFilterText);
+  s.controllers.dsc.tracking_time_constant = d.number_or("tracking_time_constant", 0.2, kPositive, kTrackingText);
 }
 
 void read_fadsc(const Reader& f, Scenario& s) {
-  f.expect_keys({"c1", "c2", "u", "m", "k", "inputs", "sets"});
+  f.expect_keys({"c1", "c2", "u", "m", "k", "inputs", "sets", "tracking_time_constant"});
   s.controllers.fadsc.first_surface_gain = f.number("c1", kPositive, "must be finite and > 0");
   s.controllers.fadsc.second_surface_gain = f.number("c2", kPositive, "must be finite and > 0");
   s.controllers.fadsc.filter_time_constant = f.number("u", kFilterRule, kFilterText);
   s.controllers.fadsc.adaptation_gain = f.number("m", kPositive, "the adaptation gain must be finite and > 0");
   s.controllers.fadsc.leakage = f.number("k", kNonNegative, "the leakage of eq. 36 must be finite and >= 0");
+  s.controllers.fadsc.tracking_time_constant = f.number_or("tracking_time_constant", 0.5, kPositive, kTrackingText);
   if (2.0 * s.controllers.fadsc.leakage * s.control_period_s >= 2.0) {
     f.fail("k", "must satisfy 2 k T < 2 with T = control_period_s, or the discretised eq. 36 diverges");
   }
@@ -248,9 +258,10 @@ void read_fadsc(const Reader& f, Scenario& s) {
 }
 
 void read_ctc(const Reader& c, Scenario& s) {
-  c.expect_keys({"kp", "kd"});
+  c.expect_keys({"kp", "kd", "tracking_time_constant"});
   s.controllers.ctc.proportional_gain = c.joints("kp", kPositive, "must be finite and > 0 [1/s^2]");
   s.controllers.ctc.derivative_gain = c.joints("kd", kPositive, "must be finite and > 0 [1/s]");
+  s.controllers.ctc.tracking_time_constant = c.number_or("tracking_time_constant", 0.2, kPositive, kTrackingText);
 }
 
 // One reader per registered control law (scara/controller/control_laws.hpp): the `controllers:`

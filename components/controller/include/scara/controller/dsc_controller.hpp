@@ -6,11 +6,18 @@
 // with S1, S2, ξ, α1, α̇1 from the first-order filter of eq. 19 (SurfaceFilter). M, C, G are the
 // controller's nominal model: the paper's rigid body plus any drive inertia the scenario
 // declares, without the plant's ΔM, ΔC, ΔG and friction, which DSC cannot know.
+//
+// Tracking mode (docs/controllers.md "Tracking mode"): a bias b on the output (TrackingBias),
+// conditioned so that a standby's answer continues from the applied torque, released with the time
+// constant T_b once applied. The filter α1 (eq. 19) is driven by the measured state and the
+// reference only, so it cannot wind up; conditioning it instead is ill-posed here, since
+// ∂τ/∂α1 = (c2 − 1) I + C − M/u is nearly singular on joint 2 of the default arm.
 
 #include <optional>
 #include <string>
 
 #include "scara/controller/surface_filter.hpp"
+#include "scara/controller/tracking_bias.hpp"
 #include "scara/controller/tracking_controller.hpp"
 #include "scara/model/scara_model.hpp"
 
@@ -21,6 +28,7 @@ struct DscParameters {
   double second_surface_gain = 50.0;    // c2 > 0
   double filter_time_constant = 0.01;   // u, 0 < u < 2/3 (condition after eq. 28)
   ScaraParameters nominal_model;
+  double tracking_time_constant = 0.2;  // T_b [s]: how fast a tracked bias fades once applied
 };
 
 std::optional<std::string> validate(const DscParameters& parameters);
@@ -33,11 +41,14 @@ class DscController final : public TrackingController {
   void reset() noexcept override;
   JointVector update(double time_s, const JointState& state,
                      const JointReference& reference) noexcept override;
+  void track(const JointVector& applied) noexcept override { bias_.condition(applied); }
   std::string_view kind() const noexcept override { return "dsc"; }
+  const TrackingBias& tracking_bias() const noexcept { return bias_; }
 
  private:
   DscParameters parameters_;
   SurfaceFilter filter_;
+  TrackingBias bias_;
   bool configured_ = false;
 };
 

@@ -9,6 +9,19 @@
 // The adaptive law is integrated over each control period with the update held (forward
 // Euler), after τ is computed from the current weights. The fuzzy inputs x are chosen by the
 // scenario from the measured and desired signals (default x = q: 3⁴ = 81 rules per joint).
+//
+// Tracking mode (docs/controllers.md "Tracking mode"). While its answers are not applied, eq. 36
+// would integrate S2, an error FADSC does not control: the weights wind up. So the period's eq. 36
+// step is undone and replaced by the conditioning step that makes the fuzzy system give the applied
+// torque τ_a at the same input (a normalised projection, Hanus's conditioning on the weights):
+//
+//   e = τ_a − τ,   ϕ_k ← ϕ_k⁻ − γ(x) e_k / (γ(x)ᵀ γ(x)),   k = 1 … 4
+//
+// where ϕ⁻ are the weights before the period's eq. 36 step: then −γᵀϕ_k changes by exactly e_k, so
+// τ would have been τ_a. The weights move only as far as the applied torque asks (no integration
+// of S2), and a standby arrives at a switch with the weights that reproduce the torque it inherits.
+// Once applied again, the adaptation gain returns as m (1 − e^{−n T/T_r}) over the n periods since
+// the last conditioning, so that the weights do not lurch at the errors the previous law left.
 
 #include <array>
 #include <optional>
@@ -45,6 +58,7 @@ struct FadscParameters {
                                  {FuzzyInput::Signal::kPosition, 2},
                                  {FuzzyInput::Signal::kPosition, 3}};
   FuzzySetParameters sets;
+  double tracking_time_constant = 0.5; // T_r [s]: the adaptation's return after tracking mode
 };
 
 std::optional<std::string> validate(const FadscParameters& parameters);
@@ -57,6 +71,7 @@ class FadscController final : public TrackingController {
   void reset() noexcept override;
   JointVector update(double time_s, const JointState& state,
                      const JointReference& reference) noexcept override;
+  void track(const JointVector& applied) noexcept override;
   std::string_view kind() const noexcept override { return "fadsc"; }
   double adaptive_weight_norm() const noexcept override;
 
@@ -70,6 +85,11 @@ class FadscController final : public TrackingController {
   double period_s_ = 0.0;
   Eigen::VectorXd firing_;         // γ(x), preallocated
   Eigen::MatrixXd weights_;        // ϕ, column k = ϕ_k
+  Eigen::MatrixXd weights_before_; // ϕ⁻: before the last eq. 36 step (tracking mode undoes it)
+  JointVector last_torque_ = JointVector::Zero();  // the last update()'s answer
+  bool releasing_ = false;         // conditioned, the adaptation gain is coming back
+  double release_ = 1.0;           // m_eff / m
+  double release_decay_ = 0.0;     // e^{−T/T_r}
   std::vector<double> input_values_;
 };
 

@@ -21,6 +21,15 @@ class TrackingController {
   // The torque to hold over the next period, for the state measured at `time_s`.
   virtual JointVector update(double time_s, const JointState& state,
                              const JointReference& reference) noexcept = 0;
+  /// Tracking mode (bumpless transfer; the conditioning technique of Hanus, Kinnaert & Henrotte,
+  /// 1987): the plant held `applied` over the period of the last update(), not this law's answer
+  /// (it was a standby, its answer came late, a blend or a limiter shaped it). The law conditions
+  /// its state as if that update() had returned `applied`, so its next answer continues from the
+  /// torque the arm really got instead of from the one it asked for. Called at most once between
+  /// two update()s, and only when `applied` differs from the last answer (TrackingMemory), so a
+  /// law whose answers are applied is never touched. Real-time path: no allocation, no lock.
+  /// Each law's rule and equation: docs/controllers.md "Tracking mode".
+  virtual void track(const JointVector& applied) noexcept = 0;
 
   virtual std::string_view kind() const noexcept = 0;
   // ‖ϕ‖ of an adaptive controller's weights; 0 for a controller that has none.

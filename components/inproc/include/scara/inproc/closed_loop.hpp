@@ -5,9 +5,13 @@
 ///
 ///   for k = 0 … N−1, t_k = k T:
 ///     state_k = plant state;  ref_k = x_1d(t_k)
+///     arbiter: open k (a pending promotion takes effect); answers to k − 1 held back by a late
+///         fault are offered now (they can only be counted late or stale)
 ///     every controller i that has joined and runs at k (loop::FaultSchedule):
+///         tracking mode: if i answered k − 1 and τ_{k−1} ≠ τ_i,k−1, controller_i.track(τ_{k−1})
+///         (TrackingMemory; over DDS state k carries τ_{k−1})
 ///         τ_i,k = controller_i.update(t_k, state_k, ref_k)       (non-finite under a nan fault)
-///     arbiter: open k (a pending promotion takes effect), offer every τ_i,k in id order, close k
+///     arbiter: offer every τ_i,k in id order (not those held back by a late fault), close k
 ///         → the applied answer or none (loop::Arbiter)
 ///     command loss: applied, held, ramped or stopped → τ_k (loop::CommandLossPolicy)
 ///     metrics += |q_k − q_d(t_k)|;  plant integrates over [t_k, t_k + T] holding τ_k.

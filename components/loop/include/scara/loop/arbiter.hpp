@@ -20,12 +20,29 @@
 ///
 /// Bumpless swap: over B = swap_blend_periods periods from a swap at P the applied answer is
 ///   τ_k = w_k τ_new,k + (1 − w_k) τ_old,k,   w_k = (k − P + 1)/(B + 1),   P ≤ k < P + B,
-/// when the old active answered k too (else the new one's alone): the torque moves from the old
-/// law's to the new one's in B + 1 equal steps instead of one. B = 0 switches at once.
+/// where τ_old,k is the old active's answer to k, or its last answer when the one to k is missing
+/// (late in realtime, a fault): a missing answer never gives the new law's raw torque. The torque
+/// moves from the old law's to the new one's in B + 1 equal steps instead of one. B = 0: at once.
+///
+/// Fallback slew limit: a period served by a standby (the active's answer is missing) applies
+///   τ_k = τ_{k−1} + clamp(τ_sb,k − τ_{k−1}, −L, L),   L_j = max(2 p99_j, max_j) of |Δτ_j|
+/// over the smoothness_before_periods periods before the fallback began (the loop's own level,
+/// taken once per fallback), and so does every later period until an answer of the active passes
+/// unclipped: a standby whose answer is far from the applied torque (one that did not track it, or
+/// a failover before it caught up) moves the arm no faster than the laws themselves did. Counted
+/// in slew_limited_periods(). With tracking-mode laws (TrackingController::track) the standby's
+/// answer is already within L, and the limit does not act.
 /// For every swap the event carries, per joint, the step |τ(P) − τ(P − 1)|, the largest
 /// |τ(k) − τ(k − 1)| for P ≤ k < P + smoothness_after_periods, and the p99 of |τ(k) − τ(k − 1)|
 /// over the smoothness_before_periods periods before P (nearest rank), so that the jolt of a swap
 /// is read against the loop's own chatter (docs/deployment.md "Bumpless swap").
+///
+/// Bumpless figures of every swap and failover, per joint (docs/deployment.md "Bumpless under real
+/// timing"): with S the switch (a swap's P; a failover's first standby-served period), the laws'
+/// own level is max(2 p99, max) of |Δτ| over the 1000 periods before S and, separately, over the
+/// 1000 periods from S + 600 (kSettledFrom, kSettledPeriods); the event carries both windows' p99
+/// and max and the largest |Δτ| over [S, S + 500) (kAfterSwitchPeriods). The report divides the
+/// latter by the level. A window cut short by the end of the run says how many periods it had.
 ///
 /// Rejections (each counted): an id not in the accepted list (unknown), a non-finite torque, a
 /// finite one with some |τ_j| > torque_bound (out of range), an answer to a period other than the
@@ -59,6 +76,10 @@ struct ArbiterParameters {
 };
 
 inline constexpr int kTorqueHistory = 1024;  ///< |Δτ| periods the arbiter keeps for a swap's p99
+inline constexpr std::int64_t kAfterSwitchPeriods = 500;  ///< bumpless: the largest |Δτ| over [S, S + this)
+inline constexpr std::int64_t kSettledFrom = 600;         ///< bumpless: the new law's own level from S + this …
+inline constexpr std::int64_t kSettledPeriods = 1000;     ///< … over this many periods
+inline constexpr int kMaxOpenWindows = 8;                 ///< switches measured at once (more: not measured)
 
 /// Throws std::invalid_argument naming the parameter and the rule.
 void validate(const ArbiterParameters& parameters);
@@ -105,6 +126,16 @@ struct ArbitrationEvent {
   JointVector max_change_after = JointVector::Zero();   ///< max |Δτ| over [period, period + smoothness_after_periods)
   JointVector p99_change_before = JointVector::Zero();  ///< p99 |Δτ| over the smoothness_before_periods before period
   std::int64_t before_samples = 0;                   ///< how many periods that p99 had (fewer early in a run)
+  // Swap and failover: the bumpless figures (see the class comment), per joint.
+  std::int64_t switch_period = -1;                   ///< S; −1: not measured (too many switches at once)
+  JointVector level_p99_before = JointVector::Zero();   ///< p99 |Δτ| over the 1000 periods before S
+  JointVector level_max_before = JointVector::Zero();   ///< max |Δτ| over the same periods
+  std::int64_t level_before_samples = 0;
+  JointVector max_change_after_switch = JointVector::Zero();  ///< max |Δτ| over [S, S + 500)
+  std::int64_t after_switch_samples = 0;
+  JointVector level_p99_settled = JointVector::Zero();  ///< p99 |Δτ| over [S + 600, S + 1600)
+  JointVector level_max_settled = JointVector::Zero();  ///< max |Δτ| over the same periods
+  std::int64_t level_settled_samples = 0;
 };
 
 struct RejectionCounts {
@@ -120,6 +151,7 @@ struct PeriodDecision {
   std::int64_t received_ns = -1;
   double adaptive_weight_norm = 0.0;  ///< that answer's (0 when none)
   double blend_weight = 1.0;          ///< w of a bumpless swap's blend (1: the answer alone)
+  bool slew_limited = false;          ///< the fallback slew limit clipped this period's torque
 
   /// No answer applied: the period is a deadline miss (the arbiter counts it in misses()).
   constexpr bool missed() const noexcept { return controller_id < 0; }
@@ -165,6 +197,7 @@ class Arbiter {
   std::int64_t longest_gap_end() const noexcept { return longest_gap_end_; }
   std::uint64_t served_by_standby() const noexcept { return served_by_standby_; }
   std::uint64_t promotion_requests() const noexcept { return promotion_requests_; }
+  std::uint64_t slew_limited_periods() const noexcept { return slew_limited_periods_; }
   int event_count() const noexcept { return event_count_; }
   const ArbitrationEvent& event(int i) const noexcept { return events_[static_cast<std::size_t>(i)]; }
 
@@ -182,8 +215,24 @@ class Arbiter {
 
   int index_of(std::int32_t controller_id) const noexcept;
   bool eligible_index(int index) const noexcept;
-  void record(const ArbitrationEvent& event) noexcept;
+  int record(const ArbitrationEvent& event) noexcept;  // its index, −1 when the array is full
+  void record_swap() noexcept;
   void measure_swap_start(const JointVector& step) noexcept;
+  /// Nearest-rank p99 and the max of the newest `n` |Δτ| in the ring (n ≤ kTorqueHistory).
+  void recent_level(std::int64_t n, JointVector& p99, JointVector& max) noexcept;
+  void open_window(std::int64_t start) noexcept;        // a switch at `start` (its |Δτ| not yet in the ring)
+  void attach_window(std::int64_t start, int event) noexcept;
+  void drop_window(std::int64_t start) noexcept;
+  void advance_windows(std::int64_t period, const JointVector& change) noexcept;
+  void close_window(int w, std::int64_t settled_samples) noexcept;
+  JointVector slew_limited(const JointVector& torque, bool& clipped) noexcept;
+
+  struct Window {  // one switch's bumpless figures being measured
+    bool open = false;
+    int event = -1;                 // index in events_ once recorded
+    std::int64_t start = 0;
+    ArbitrationEvent figures;       // the bumpless fields only
+  };
 
   ArbiterParameters parameters_;
   std::array<Slot, kMaxControllers> slots_{};
@@ -217,6 +266,13 @@ class Arbiter {
   std::uint64_t misses_ = 0, consecutive_ = 0, max_consecutive_ = 0;
   std::int64_t last_miss_period_ = -1, longest_gap_end_ = -1;
   std::uint64_t served_by_standby_ = 0, promotion_requests_ = 0;
+
+  std::array<Window, kMaxOpenWindows> windows_{};
+  bool fallback_started_now_ = false;   // this period is the first standby-served one of a silence
+  std::int64_t fallback_window_ = -1;   // start of the open window of the current fallback (−1: none)
+  bool slewing_ = false;                // the fallback slew limit is engaged
+  JointVector slew_limit_ = JointVector::Zero();
+  std::uint64_t slew_limited_periods_ = 0;
 };
 
 }  // namespace scara::loop

@@ -19,6 +19,7 @@ struct DecisionRecord {
   std::int64_t longest_gap_end = -1;        ///< the last period of the longest run of misses
   std::uint64_t served_by_standby = 0;
   std::uint64_t promotion_requests = 0;
+  std::uint64_t slew_limited_periods = 0;   ///< periods the arbiter's fallback slew limit clipped
   std::int32_t final_active_id = -1;
   RejectionCounts rejected;
   std::vector<ArbitrationEvent> events;

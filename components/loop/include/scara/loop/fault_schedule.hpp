@@ -4,6 +4,10 @@
 ///   silent:ID@P+N         controller ID answers nothing for periods P … P+N−1 (it does not run:
 ///                         as a stalled process, its filters and weights do not advance)
 ///   nan:ID@P+N            controller ID runs, but its answers to P … P+N−1 are non-finite
+///   late:ID@P+N           controller ID runs, but its answers to P … P+N−1 arrive after the period
+///                         closed (a slow wake-up in realtime, made deterministic): each is offered
+///                         to the arbiter at the start of the next period, when it can only be
+///                         counted late (or stale, from a standby), never applied
 ///   drop-state@P+N        the states of P … P+N−1 never reach the controllers
 ///   drop-reference@P+N    the references of P … P+N−1 never reach the controllers
 ///
@@ -21,11 +25,11 @@
 
 namespace scara::loop {
 
-enum class FaultKind { kSilent, kNonFinite, kDropState, kDropReference };
+enum class FaultKind { kSilent, kNonFinite, kDropState, kDropReference, kLate };
 
 struct Fault {
   FaultKind kind = FaultKind::kSilent;
-  std::int32_t controller_id = -1;  ///< silent and nan only
+  std::int32_t controller_id = -1;  ///< silent, nan and late only
   std::int64_t first_period = 0;    ///< P
   std::int64_t periods = 0;         ///< N ≥ 1
   bool covers(std::int64_t period) const noexcept { return period >= first_period && period < first_period + periods; }
@@ -52,11 +56,14 @@ class FaultSchedule {
 
   bool silent(std::int32_t controller_id, std::int64_t period) const noexcept;
   bool non_finite(std::int32_t controller_id, std::int64_t period) const noexcept;
+  /// Is controller ID's answer to `period` held back until that period has closed?
+  bool late(std::int32_t controller_id, std::int64_t period) const noexcept;
   bool state_dropped(std::int64_t period) const noexcept;
   bool reference_dropped(std::int64_t period) const noexcept;
   /// Does controller ID run for `period` (not silent, and it has the state and the reference)?
   bool runs(std::int32_t controller_id, std::int64_t period) const noexcept;
-  /// Will controller ID deliver an answer the plant can accept (it runs and its torque is finite)?
+  /// Will controller ID deliver an answer the plant can accept (it runs, its torque is finite and
+  /// it arrives before the period closes)?
   bool delivers_valid_answer(std::int32_t controller_id, std::int64_t period) const noexcept;
 
  private:

@@ -38,6 +38,9 @@ nlohmann::json make_report(const RunDescription& run, const TrackingMetrics& met
 /// "events": [{"kind", "period", "t_s", "from", "to", "torque_step", "last_from_period",
 /// "first_served_period", "missed_periods", "takeover_ms"}]} (takeover_ms null in-process).
 nlohmann::json arbitration_json(const loop::DecisionRecord& record, double period_s, bool wall_clock);
+/// A swap's or failover's bumpless figures: the laws' own level, the largest |Δτ| after the switch
+/// and their ratio, per joint (loop::Arbiter; docs/deployment.md "Bumpless under real timing").
+nlohmann::json bumpless_json(const loop::ArbitrationEvent& event);
 /// report.json "rejected_commands": {"non_finite", "stale_or_duplicate", "unknown_controller", "late",
 /// "out_of_range"}.
 nlohmann::json rejected_commands_json(const loop::RejectionCounts& rejected);

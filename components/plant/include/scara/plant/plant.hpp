@@ -47,6 +47,9 @@ struct PlantParameters {
   UncertaintyParameters uncertainty;
   // |τ_i| ≤ torque_limit_i; infinity means no limit.
   JointVector torque_limit = JointVector::Constant(std::numeric_limits<double>::infinity());
+  // The drive's slew limit, the last line of defence against a jolt: |τ_i(k) − τ_i(k − 1)| ≤
+  // torque_rate_limit_i [N·m, N per period] for the torque the drive holds; infinity means off.
+  JointVector torque_rate_limit = JointVector::Constant(std::numeric_limits<double>::infinity());
   // d3 stroke end stops [m]; a joint that reaches one stops there (inelastic).
   double stroke_min = -std::numeric_limits<double>::infinity();
   double stroke_max = std::numeric_limits<double>::infinity();
@@ -65,7 +68,8 @@ class ScaraPlant {
   explicit ScaraPlant(PlantParameters parameters);  // throws std::invalid_argument
 
   void reset(const JointState& initial);
-  // Advance one control period holding `torque` (saturated first). Allocation-free.
+  // Advance one control period holding `torque` (slew-limited against the last period's, then
+  // saturated). Allocation-free.
   void step(const JointVector& torque, double period_s) noexcept;
 
   // The holding brakes close (the command-loss policy's latched stop, docs/loop-decisions.md):
@@ -79,6 +83,8 @@ class ScaraPlant {
   const JointState& state() const noexcept { return state_; }
   const JointVector& applied_torque() const noexcept { return applied_torque_; }
   bool diverged() const noexcept { return diverged_; }
+  // Periods in which the drive's slew limit (torque_rate_limit) clipped the command.
+  long rate_limited_periods() const noexcept { return rate_limited_periods_; }
   // Inner steps where the active-set solver did not settle and Gauss–Seidel was used instead.
   long fallback_steps() const noexcept { return fallback_steps_; }
   const PlantParameters& parameters() const noexcept { return parameters_; }
@@ -91,6 +97,7 @@ class ScaraPlant {
   bool diverged_ = false;
   bool braked_ = false;
   long fallback_steps_ = 0;
+  long rate_limited_periods_ = 0;
 };
 
 }  // namespace scara
