@@ -28,3 +28,7 @@ scara_add_test(shutdown_test SOURCES shutdown_test.cpp LIBS scara::dds_common LA
 # Hot swap as a first-class operation: scripted swaps at a fixed period, deploy/swap (domains 120..129).
 scara_add_test(swap_test SOURCES swap_test.cpp LIBS ${SCARA_DDS_TEST_LIBS} LABELS dds TIMEOUT 300 SERIAL
                DEPENDS ${SCARA_NODES} scara_inproc)
+# Bumpless under real timing: swaps, failovers and late answers in realtime (beside stress-ng too),
+# lockstep equals in-process with the late fault (docs/deployment.md); domains 190..197.
+scara_add_test(bumpless_test SOURCES bumpless_test.cpp LIBS ${SCARA_DDS_TEST_LIBS} LABELS dds TIMEOUT 300 SERIAL
+               DEPENDS ${SCARA_NODES} scara_inproc)

@@ -1,0 +1,219 @@
+// Bumpless under real timing (docs/deployment.md "Bumpless under real timing"): no swap, failover
+// or standby-served period jolts the arm, in realtime (idle and beside stress-ng --cpu 2), and the
+// late fault that reproduces the realtime symptom gives the same run in lockstep as in-process.
+// The bound of a switch: the largest |Δτ| after it over the laws' own level, max(2 p99, max) of
+// |Δτ| before and after (the event's smoothness.ratio), at most 1 on every joint. Domains 190..197;
+// every process is stopped by its own process group.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <csignal>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "process.hpp"
+
+namespace scara::test {
+namespace {
+
+nlohmann::json live_plant(const std::string& dir) {
+  try {
+    return read_json(dir + "/live_plant.json");
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+// Waits until the plant has run `periods` periods (false on the timeout or when the run ended).
+bool wait_for_periods(const std::string& dir, std::int64_t periods, double timeout_s, Child& run) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline && run.running()) {
+    const nlohmann::json live = live_plant(dir);
+    if (live.is_object() && live.value("periods", 0) >= periods) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+// The applied torque of every period, from trace.csv (t, q1..4, qd1..4, tau1..4).
+std::vector<std::array<double, 4>> trace_torques(const std::string& path) {
+  std::vector<std::array<double, 4>> rows;
+  std::istringstream in(read_file(path));
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<double> values;
+    std::stringstream fields(line);
+    for (std::string field; std::getline(fields, field, ',');) values.push_back(std::stod(field));
+    if (values.size() < 13) continue;
+    rows.push_back({values[9], values[10], values[11], values[12]});
+  }
+  return rows;
+}
+
+// Per joint, max |τ(k) − τ(k − 1)| for first ≤ k < last.
+std::array<double, 4> max_change(const std::vector<std::array<double, 4>>& tau, std::int64_t first, std::int64_t last) {
+  std::array<double, 4> worst{};
+  for (std::int64_t k = std::max<std::int64_t>(first, 1); k < last && k < static_cast<std::int64_t>(tau.size()); ++k) {
+    for (int j = 0; j < 4; ++j) {
+      worst[j] = std::max(worst[j], std::abs(tau[static_cast<std::size_t>(k)][j] - tau[static_cast<std::size_t>(k - 1)][j]));
+    }
+  }
+  return worst;
+}
+
+// Every event's smoothness.ratio is at most 1 on every joint (null: a level of 0, not expected).
+void expect_bumpless(const nlohmann::json& event, const std::string& what) {
+  const nlohmann::json& s = event["smoothness"];
+  ASSERT_TRUE(s.is_object() && s.contains("ratio")) << what << ": not measured\n" << event.dump(1);
+  for (std::size_t j = 0; j < 4; ++j) {
+    ASSERT_TRUE(s["ratio"][j].is_number()) << what << " joint " << j + 1 << "\n" << event.dump(1);
+    EXPECT_LE(s["ratio"][j].get<double>(), 1.0) << what << " joint " << j + 1 << ": largest |dtau| "
+                                                << s["max_change_after_switch"][j] << " against the laws' level "
+                                                << s["level"][j] << "\n" << event.dump(1);
+  }
+}
+
+// stress-ng --cpu 2 beside the run, in its own process group (stopped by the destructor).
+std::unique_ptr<Child> hog(const std::string& dir) {
+  return std::make_unique<Child>(std::vector<std::string>{"stress-ng", "--cpu", "2", "--timeout", "120s", "--quiet"},
+                                 dir + "/stress-ng.log", false);
+}
+
+// Realtime, 25 s, FADSC active and a DSC standby, 8 deploy/swap --to-id requests alternating
+// between them, one every 2.8 s of the plant's periods (so that each switch has its 1000 periods
+// before and, but for the last, its 1600 after).
+void alternating_swaps(const std::string& name, int domain, bool beside_stress) {
+  const std::string dir = fresh_dir(name);
+  std::unique_ptr<Child> stress = beside_stress ? hog(dir) : nullptr;
+  Child run(launch(dir + "/run", domain, "realtime", "25", {"--controller", "fadsc", "--standby", "dsc"}),
+            dir + "/launch.log");
+  int to = 2;
+  for (int n = 0; n < 8; ++n) {
+    ASSERT_TRUE(wait_for_periods(dir + "/run", 1500 + 2800 * n, 90, run)) << read_file(dir + "/launch.log");
+    Child swap({"python3", kSource + "/deploy/swap", "--out", dir + "/run", "--to-id", std::to_string(to)},
+               dir + "/swap-" + std::to_string(n) + ".log");
+    ASSERT_EQ(swap.wait(60), 0) << read_file(dir + "/swap-" + std::to_string(n) + ".log");
+    to = to == 2 ? 1 : 2;
+  }
+  ASSERT_EQ(run.wait(120), 0) << read_file(dir + "/launch.log");
+  stress.reset();
+  const nlohmann::json report = read_json(dir + "/run/report.json");
+  EXPECT_EQ(report["periods"], 25000);
+  const nlohmann::json& events = report["arbitration"]["events"];
+  ASSERT_EQ(events.size(), 8U) << report["arbitration"].dump(1);
+  for (const auto& e : events) {
+    EXPECT_EQ(e["kind"], "swap");
+    expect_bumpless(e, "swap at period " + e["period"].dump());
+  }
+  std::printf("[ bumpless ] %s: misses %s, slew-limited periods %s\n", name.c_str(),
+              report["deadline_misses"].dump().c_str(), report["arbitration"]["slew_limited_periods"].dump().c_str());
+}
+
+TEST(Bumpless, RealtimeSwapsBetweenRunningControllersNeverJoltTheArm) { alternating_swaps("bumpless/swaps", 190, false); }
+
+TEST(Bumpless, RealtimeSwapsBesideStressNgNeverJoltTheArm) { alternating_swaps("bumpless/swaps_stress", 191, true); }
+
+// Realtime, 15 s, DSC active and a FADSC standby (the worst wind-up case: FADSC would adapt to
+// DSC's errors in the shadow), the active SIGKILLed at 12 s. Before the failover, standby-served
+// periods (late answers) move the arm no more than DSC itself does in-process; the failover is
+// bumpless.
+void failover_after_dsc(const std::string& name, int domain, bool beside_stress) {
+  const std::string dir = fresh_dir(name);
+  Child in(inproc(dir + "/inproc", "15", {"--controller", "dsc"}), dir + "/inproc.log");
+  ASSERT_EQ(in.wait(60), 0) << read_file(dir + "/inproc.log");
+  std::unique_ptr<Child> stress = beside_stress ? hog(dir) : nullptr;
+  Child run(launch(dir + "/run", domain, "realtime", "15", {"--controller", "dsc", "--standby", "fadsc"}),
+            dir + "/launch.log");
+  ASSERT_TRUE(wait_for_periods(dir + "/run", 12000, 90, run)) << read_file(dir + "/launch.log");
+  const nlohmann::json pids = read_json(dir + "/run/pids.json");
+  pid_t victim = -1;
+  for (const auto& c : pids["controllers"]) {
+    if (c["id"] == 1) victim = c["pid"].get<pid_t>();
+  }
+  ASSERT_GT(victim, 0);
+  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+  EXPECT_EQ(run.wait(120), 1) << "a controller died: the run completes and says so\n" << read_file(dir + "/launch.log");
+  stress.reset();
+  const nlohmann::json report = read_json(dir + "/run/report.json");
+  const nlohmann::json* failover = nullptr;
+  for (const auto& e : report["arbitration"]["events"]) {
+    if (e["kind"] == "failover") failover = &e;
+  }
+  ASSERT_NE(failover, nullptr) << report["arbitration"].dump(1);
+  EXPECT_EQ((*failover)["to"], 2);
+  const std::int64_t switch_period = (*failover)["smoothness"]["switch_period"].get<std::int64_t>();
+  EXPECT_GE(switch_period, 12000);
+  // Before the failover: every standby-served period stayed within DSC's own changes.
+  const auto realtime = trace_torques(dir + "/run/trace.csv");
+  const auto alone = trace_torques(dir + "/inproc/trace.csv");
+  const auto before = max_change(realtime, 100, switch_period);
+  const auto dsc_alone = max_change(alone, 100, switch_period);
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_LE(before[j], 2.0 * dsc_alone[j] + 2.0)
+        << "joint " << j + 1 << ": periods 100 .. " << switch_period << " (served by the standby: "
+        << report["arbitration"]["served_by_standby"] << ")";
+  }
+  // The 100 periods after the switch, against the laws' level; and the event's own 500-period ratio.
+  const auto after = max_change(realtime, switch_period, switch_period + 100);
+  for (std::size_t j = 0; j < 4; ++j) {
+    EXPECT_LE(after[j], (*failover)["smoothness"]["level"][j].get<double>()) << "joint " << j + 1;
+  }
+  expect_bumpless(*failover, "failover");
+  std::printf("[ bumpless ] %s: failover at %lld, served by standby %s, misses %s\n", name.c_str(),
+              static_cast<long long>(switch_period), report["arbitration"]["served_by_standby"].dump().c_str(),
+              report["deadline_misses"].dump().c_str());
+}
+
+TEST(Bumpless, RealtimeFailoverOntoAFadscStandbyAfterDscRan12sIsBumpless) {
+  failover_after_dsc("bumpless/failover", 192, false);
+}
+
+TEST(Bumpless, RealtimeFailoverBesideStressNgIsBumpless) { failover_after_dsc("bumpless/failover_stress", 193, true); }
+
+// The deterministic modes: lockstep equals in-process to the last bit, and the bound holds.
+void lockstep_equals_inproc(const std::string& name, int domain, const std::string& duration,
+                            const std::vector<std::string>& options, const std::string& expected_kind) {
+  const std::string dir = fresh_dir(name);
+  Child in(inproc(dir + "/inproc", duration, options), dir + "/inproc.log");
+  ASSERT_EQ(in.wait(90), 0) << read_file(dir + "/inproc.log");
+  Child run(launch(dir + "/lockstep", domain, "lockstep", duration, options), dir + "/launch.log");
+  ASSERT_EQ(run.wait(240), 0) << read_file(dir + "/launch.log");
+  const nlohmann::json a = read_json(dir + "/inproc/report.json");
+  const nlohmann::json b = read_json(dir + "/lockstep/report.json");
+  EXPECT_EQ(a["joints"], b["joints"]) << "lockstep equals in-process to the last bit";
+  EXPECT_EQ(a["rejected_commands"], b["rejected_commands"]);
+  EXPECT_EQ(a["arbitration"]["served_by_standby"], b["arbitration"]["served_by_standby"]);
+  EXPECT_EQ(a["arbitration"]["slew_limited_periods"], b["arbitration"]["slew_limited_periods"]);
+  EXPECT_TRUE(read_file(dir + "/inproc/trace.csv") == read_file(dir + "/lockstep/trace.csv")) << "trace.csv differs";
+  for (const nlohmann::json* r : {&a, &b}) {
+    const nlohmann::json& events = (*r)["arbitration"]["events"];
+    ASSERT_EQ(events.size(), 1U) << events.dump(1);
+    EXPECT_EQ(events[0]["kind"], expected_kind);
+    expect_bumpless(events[0], (*r)["clock"].get<std::string>() + " " + expected_kind);
+  }
+  EXPECT_EQ(a["arbitration"]["events"][0]["smoothness"]["ratio"], b["arbitration"]["events"][0]["smoothness"]["ratio"]);
+}
+
+TEST(Bumpless, LateOldAnswersDuringABlendLockstepEqualsInprocAndTheBoundHolds) {
+  // The swap is at 3000 (J + S); its blend lasts to 3500; the old active's answers 3100 .. 3119 come late.
+  lockstep_equals_inproc("bumpless/late_blend", 194, "6",
+                         {"--controller", "fadsc", "--swap-at", "2:dsc", "--fault", "late:1@3100+20"}, "swap");
+}
+
+TEST(Bumpless, LateActiveAnswersServedByAStandbyLockstepEqualsInprocAndTheBoundHolds) {
+  // 20 late answers of the active DSC: FADSC serves from 5000 and takes over after 5 periods.
+  lockstep_equals_inproc("bumpless/late_standby", 195, "8",
+                         {"--controller", "dsc", "--standby", "fadsc", "--fault", "late:1@5000+20"}, "failover");
+}
+
+TEST(Bumpless, FailoverOntoFadscAfterDscRan10sLockstepEqualsInprocAndTheBoundHolds) {
+  lockstep_equals_inproc("bumpless/failover_10s", 196, "15",
+                         {"--controller", "dsc", "--standby", "fadsc", "--fault", "silent:1@10000+5000"}, "failover");
+}
+
+}  // namespace
+}  // namespace scara::test
