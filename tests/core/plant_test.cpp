@@ -125,6 +125,32 @@ TEST(PlantLimits, SaturatesTorqueAndIgnoresNonFiniteCommands) {
   EXPECT_TRUE(plant.state().position.allFinite());
 }
 
+TEST(PlantLimits, TheDriveSlewLimitClipsTheChangePerPeriodAndCountsThePeriodsItClipped) {
+  PlantParameters p = quiet_plant();
+  p.torque_rate_limit = JointVector(1.0, 2.0, 50.0, 0.5);
+  ScaraPlant plant(p);
+  plant.reset(JointState{});
+  plant.step(JointVector(0.5, -10.0, 10.0, 0.25), kPeriod);  // from 0: joint 2 clipped to -2
+  EXPECT_EQ(plant.applied_torque(), JointVector(0.5, -2.0, 10.0, 0.25));
+  EXPECT_EQ(plant.rate_limited_periods(), 1);
+  plant.step(JointVector(0.5, -10.0, 10.0, 0.25), kPeriod);  // -2 -> -4
+  EXPECT_EQ(plant.applied_torque(), JointVector(0.5, -4.0, 10.0, 0.25));
+  plant.step(JointVector(1.0, -5.0, -30.0, 0.5), kPeriod);  // every change within its limit
+  EXPECT_EQ(plant.applied_torque(), JointVector(1.0, -5.0, -30.0, 0.5));
+  EXPECT_EQ(plant.rate_limited_periods(), 2) << "counted per period, not per joint";
+  plant.reset(JointState{});
+  EXPECT_EQ(plant.rate_limited_periods(), 0);
+  // Off (the default, infinity): the command passes bit for bit.
+  ScaraPlant off(quiet_plant());
+  off.reset(JointState{});
+  off.step(JointVector(1e3, -1e3, 0.1, 3.3), kPeriod);
+  EXPECT_EQ(off.applied_torque(), JointVector(1e3, -1e3, 0.1, 3.3));
+  EXPECT_EQ(off.rate_limited_periods(), 0);
+  PlantParameters bad = quiet_plant();
+  bad.torque_rate_limit(1) = 0.0;
+  EXPECT_THROW(ScaraPlant{bad}, std::invalid_argument);
+}
+
 TEST(PlantLimits, StopsTheShaftAtItsStrokeLimit) {
   PlantParameters p = quiet_plant();
   p.stroke_min = -0.01;

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -114,6 +115,35 @@ TEST(ScenarioValidation, NamesTheFileKeyAndRule) {
                   "controllers.fadsc.inputs[3]", "unknown signal");
   expect_rejected(variant("bool", "  friction:\n    enabled: true", "  friction:\n    enabled: maybe"),
                   "plant.friction.enabled", "true or false");
+}
+
+// The optional keys of the bumpless issue: off or their defaults when absent, read when given,
+// refused with the key and the rule when wrong, and settable with --set although the file lacks them.
+TEST(Scenario, OptionalSlewLimitAndTrackingTimeConstants) {
+  const Scenario shipped = test::shipped_scenario("default");
+  EXPECT_FALSE(std::isfinite(shipped.plant.torque_rate_limit(0))) << "the drive's slew limit is off by default";
+  EXPECT_DOUBLE_EQ(shipped.controllers.dsc.tracking_time_constant, 0.2);
+  EXPECT_DOUBLE_EQ(shipped.controllers.ctc.tracking_time_constant, 0.2);
+  EXPECT_DOUBLE_EQ(shipped.controllers.fadsc.tracking_time_constant, 0.5);
+  const Scenario set = load_scenario_file(
+      test::scenario_path("default"),
+      parse_overrides({"plant.torque_rate_limit=[5, 5, 2, 50]", "controllers.dsc.tracking_time_constant=0.1",
+                       "controllers.fadsc.tracking_time_constant=1.5"}));
+  EXPECT_EQ(set.plant.torque_rate_limit, JointVector(5.0, 5.0, 2.0, 50.0));
+  EXPECT_DOUBLE_EQ(set.controllers.dsc.tracking_time_constant, 0.1);
+  EXPECT_DOUBLE_EQ(set.controllers.fadsc.tracking_time_constant, 1.5);
+  expect_rejected(variant("rate", "  torque_limit: [.inf, .inf, .inf, .inf]\n",
+                          "  torque_limit: [.inf, .inf, .inf, .inf]\n  torque_rate_limit: [1, 1, -1, 1]\n"),
+                  "plant.torque_rate_limit[2]", "> 0");
+  expect_rejected(variant("tracking", "    u: 0.01        # filter coefficient\n",
+                          "    u: 0.01        # filter coefficient\n    tracking_time_constant: 0\n"),
+                  "controllers.dsc.tracking_time_constant", "> 0");
+  try {
+    load_scenario_file(test::scenario_path("default"), parse_overrides({"plant.torque_rate_limits=[1, 1, 1, 1]"}));
+    ADD_FAILURE() << "a misspelt optional key was accepted";
+  } catch (const ScenarioError& error) {
+    EXPECT_NE(std::string(error.what()).find("'plant.torque_rate_limits': unknown key"), std::string::npos) << error.what();
+  }
 }
 
 TEST(ScenarioValidation, ReportsAMissingFileAndBrokenYaml) {

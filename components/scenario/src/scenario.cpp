@@ -334,9 +334,9 @@ void apply_override(const std::string& path, YAML::Node root, const ScenarioOver
     }
     chain.push_back(next);
   }
-  if (!chain.back()[parts.back()].IsDefined()) {
-    throw ScenarioError(path + ": override key '" + override_.key + "': unknown key");
-  }
+  // A key the file does not have is added: the section's reader then accepts it if it is an
+  // optional key (plant.torque_rate_limit, controllers.dsc.tracking_time_constant, ...) and refuses
+  // it, naming it and the known keys, if it is not.
   try {
     chain.back()[parts.back()] = YAML::Load(override_.value);
   } catch (const YAML::Exception& error) {
