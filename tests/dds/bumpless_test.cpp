@@ -2,7 +2,7 @@
 // or standby-served period jolts the arm, in realtime (idle and beside stress-ng --cpu 2), and the
 // late fault that reproduces the realtime symptom gives the same run in lockstep as in-process.
 // The bound of a switch: the largest |Δτ| after it over the laws' own level, max(2 p99, max) of
-// |Δτ| before and after (the event's smoothness.ratio), at most 1 on every joint. Domains 190..197;
+// |Δτ| before and after (the event's smoothness.ratio), at most 1 on every joint. Domains 241..248;
 // every process is stopped by its own process group.
 #include <gtest/gtest.h>
 
@@ -77,6 +77,15 @@ void expect_bumpless(const nlohmann::json& event, const std::string& what) {
   }
 }
 
+// The run's (last) failover event, or nullptr.
+const nlohmann::json* failover_of(const nlohmann::json& report) {
+  const nlohmann::json* failover = nullptr;
+  for (const auto& e : report["arbitration"]["events"]) {
+    if (e["kind"] == "failover") failover = &e;
+  }
+  return failover;
+}
+
 // stress-ng --cpu 2 beside the run, in its own process group (stopped by the destructor).
 std::unique_ptr<Child> hog(const std::string& dir) {
   return std::make_unique<Child>(std::vector<std::string>{"stress-ng", "--cpu", "2", "--timeout", "120s", "--quiet"},
@@ -113,9 +122,9 @@ void alternating_swaps(const std::string& name, int domain, bool beside_stress) 
               report["deadline_misses"].dump().c_str(), report["arbitration"]["slew_limited_periods"].dump().c_str());
 }
 
-TEST(Bumpless, RealtimeSwapsBetweenRunningControllersNeverJoltTheArm) { alternating_swaps("bumpless/swaps", 190, false); }
+TEST(Bumpless, RealtimeSwapsBetweenRunningControllersNeverJoltTheArm) { alternating_swaps("bumpless/swaps", 241, false); }
 
-TEST(Bumpless, RealtimeSwapsBesideStressNgNeverJoltTheArm) { alternating_swaps("bumpless/swaps_stress", 191, true); }
+TEST(Bumpless, RealtimeSwapsBesideStressNgNeverJoltTheArm) { alternating_swaps("bumpless/swaps_stress", 242, true); }
 
 // Realtime, 15 s, DSC active and a FADSC standby (the worst wind-up case: FADSC would adapt to
 // DSC's errors in the shadow), the active SIGKILLed at 12 s. Before the failover, standby-served
@@ -139,10 +148,7 @@ void failover_after_dsc(const std::string& name, int domain, bool beside_stress)
   EXPECT_EQ(run.wait(120), 1) << "a controller died: the run completes and says so\n" << read_file(dir + "/launch.log");
   stress.reset();
   const nlohmann::json report = read_json(dir + "/run/report.json");
-  const nlohmann::json* failover = nullptr;
-  for (const auto& e : report["arbitration"]["events"]) {
-    if (e["kind"] == "failover") failover = &e;
-  }
+  const nlohmann::json* failover = failover_of(report);
   ASSERT_NE(failover, nullptr) << report["arbitration"].dump(1);
   EXPECT_EQ((*failover)["to"], 2);
   const std::int64_t switch_period = (*failover)["smoothness"]["switch_period"].get<std::int64_t>();
@@ -171,10 +177,10 @@ void failover_after_dsc(const std::string& name, int domain, bool beside_stress)
 }
 
 TEST(Bumpless, RealtimeFailoverOntoAFadscStandbyAfterDscRan12sIsBumpless) {
-  failover_after_dsc("bumpless/failover", 192, false);
+  failover_after_dsc("bumpless/failover", 243, false);
 }
 
-TEST(Bumpless, RealtimeFailoverBesideStressNgIsBumpless) { failover_after_dsc("bumpless/failover_stress", 193, true); }
+TEST(Bumpless, RealtimeFailoverBesideStressNgIsBumpless) { failover_after_dsc("bumpless/failover_stress", 244, true); }
 
 // Realtime, the failover of the deterministic test below (the active DSC falls silent at period
 // 10000 for good, FADSC takes over): ratio <= 1 on joints 1-3. Joint 4, stuck in DSC's static
@@ -193,10 +199,7 @@ void realtime_failover_after_10s(const std::string& name, int domain, bool besid
   ASSERT_EQ(run.wait(120), 0) << read_file(dir + "/launch.log");
   stress.reset();
   const nlohmann::json report = read_json(dir + "/run/report.json");
-  const nlohmann::json* failover = nullptr;
-  for (const auto& e : report["arbitration"]["events"]) {
-    if (e["kind"] == "failover") failover = &e;
-  }
+  const nlohmann::json* failover = failover_of(report);
   ASSERT_NE(failover, nullptr) << report["arbitration"].dump(1);
   const nlohmann::json& s = (*failover)["smoothness"];
   for (std::size_t j = 0; j < 3; ++j) EXPECT_LE(s["ratio"][j].get<double>(), 1.0) << "joint " << j + 1 << s.dump(1);
@@ -207,7 +210,7 @@ void realtime_failover_after_10s(const std::string& name, int domain, bool besid
               fadsc_own);
 }
 
-TEST(Bumpless, RealtimeFailoverOntoFadscAfterDscRan10s) { realtime_failover_after_10s("bumpless/failover_10s_rt", 197, false); }
+TEST(Bumpless, RealtimeFailoverOntoFadscAfterDscRan10s) { realtime_failover_after_10s("bumpless/failover_10s_rt", 248, false); }
 
 // The deterministic modes: lockstep equals in-process to the last bit, and the bound holds.
 void lockstep_equals_inproc(const std::string& name, int domain, const std::string& duration,
@@ -235,18 +238,18 @@ void lockstep_equals_inproc(const std::string& name, int domain, const std::stri
 
 TEST(Bumpless, LateOldAnswersDuringABlendLockstepEqualsInprocAndTheBoundHolds) {
   // The swap is at 3000 (J + S); its blend lasts to 3500; the old active's answers 3100 .. 3119 come late.
-  lockstep_equals_inproc("bumpless/late_blend", 194, "6",
+  lockstep_equals_inproc("bumpless/late_blend", 245, "6",
                          {"--controller", "fadsc", "--swap-at", "2:dsc", "--fault", "late:1@3100+20"}, "swap");
 }
 
 TEST(Bumpless, LateActiveAnswersServedByAStandbyLockstepEqualsInprocAndTheBoundHolds) {
   // 20 late answers of the active DSC: FADSC serves from 5000 and takes over after 5 periods.
-  lockstep_equals_inproc("bumpless/late_standby", 195, "8",
+  lockstep_equals_inproc("bumpless/late_standby", 246, "8",
                          {"--controller", "dsc", "--standby", "fadsc", "--fault", "late:1@5000+20"}, "failover");
 }
 
 TEST(Bumpless, FailoverOntoFadscAfterDscRan10sLockstepEqualsInprocAndTheBoundHolds) {
-  lockstep_equals_inproc("bumpless/failover_10s", 196, "15",
+  lockstep_equals_inproc("bumpless/failover_10s", 247, "15",
                          {"--controller", "dsc", "--standby", "fadsc", "--fault", "silent:1@10000+5000"}, "failover");
 }
 
