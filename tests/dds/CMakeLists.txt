@@ -29,6 +29,6 @@ scara_add_test(shutdown_test SOURCES shutdown_test.cpp LIBS scara::dds_common LA
 scara_add_test(swap_test SOURCES swap_test.cpp LIBS ${SCARA_DDS_TEST_LIBS} LABELS dds TIMEOUT 300 SERIAL
                DEPENDS ${SCARA_NODES} scara_inproc)
 # Bumpless under real timing: swaps, failovers and late answers in realtime (beside stress-ng too),
-# lockstep equals in-process with the late fault (docs/deployment.md); domains 241..248.
+# lockstep equals in-process with the late fault (docs/deployment.md); domains 131..138.
 scara_add_test(bumpless_test SOURCES bumpless_test.cpp LIBS ${SCARA_DDS_TEST_LIBS} LABELS dds TIMEOUT 300 SERIAL
                DEPENDS ${SCARA_NODES} scara_inproc)
