@@ -209,49 +209,55 @@ Verdict Arbiter::offer(const Answer& answer) noexcept {
   return Verdict::kAccepted;
 }
 
+int Arbiter::serving_index(int active_index) const noexcept {
+  if (active_index >= 0 && slots_[static_cast<std::size_t>(active_index)].answered_period == open_) return active_index;
+  const int count = static_cast<int>(parameters_.controller_ids.size());
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int i = 0; i < count; ++i) {
+      const Slot& slot = slots_[static_cast<std::size_t>(i)];
+      if (slot.demoted != (pass == 1)) continue;  // demoted standbys serve last
+      if (i != active_index && slot.answered_period == open_ && eligible_index(i)) return i;
+    }
+  }
+  return -1;
+}
+
+void Arbiter::shape_torque(const JointVector& answer, PeriodDecision& decision) noexcept {
+  decision.torque = answer;
+  // Bumpless swap: blend from the old active's answer to k while the blend lasts, or from its
+  // last answer when the one to k is missing (the slot keeps its newest accepted answer).
+  if (blend_from_ >= 0 && !decision.from_standby && open_ < swap_event_.period + parameters_.swap_blend_periods) {
+    const double w = static_cast<double>(open_ - swap_event_.period + 1) /
+                     static_cast<double>(parameters_.swap_blend_periods + 1);
+    decision.torque = w * answer + (1.0 - w) * slots_[static_cast<std::size_t>(blend_from_)].torque;
+    decision.blend_weight = w;
+    return;
+  }
+  if (!decision.from_standby && !slewing_) return;
+  if (!slewing_) {  // a fallback begins: the loop's own level, once
+    JointVector p99, max;
+    recent_level(std::min<std::int64_t>(change_count_, parameters_.smoothness_before_periods), p99, max);
+    slew_limit_ = (2.0 * p99).cwiseMax(max);
+    slewing_ = true;
+  }
+  bool clipped = false;
+  decision.torque = slew_limited(answer, clipped);
+  decision.slew_limited = clipped;
+  if (clipped) ++slew_limited_periods_;
+  if (!clipped && !decision.from_standby) slewing_ = false;  // the active's answer passed: caught up
+}
+
 PeriodDecision Arbiter::close_period() noexcept {
   closed_ = true;
   PeriodDecision decision;
   decision.period = open_;
   const int active_index = index_of(active_);
-  int applied = -1;
-  if (active_index >= 0 && slots_[static_cast<std::size_t>(active_index)].answered_period == open_) {
-    applied = active_index;
-  } else {
-    const int count = static_cast<int>(parameters_.controller_ids.size());
-    for (int pass = 0; pass < 2 && applied < 0; ++pass) {
-      for (int i = 0; i < count && applied < 0; ++i) {
-        const Slot& slot = slots_[static_cast<std::size_t>(i)];
-        if (slot.demoted != (pass == 1)) continue;  // demoted standbys serve last
-        if (i != active_index && slot.answered_period == open_ && eligible_index(i)) applied = i;
-      }
-    }
-  }
+  const int applied = serving_index(active_index);
   if (applied >= 0) {
     const Slot& slot = slots_[static_cast<std::size_t>(applied)];
     decision.controller_id = parameters_.controller_ids[static_cast<std::size_t>(applied)];
     decision.from_standby = applied != active_index;
-    decision.torque = slot.torque;
-    // Bumpless swap: blend from the old active's answer to k while the blend lasts, or from its
-    // last answer when the one to k is missing (the slot keeps its newest accepted answer).
-    if (blend_from_ >= 0 && applied == active_index && open_ < swap_event_.period + parameters_.swap_blend_periods) {
-      const double w = static_cast<double>(open_ - swap_event_.period + 1) /
-                       static_cast<double>(parameters_.swap_blend_periods + 1);
-      decision.torque = w * slot.torque + (1.0 - w) * slots_[static_cast<std::size_t>(blend_from_)].torque;
-      decision.blend_weight = w;
-    } else if (decision.from_standby || slewing_) {
-      if (!slewing_) {  // a fallback begins: the loop's own level, once
-        JointVector p99, max;
-        recent_level(std::min<std::int64_t>(change_count_, parameters_.smoothness_before_periods), p99, max);
-        slew_limit_ = (2.0 * p99).cwiseMax(max);
-        slewing_ = true;
-      }
-      bool clipped = false;
-      decision.torque = slew_limited(slot.torque, clipped);
-      decision.slew_limited = clipped;
-      if (clipped) ++slew_limited_periods_;
-      if (!clipped && !decision.from_standby) slewing_ = false;  // the active's answer passed: caught up
-    }
+    shape_torque(slot.torque, decision);
     decision.received_ns = slot.received_ns;
     decision.adaptive_weight_norm = slot.adaptive_weight_norm;
     consecutive_ = 0;
@@ -321,16 +327,8 @@ void Arbiter::measure_swap_start(const JointVector& step) noexcept {
   // p99 (nearest rank) of the |Δτ| of the periods before this one, joint by joint.
   const std::int64_t n = std::min<std::int64_t>(change_count_, parameters_.smoothness_before_periods);
   swap_event_.before_samples = n;
-  if (n == 0) return;
-  const auto rank = static_cast<std::int64_t>(std::ceil(0.99 * static_cast<double>(n)));
-  for (int j = 0; j < kJointCount; ++j) {
-    for (std::int64_t i = 0; i < n; ++i) {
-      const std::int64_t at = (change_count_ - 1 - i) % kTorqueHistory;
-      scratch_[static_cast<std::size_t>(i)] = changes_[static_cast<std::size_t>(at)](j);
-    }
-    std::nth_element(scratch_.begin(), scratch_.begin() + (rank - 1), scratch_.begin() + n);
-    swap_event_.p99_change_before(j) = scratch_[static_cast<std::size_t>(rank - 1)];
-  }
+  JointVector max;
+  recent_level(n, swap_event_.p99_change_before, max);
 }
 
 void Arbiter::applied(const JointVector& torque) noexcept {

@@ -226,6 +226,8 @@ class Arbiter {
   void advance_windows(std::int64_t period, const JointVector& change) noexcept;
   void close_window(int w, std::int64_t settled_samples) noexcept;
   JointVector slew_limited(const JointVector& torque, bool& clipped) noexcept;
+  int serving_index(int active_index) const noexcept;  // whose answer to the open period applies; −1: none
+  void shape_torque(const JointVector& answer, PeriodDecision& decision) noexcept;  // blend or slew limit
 
   struct Window {  // one switch's bumpless figures being measured
     bool open = false;
