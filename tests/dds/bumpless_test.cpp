@@ -66,15 +66,39 @@ std::array<double, 4> max_change(const std::vector<std::array<double, 4>>& tau, 
 }
 
 // Every event's smoothness.ratio is at most 1 on every joint (null: a level of 0, not expected).
-void expect_bumpless(const nlohmann::json& event, const std::string& what) {
+// `joint4_run_level` >= 0: joint 4's stick-slip allowance (docs/deployment.md "Bumpless under real
+// timing"): its ratio may exceed 1 only if the largest |dtau| after the switch is no larger than
+// joint 4's largest |dtau| anywhere else in the run (a stick-slip event of the same size the laws
+// make on their own), and the test says so.
+void expect_bumpless(const nlohmann::json& event, const std::string& what, double joint4_run_level = -1.0) {
   const nlohmann::json& s = event["smoothness"];
   ASSERT_TRUE(s.is_object() && s.contains("ratio")) << what << ": not measured\n" << event.dump(1);
   for (std::size_t j = 0; j < 4; ++j) {
     ASSERT_TRUE(s["ratio"][j].is_number()) << what << " joint " << j + 1 << "\n" << event.dump(1);
-    EXPECT_LE(s["ratio"][j].get<double>(), 1.0) << what << " joint " << j + 1 << ": largest |dtau| "
-                                                << s["max_change_after_switch"][j] << " against the laws' level "
-                                                << s["level"][j] << "\n" << event.dump(1);
+    const double after = s["max_change_after_switch"][j].get<double>();
+    if (j == 3 && joint4_run_level >= 0.0 && s["ratio"][j].get<double>() > 1.0) {
+      std::printf("[ bumpless ] %s: joint 4 ratio %.3f, its largest |dtau| %.2f against the run's own %.2f\n",
+                  what.c_str(), s["ratio"][j].get<double>(), after, joint4_run_level);
+      EXPECT_LE(after, joint4_run_level) << what << " joint 4\n" << event.dump(1);
+      continue;
+    }
+    EXPECT_LE(s["ratio"][j].get<double>(), 1.0) << what << " joint " << j + 1 << ": largest |dtau| " << after
+                                                << " against the laws' level " << s["level"][j] << "\n" << event.dump(1);
   }
+}
+
+// Joint 4's largest |dtau| over periods 1000 .. end, outside [S, S + 500) of every switch S.
+double joint4_outside_switches(const std::vector<std::array<double, 4>>& tau, const nlohmann::json& events) {
+  double worst = 0.0;
+  for (std::size_t k = 1000; k < tau.size(); ++k) {
+    bool after_switch = false;
+    for (const auto& e : events) {
+      const std::int64_t at = e["smoothness"].value("switch_period", std::int64_t{-1});
+      after_switch = after_switch || (at >= 0 && static_cast<std::int64_t>(k) >= at && static_cast<std::int64_t>(k) < at + 500);
+    }
+    if (!after_switch) worst = std::max(worst, std::abs(tau[k][3] - tau[k - 1][3]));
+  }
+  return worst;
 }
 
 // The run's (last) failover event, or nullptr.
@@ -114,9 +138,10 @@ void alternating_swaps(const std::string& name, int domain, bool beside_stress) 
   EXPECT_EQ(report["periods"], 25000);
   const nlohmann::json& events = report["arbitration"]["events"];
   ASSERT_EQ(events.size(), 8U) << report["arbitration"].dump(1);
+  const double joint4_own = joint4_outside_switches(trace_torques(dir + "/run/trace.csv"), events);
   for (const auto& e : events) {
     EXPECT_EQ(e["kind"], "swap");
-    expect_bumpless(e, "swap at period " + e["period"].dump());
+    expect_bumpless(e, "swap at period " + e["period"].dump(), joint4_own);
   }
   std::printf("[ bumpless ] %s: misses %s, slew-limited periods %s\n", name.c_str(),
               report["deadline_misses"].dump().c_str(), report["arbitration"]["slew_limited_periods"].dump().c_str());
@@ -163,14 +188,15 @@ void failover_after_dsc(const std::string& name, int domain, bool beside_stress)
         << "joint " << j + 1 << ": periods 100 .. " << switch_period << " (served by the standby: "
         << report["arbitration"]["served_by_standby"] << ")";
   }
-  // The 100 periods after the switch, against the laws' level. (The event's own 500-period ratio
-  // is printed: on joint 4 it also holds the friction breakaway of the joint DSC left stuck, a coin
-  // flip against FADSC's own breakaways in its settled window; docs/deployment.md.)
+  // The 100 periods after the switch, against the laws' level; then the event's own 500-period
+  // ratio, with joint 4's stick-slip allowance (the breakaway of the joint DSC left stuck is a
+  // stick-slip event of the size FADSC makes on its own; docs/deployment.md).
   const auto after = max_change(realtime, switch_period, switch_period + 100);
   for (std::size_t j = 0; j < 4; ++j) {
     EXPECT_LE(after[j], (*failover)["smoothness"]["level"][j].get<double>()) << "joint " << j + 1;
   }
   std::printf("[ bumpless ] %s: 500-period ratio %s\n", name.c_str(), (*failover)["smoothness"]["ratio"].dump().c_str());
+  expect_bumpless(*failover, name, joint4_outside_switches(realtime, report["arbitration"]["events"]));
   std::printf("[ bumpless ] %s: failover at %lld, served by standby %s, misses %s\n", name.c_str(),
               static_cast<long long>(switch_period), report["arbitration"]["served_by_standby"].dump().c_str(),
               report["deadline_misses"].dump().c_str());
@@ -184,11 +210,11 @@ TEST(Bumpless, RealtimeFailoverBesideStressNgIsBumpless) { failover_after_dsc("b
 
 // Realtime, the failover of the deterministic test below (the active DSC falls silent at period
 // 10000 for good, FADSC takes over): ratio <= 1 on joints 1-3. Joint 4, stuck in DSC's static
-// friction for 10 s, must break away once FADSC drives it, some 300 periods after the switch; the
-// law's reaction to that breakaway is as large as its own breakaways in its settled window, so
-// its 500-period ratio is a coin flip around 1 (0.61 in-process, up to 1.12 over a sweep of the
-// switch period; docs/deployment.md). Asserted for joint 4: the 100 periods after the switch
-// against the laws' level; the 500-period ratio is printed.
+// friction for 10 s, must break away once FADSC drives it, some 200 periods after the switch, and
+// then stick-slips as FADSC does on its own: every such event is a |dtau| of 45-60 N·m, so its
+// 500-period ratio compares two events of the same size (0.61 in-process, up to 1.12 over a sweep
+// of the switch period; docs/deployment.md). Asserted for joint 4: ratio <= 1 or no larger a
+// |dtau| than the run shows anywhere else, and the 100 periods after the switch within the level.
 void realtime_failover_after_10s(const std::string& name, int domain, bool beside_stress) {
   const std::string dir = fresh_dir(name);
   std::unique_ptr<Child> stress = beside_stress ? hog(dir) : nullptr;
@@ -201,9 +227,10 @@ void realtime_failover_after_10s(const std::string& name, int domain, bool besid
   const nlohmann::json* failover = failover_of(report);
   ASSERT_NE(failover, nullptr) << report["arbitration"].dump(1);
   const nlohmann::json& s = (*failover)["smoothness"];
-  for (std::size_t j = 0; j < 3; ++j) EXPECT_LE(s["ratio"][j].get<double>(), 1.0) << "joint " << j + 1 << s.dump(1);
+  const auto tau = trace_torques(dir + "/run/trace.csv");
+  expect_bumpless(*failover, name, joint4_outside_switches(tau, report["arbitration"]["events"]));
   const std::int64_t at = s["switch_period"].get<std::int64_t>();
-  EXPECT_LE(max_change(trace_torques(dir + "/run/trace.csv"), at, at + 100)[3], s["level"][3].get<double>())
+  EXPECT_LE(max_change(tau, at, at + 100)[3], s["level"][3].get<double>())
       << "joint 4, the 100 periods after the switch " << s.dump(1);
   std::printf("[ bumpless ] %s: ratio %s\n", name.c_str(), s["ratio"].dump().c_str());
 }
