@@ -68,8 +68,8 @@ std::array<double, 4> max_change(const std::vector<std::array<double, 4>>& tau, 
 // Every event's smoothness.ratio is at most 1 on every joint (null: a level of 0, not expected).
 // `joint4_run_level` >= 0: joint 4's stick-slip allowance (docs/deployment.md "Bumpless under real
 // timing"): its ratio may exceed 1 only if the largest |dtau| after the switch is no larger than
-// joint 4's largest |dtau| anywhere else in the run (a stick-slip event of the same size the laws
-// make on their own), and the test says so.
+// joint 4's largest |dtau| anywhere else in the run or in the run's laws applied alone (a
+// stick-slip event of the size the laws make on their own), and the test says so.
 void expect_bumpless(const nlohmann::json& event, const std::string& what, double joint4_run_level = -1.0) {
   const nlohmann::json& s = event["smoothness"];
   ASSERT_TRUE(s.is_object() && s.contains("ratio")) << what << ": not measured\n" << event.dump(1);
@@ -85,6 +85,15 @@ void expect_bumpless(const nlohmann::json& event, const std::string& what, doubl
     EXPECT_LE(s["ratio"][j].get<double>(), 1.0) << what << " joint " << j + 1 << ": largest |dtau| " << after
                                                 << " against the laws' level " << s["level"][j] << "\n" << event.dump(1);
   }
+}
+
+// Joint 4's largest |dtau| over periods 1000 .. end of `kind` applied alone in-process for
+// `duration` seconds (its own stick-slip events, docs/deployment.md).
+double joint4_alone(const std::string& dir, const std::string& kind, const std::string& duration) {
+  Child in(inproc(dir + "/alone-" + kind, duration, {"--controller", kind}), dir + "/alone-" + kind + ".log");
+  EXPECT_EQ(in.wait(60), 0) << read_file(dir + "/alone-" + kind + ".log");
+  const auto tau = trace_torques(dir + "/alone-" + kind + "/trace.csv");
+  return max_change(tau, 1000, static_cast<std::int64_t>(tau.size()))[3];
 }
 
 // Joint 4's largest |dtau| over periods 1000 .. end, outside [S, S + 500) of every switch S.
@@ -138,7 +147,8 @@ void alternating_swaps(const std::string& name, int domain, bool beside_stress) 
   EXPECT_EQ(report["periods"], 25000);
   const nlohmann::json& events = report["arbitration"]["events"];
   ASSERT_EQ(events.size(), 8U) << report["arbitration"].dump(1);
-  const double joint4_own = joint4_outside_switches(trace_torques(dir + "/run/trace.csv"), events);
+  const double joint4_own = std::max({joint4_outside_switches(trace_torques(dir + "/run/trace.csv"), events),
+                                      joint4_alone(dir, "fadsc", "25"), joint4_alone(dir, "dsc", "25")});
   for (const auto& e : events) {
     EXPECT_EQ(e["kind"], "swap");
     expect_bumpless(e, "swap at period " + e["period"].dump(), joint4_own);
@@ -196,7 +206,8 @@ void failover_after_dsc(const std::string& name, int domain, bool beside_stress)
     EXPECT_LE(after[j], (*failover)["smoothness"]["level"][j].get<double>()) << "joint " << j + 1;
   }
   std::printf("[ bumpless ] %s: 500-period ratio %s\n", name.c_str(), (*failover)["smoothness"]["ratio"].dump().c_str());
-  expect_bumpless(*failover, name, joint4_outside_switches(realtime, report["arbitration"]["events"]));
+  expect_bumpless(*failover, name,
+                  std::max(joint4_outside_switches(realtime, report["arbitration"]["events"]), joint4_alone(dir, "fadsc", "15")));
   std::printf("[ bumpless ] %s: failover at %lld, served by standby %s, misses %s\n", name.c_str(),
               static_cast<long long>(switch_period), report["arbitration"]["served_by_standby"].dump().c_str(),
               report["deadline_misses"].dump().c_str());
@@ -228,7 +239,8 @@ void realtime_failover_after_10s(const std::string& name, int domain, bool besid
   ASSERT_NE(failover, nullptr) << report["arbitration"].dump(1);
   const nlohmann::json& s = (*failover)["smoothness"];
   const auto tau = trace_torques(dir + "/run/trace.csv");
-  expect_bumpless(*failover, name, joint4_outside_switches(tau, report["arbitration"]["events"]));
+  expect_bumpless(*failover, name,
+                  std::max(joint4_outside_switches(tau, report["arbitration"]["events"]), joint4_alone(dir, "fadsc", "15")));
   const std::int64_t at = s["switch_period"].get<std::int64_t>();
   EXPECT_LE(max_change(tau, at, at + 100)[3], s["level"][3].get<double>())
       << "joint 4, the 100 periods after the switch " << s.dump(1);

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -27,6 +28,7 @@ class Child {
  public:
   // stdout+stderr to `log`.
   Child(const std::vector<std::string>& argv, const std::string& log, bool with_profiles = true) {
+    std::fflush(nullptr);  // the child's freopen would otherwise write the parent's buffered output again
     pid_ = ::fork();
     if (pid_ == 0) {
       ::setpgid(0, 0);
