@@ -81,6 +81,7 @@ class Rogue : public DataReaderListener {
     command_.controller_id(id);
     for (int j = 0; j < 4; ++j) command_.torque()[j] = torque;
     command_.adaptive_weight_norm(0.0);
+    command_.compute_time_ns(-1);  // not measured (the IDL's -1)
     writer_->write(&command_);
   }
 

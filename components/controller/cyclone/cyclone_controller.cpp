@@ -138,13 +138,16 @@ void CycloneControllerNode::on_reference(const scara_msg_JointReference& referen
 void CycloneControllerNode::answer_locked(const scara_msg_JointState& state, const JointReference& reference) {
   const auto k = static_cast<std::int64_t>(state.seq);
   const double t = static_cast<double>(k) * period_s_;  // t_k = k T, as in the in-process loop
+  const std::int64_t compute_start_ns = dds::monotonic_ns();
   tracking_.applied(*controller_, k - 1, applied_torque_of(state));  // tracking mode, as the Fast DDS node
   const JointVector torque = controller_->update(t, from_msg(state), reference);
+  const std::int64_t compute_end_ns = dds::monotonic_ns();
   tracking_.answered(k, torque);
   ++updates_;
   // The command's seq is this controller's count of written commands: filled in when written.
   to_msg(torque, state, commands_sent_, options_.controller_id, controller_->adaptive_weight_norm(),
-         dds::monotonic_ns(), command_msg_);
+         compute_end_ns, command_msg_);
+  command_msg_.compute_time_ns = compute_end_ns - compute_start_ns;  // measured, as the Fast DDS node does
   pairing_.answered(k);
   if (writing_) write_command_locked();
 }

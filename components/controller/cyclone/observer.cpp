@@ -5,6 +5,7 @@
 #include <cmath>
 #include <thread>
 
+#include "scara/controller/control_laws.hpp"
 #include "scara/dds/clock.hpp"
 #include "scara/dds/signals.hpp"
 
@@ -233,9 +234,10 @@ void Observer::on_sample(const scara_msg_ControllerStatus& s, dds_instance_handl
   if (!std::isfinite(s.adaptive_weight_norm)) {
     problem_locked(stream, true, "controller_status: adaptive_weight_norm not finite");
   }
-  if (s.kind != 1 && s.kind != 2) {
+  if (find_control_law(static_cast<std::int32_t>(s.kind)) == nullptr) {  // the registry's wire codes
     problem_locked(stream, false, "controller_status seq " + std::to_string(s.seq) + ": kind " +
-                                      std::to_string(s.kind) + " is neither 1 (dsc) nor 2 (fadsc)");
+                                      std::to_string(s.kind) + " is not a registered control law (" +
+                                      control_law_list() + ")");
   }
   if (s.commands_sent > s.states_received + 1) {
     problem_locked(stream, false, "controller_status seq " + std::to_string(s.seq) + ": more commands (" +

@@ -27,8 +27,8 @@ JointVector torque_of(const msg::TorqueCommand& command) noexcept {
 }
 
 std::int64_t compute_time_of(const msg::TorqueCommand& command) noexcept {
-  // 0 from a writer that does not measure (an older controller, a test's rogue): not a measurement.
-  return command.compute_time_ns() > 0 ? command.compute_time_ns() : -1;
+  // The IDL's -1 (or any negative value) means "not measured"; both controllers measure.
+  return command.compute_time_ns() >= 0 ? command.compute_time_ns() : -1;
 }
 
 PlantFigures from_msg(const msg::Metrics& m) noexcept {
