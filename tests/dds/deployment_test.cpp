@@ -12,15 +12,6 @@
 namespace scara::test {
 namespace {
 
-bool wait_for_text(const std::string& path, const std::string& text, double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (read_file(path).find(text) != std::string::npos) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
 // The plant's live status (DDS-free), or null while it has not been written.
 nlohmann::json live_plant(const std::string& dir) {
   try {

@@ -23,14 +23,6 @@ std::int64_t monotonic_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
-bool wait_for_text(const std::string& path, const std::string& text, double timeout_s) {
-  for (int i = 0; i < static_cast<int>(timeout_s * 100); ++i) {
-    if (read_file(path).find(text) != std::string::npos) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
 // The monitor's status.json period (-1 while none).
 std::int64_t status_period(const std::string& dir) {
   try {

@@ -106,6 +106,17 @@ inline std::string read_file(const std::string& path) {
 
 inline nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(read_file(path)); }
 
+// Waits until the file at `path` contains `text` (false after `timeout_s`). The one copy for every
+// test folder (dds, fault, interop).
+inline bool wait_for_text(const std::string& path, const std::string& text, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (read_file(path).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
 inline std::string fresh_dir(const std::string& name) {
   const std::string dir = kBuild + "/test-runs/" + name;
   std::string command = "rm -rf '" + dir + "' && mkdir -p '" + dir + "'";

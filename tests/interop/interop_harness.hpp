@@ -81,14 +81,7 @@ inline std::vector<std::string> with_cyclone_uri(const std::optional<std::string
 inline std::string fresh_dir(const std::string& name) { return test::fresh_dir("interop-" + name); }
 
 // Polls `path` until it contains `text`, or timeout_s passes.
-inline bool wait_for_text(const std::string& path, const std::string& text, double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (read_file(path).find(text) != std::string::npos) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return false;
-}
+using test::wait_for_text;
 
 inline std::string node(const std::string& name) {
   return kBuild + "/components/" + name + "/node/scara_" + name;
