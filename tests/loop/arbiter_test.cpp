@@ -405,6 +405,27 @@ TEST(Arbiter, EverySwapAndFailoverCarriesTheBumplessFiguresAroundItsSwitch) {
   EXPECT_DOUBLE_EQ(failover.level_max_before(0), 0.5) << "[1600, 2600): the jump at 1100 is older";
 }
 
+// A late answer is counted by who was active in its period, not by who is active when it arrives:
+// the active's answer to k arriving after the failover that k's close decided is still late, as it
+// is when it arrives before that close (the two orders a lockstep run can see).
+TEST(Arbiter, ALateAnswerIsCountedByWhoWasActiveInItsPeriod) {
+  for (const bool after_failover : {false, true}) {
+    Arbiter arbiter(params(1, 2));
+    ramp(arbiter, 0, 10, 0.0, 0.0, 0.0);
+    arbiter.open_period(10, 0);
+    arbiter.offer({2, 10, tau(0.0), 0});
+    arbiter.applied(arbiter.close_period().torque);  // 1 silent at 10
+    arbiter.open_period(11, 0);
+    if (!after_failover) EXPECT_EQ(arbiter.offer({1, 10, tau(0.0), 0}), Verdict::kLate);
+    arbiter.offer({2, 11, tau(0.0), 0});
+    arbiter.applied(arbiter.close_period().torque);  // 1 silent at 11: failover to 2 from 12
+    EXPECT_EQ(arbiter.active(), 2);
+    if (after_failover) EXPECT_EQ(arbiter.offer({1, 10, tau(0.0), 0}), Verdict::kLate);
+    EXPECT_EQ(arbiter.rejections().late, 1U) << (after_failover ? "after" : "before") << " the failover";
+    EXPECT_EQ(arbiter.rejections().stale, 0U);
+  }
+}
+
 TEST(Arbiter, ASilenceThatEndsWithoutAFailoverRecordsNoEvent) {
   Arbiter arbiter(params(1, 5));
   ramp(arbiter, 0, 100, 0.0, 1.0, 100.0);

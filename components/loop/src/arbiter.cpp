@@ -79,6 +79,7 @@ void Arbiter::reset() noexcept {
   last_miss_period_ = longest_gap_end_ = -1;
   served_by_standby_ = promotion_requests_ = 0;
   windows_ = {};
+  active_of_period_.fill(-1);
   fallback_started_now_ = false;
   fallback_window_ = -1;
   slewing_ = false;
@@ -169,6 +170,7 @@ bool Arbiter::open_period(std::int64_t period, std::int64_t state_send_ns) noexc
     silent_misses_ = 0;
   }
   if (requested_ >= 0 && requested_ == active_) requested_ = -1;
+  active_of_period_[static_cast<std::size_t>(period % kActiveHistory)] = active_;
   return swapped_now_;
 }
 
@@ -184,9 +186,11 @@ Verdict Arbiter::offer(const Answer& answer) noexcept {
   const bool is_active = answer.controller_id == active_;
   const auto seq = static_cast<std::int64_t>(answer.state_seq);
   if (open_ < 0 || seq != open_ || slot.answered_period == open_) {
-    // The active's first answer to a period already closed is late; anything else is stale
-    // (old, duplicate, or for a period not yet opened).
-    if (seq < open_ && slot.answered_period < seq && is_active) {
+    // The first answer to a period already closed from the controller that was active in that
+    // period is late; anything else is stale (old, duplicate, or for a period not yet opened).
+    // "Active in that period", not "active now": whether such an answer arrives before or after a
+    // failover at the next close must not change how it is counted (lockstep equals in-process).
+    if (seq < open_ && slot.answered_period < seq && was_active(answer.controller_id, seq)) {
       ++rejected_.late;
       return Verdict::kLate;
     }
@@ -207,6 +211,11 @@ Verdict Arbiter::offer(const Answer& answer) noexcept {
     return Verdict::kLate;
   }
   return Verdict::kAccepted;
+}
+
+bool Arbiter::was_active(std::int32_t controller_id, std::int64_t period) const noexcept {
+  if (period < 0 || open_ - period >= kActiveHistory) return controller_id == active_;  // too old to know: now
+  return active_of_period_[static_cast<std::size_t>(period % kActiveHistory)] == controller_id;
 }
 
 int Arbiter::serving_index(int active_index) const noexcept {

@@ -47,9 +47,10 @@
 /// Rejections (each counted): an id not in the accepted list (unknown), a non-finite torque, a
 /// finite one with some |τ_j| > torque_bound (out of range), an answer to a period other than the
 /// open one or a second answer to it (stale), the active's first answer to a period already
-/// closed (late). A standby is eligible once it has given standby_eligible_after accepted answers
-/// (its filters have settled); one demoted by a failover must give that many more first, so a
-/// stalled controller that resumes does not take control straight back.
+/// closed (late; the active of that period, not of the arrival). A standby is eligible once it
+/// has given standby_eligible_after accepted answers (its filters have settled); one demoted by a
+/// failover must give that many more first, so a stalled controller that resumes does not take
+/// control straight back.
 
 #include <array>
 #include <cstdint>
@@ -226,7 +227,9 @@ class Arbiter {
   void advance_windows(std::int64_t period, const JointVector& change) noexcept;
   void close_window(int w, std::int64_t settled_samples) noexcept;
   JointVector slew_limited(const JointVector& torque, bool& clipped) noexcept;
-  int serving_index(int active_index) const noexcept;  // whose answer to the open period applies; −1: none
+  int serving_index(int active_index) const noexcept;
+  bool was_active(std::int32_t controller_id, std::int64_t period) const noexcept;  // the active of that period
+  static constexpr std::int64_t kActiveHistory = 16;  // periods whose active the arbiter remembers  // whose answer to the open period applies; −1: none
   void shape_torque(const JointVector& answer, PeriodDecision& decision) noexcept;  // blend or slew limit
 
   struct Window {  // one switch's bumpless figures being measured
@@ -270,6 +273,7 @@ class Arbiter {
   std::uint64_t served_by_standby_ = 0, promotion_requests_ = 0;
 
   std::array<Window, kMaxOpenWindows> windows_{};
+  std::array<std::int32_t, kActiveHistory> active_of_period_{};  // the active of period k at [k % 16]
   bool fallback_started_now_ = false;   // this period is the first standby-served one of a silence
   std::int64_t fallback_window_ = -1;   // start of the open window of the current fallback (−1: none)
   bool slewing_ = false;                // the fallback slew limit is engaged
