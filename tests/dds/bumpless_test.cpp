@@ -19,14 +19,6 @@
 namespace scara::test {
 namespace {
 
-nlohmann::json live_plant(const std::string& dir) {
-  try {
-    return read_json(dir + "/live_plant.json");
-  } catch (const std::exception&) {
-    return nullptr;
-  }
-}
-
 // Waits until the plant has run `periods` periods (false on the timeout or when the run ended).
 bool wait_for_periods(const std::string& dir, std::int64_t periods, double timeout_s, Child& run) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);

@@ -12,15 +12,6 @@
 namespace scara::test {
 namespace {
 
-// The plant's live status (DDS-free), or null while it has not been written.
-nlohmann::json live_plant(const std::string& dir) {
-  try {
-    return read_json(dir + "/live_plant.json");
-  } catch (const std::exception&) {
-    return nullptr;
-  }
-}
-
 // Waits until the plant has run `periods` periods; returns the active controller id then.
 int wait_for_periods(const std::string& dir, std::int64_t periods, double timeout_s) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);

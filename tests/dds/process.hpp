@@ -106,6 +106,15 @@ inline std::string read_file(const std::string& path) {
 
 inline nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(read_file(path)); }
 
+// The plant's live status (DDS-free, RUN/live_plant.json), or null while it has not been written.
+inline nlohmann::json live_plant(const std::string& dir) {
+  try {
+    return read_json(dir + "/live_plant.json");
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
 // Waits until the file at `path` contains `text` (false after `timeout_s`). The one copy for every
 // test folder (dds, fault, interop).
 inline bool wait_for_text(const std::string& path, const std::string& text, double timeout_s) {
