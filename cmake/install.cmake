@@ -30,6 +30,7 @@ set(SCARA_EXPORTED_CORES
     scara_plant_core:components/plant
     scara_controller_core:components/controller
     scara_loop_core:components/loop
+    scara_period_core:components/loop
     scara_monitor_core:components/monitor
     scara_monitor_report:components/monitor
     scara_scenario:components/scenario

@@ -1,7 +1,7 @@
 add_library(scara_inproc_loop src/closed_loop.cpp)
 add_library(scara::inproc_loop ALIAS scara_inproc_loop)
 target_include_directories(scara_inproc_loop PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(scara_inproc_loop PUBLIC scara::plant_core scara::controller_core scara::trajgen_core scara::loop_core
+target_link_libraries(scara_inproc_loop PUBLIC scara::plant_core scara::controller_core scara::trajgen_core scara::period_core
                                         scara::monitor_core scara::scenario)
 scara_set_warnings(scara_inproc_loop)
 

@@ -7,3 +7,10 @@ add_library(scara::loop_core ALIAS scara_loop_core)
 target_include_directories(scara_loop_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(scara_loop_core PUBLIC scara::common)
 scara_set_warnings(scara_loop_core)
+
+# The period written once (loop/period_core.hpp): the cores above over the plant core. The
+# in-process loop and the plant node are its two drivers.
+add_library(scara_period_core src/period_core.cpp)
+add_library(scara::period_core ALIAS scara_period_core)
+target_link_libraries(scara_period_core PUBLIC scara::loop_core scara::plant_core)
+scara_set_warnings(scara_period_core)

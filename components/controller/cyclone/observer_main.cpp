@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "observer.hpp"
+#include "scara/common/atomic_file.hpp"
 #include "scara/dds/clock.hpp"
 #include "scara/dds/signals.hpp"
 #include "scara/scenario/scenario.hpp"
@@ -74,17 +75,7 @@ int main(int argc, char** argv) {
       summary = observer.summary();
     }
     const std::string text = summary.dump(2);
-    if (!out_path.empty()) {
-      const std::string temporary = out_path + ".tmp";
-      {
-        std::ofstream out(temporary, std::ios::trunc);
-        out << text << '\n';
-        if (!out) throw std::runtime_error("--out: cannot write '" + temporary + "'");
-      }
-      if (std::rename(temporary.c_str(), out_path.c_str()) != 0) {
-        throw std::runtime_error("--out: cannot move the summary into place at '" + out_path + "'");
-      }
-    }
+    if (!out_path.empty()) scara::write_file_atomically(out_path, text + "\n", "--out summary");
     spdlog::info("scara_cyclone_observer: ok {}, every topic {}, gaps {}, out of order {}, non-finite {}, "
                  "implausible {}", summary["ok"].get<bool>(), summary["every_topic_seen"].get<bool>(),
                  summary["gaps"].get<std::uint64_t>(), summary["out_of_order"].get<std::uint64_t>(),

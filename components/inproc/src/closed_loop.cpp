@@ -10,57 +10,55 @@
 
 namespace scara {
 
-void apply_brakes(ScaraPlant& plant, loop::CommandMode mode) noexcept {
-  const bool closed = mode == loop::CommandMode::kStopped || mode == loop::CommandMode::kWaiting;
-  if (closed && !plant.braked()) plant.engage_brakes();
-  if (!closed && plant.braked()) plant.release_brakes();
+namespace {
+
+loop::PeriodParameters period_parameters(std::span<const LoopController> controllers, const LoopDecisions& decisions,
+                                         double period_s) {
+  loop::PeriodParameters p{decisions.arbiter, decisions.command_loss, decisions.faults, {}, period_s};
+  for (const LoopController& c : controllers) {
+    if (c.promote_at >= 0) p.promotions.push_back({c.promote_at, c.id});
+  }
+  return p;
 }
 
-std::int64_t period_count(double duration_s, double period_s) {
-  return static_cast<std::int64_t>(std::llround(duration_s / period_s));
-}
+}  // namespace
 
 LoopResult run_closed_loop(ScaraPlant& plant, std::span<const LoopController> controllers,
                            const LoopDecisions& decisions, const TrajectoryGenerator& trajectory,
                            const JointState& initial_state, double period_s, std::int64_t periods,
                            const std::function<void(const LoopSample&)>& observer) {
   if (controllers.empty()) throw std::invalid_argument("the loop needs at least one controller");
-  loop::Arbiter arbiter(decisions.arbiter);
-  loop::CommandLossPolicy command_loss(decisions.command_loss);
+  loop::PeriodCore core(plant, period_parameters(controllers, decisions, period_s));
   for (const LoopController& c : controllers) {
     if (c.controller == nullptr) throw std::invalid_argument("controller id " + std::to_string(c.id) + ": missing");
-    if (!arbiter.accepts(c.id)) {
+    if (!core.arbiter().accepts(c.id)) {
       throw std::invalid_argument("controller id " + std::to_string(c.id) + " is not an accepted controller id");
     }
     c.controller->reset();
   }
-  const loop::FaultSchedule& faults = decisions.faults;
+  const loop::FaultSchedule& faults = core.faults();
   // Per controller: its last answer (tracking mode) and an answer held back by a late fault.
   std::vector<TrackingMemory> memory(controllers.size());
   std::vector<loop::Answer> held(controllers.size());
   std::vector<char> holding(controllers.size(), 0);
-  JointVector previous_applied = JointVector::Zero();  // the torque applied over k − 1
   LoopResult result;
-  plant.reset(initial_state);
+  core.reset(initial_state);
   for (std::int64_t k = 0; k < periods; ++k) {
     const double t = static_cast<double>(k) * period_s;
-    const JointState& state = plant.state();
+    const JointState& state = core.state();
     const JointReference reference = trajectory.sample(t);
-    for (const LoopController& c : controllers) {
-      if (c.promote_at == k) arbiter.request_promotion(c.id);
-    }
-    arbiter.open_period(k, 0);
+    core.open(k, 0);
     // Answers held back by a late fault arrive now, after their period closed (as the plant
     // receives them over DDS: the controller sends one when the next state reaches it).
     for (std::size_t i = 0; i < controllers.size(); ++i) {
-      if (holding[i]) arbiter.offer(held[i]);
+      if (holding[i]) core.offer(held[i]);
       holding[i] = 0;
     }
     for (std::size_t i = 0; i < controllers.size(); ++i) {
       const LoopController& c = controllers[i];
       if (k < c.first_period || !faults.runs(c.id, k)) continue;
       // Tracking mode: the law is told what was applied over k − 1 if that was not its answer.
-      memory[i].applied(*c.controller, k - 1, previous_applied);
+      memory[i].applied(*c.controller, k - 1, core.last_applied());
       loop::Answer answer{c.id, static_cast<std::uint64_t>(k), c.controller->update(t, state, reference), 0,
                           c.controller->adaptive_weight_norm()};
       memory[i].answered(k, answer.torque);
@@ -70,31 +68,23 @@ LoopResult run_closed_loop(ScaraPlant& plant, std::span<const LoopController> co
         holding[i] = 1;
         continue;
       }
-      arbiter.offer(answer);
+      core.offer(answer);
     }
-    const loop::PeriodDecision decision = arbiter.close_period();
-    const loop::CommandLossPolicy::Output applied =
-        command_loss.on_period(k, decision.controller_id >= 0 ? &decision.torque : nullptr);
-    arbiter.applied(applied.torque);
-    previous_applied = applied.torque;
-    if (applied.mode == loop::CommandMode::kApplied) result.adaptive_weight_norm = decision.adaptive_weight_norm;
-    result.metrics.add(state.position - reference.position, period_s);
-    result.effort.add(applied.torque, period_s);
+    const loop::PeriodOutcome& o = core.close();
+    if (o.applied.mode == loop::CommandMode::kApplied) result.adaptive_weight_norm = o.decision.adaptive_weight_norm;
+    result.metrics.add(o.state.position - reference.position, period_s);
+    result.effort.add(o.applied.torque, period_s);
     result.periods = k + 1;
     if (observer) {
-      observer(LoopSample{k, t, &state, &reference, &applied.torque,
-                          applied.mode == loop::CommandMode::kApplied ? decision.controller_id : -1, applied.mode});
+      observer(LoopSample{k, t, &o.state, &reference, &o.applied.torque, o.applied_controller_id(), o.applied.mode});
     }
-    apply_brakes(plant, applied.mode);
-    plant.step(applied.torque, period_s);
-    if (plant.diverged()) {
+    if (o.diverged) {
       result.diverged = true;
       result.diverged_at_s = t + period_s;
       break;
     }
   }
-  arbiter.finish();
-  result.decisions = loop::record_of(arbiter, command_loss);
+  result.decisions = core.finish();
   return result;
 }
 

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "scara/common/nearest_rank.hpp"
+
 namespace scara::loop {
 
 void validate(const ArbiterParameters& p) {
@@ -375,7 +377,7 @@ void Arbiter::recent_level(std::int64_t n, JointVector& p99, JointVector& max) n
   p99.setZero();
   max.setZero();
   if (n <= 0) return;
-  const auto rank = static_cast<std::int64_t>(std::ceil(0.99 * static_cast<double>(n)));
+  const auto rank = static_cast<std::int64_t>(nearest_rank(0.99, static_cast<std::uint64_t>(n)));
   for (int j = 0; j < kJointCount; ++j) {
     for (std::int64_t i = 0; i < n; ++i) {
       const std::int64_t at = (change_count_ - 1 - i) % kTorqueHistory;

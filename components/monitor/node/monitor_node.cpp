@@ -132,12 +132,13 @@ void MonitorNode::write_live_locked() {
                                {"sim_time_s", static_cast<double>(next_row_) * period_s_},
                                {"tracking_error_max", last_error_},
                                {"active_controller", active_for_locked(next_row_ > 0 ? next_row_ - 1 : 0)}};
-  const std::string path = options_.out_dir + "/live_monitor.json";
-  {
-    std::ofstream out(path + ".tmp");
-    out << live.dump() << "\n";
+  try {
+    write_file_atomically(options_.out_dir + "/live_monitor.json", live.dump() + "\n", "live status");
+  } catch (const std::exception& error) {
+    // The monitor keeps recording without its live file; said once, not four times a second.
+    if (!live_write_failed_) spdlog::warn("scara_monitor: {} (recording goes on; later failures are not logged)", error.what());
+    live_write_failed_ = true;
   }
-  std::rename((path + ".tmp").c_str(), path.c_str());
 }
 
 MonitorNode::~MonitorNode() { participant_.reset(); }

@@ -160,6 +160,7 @@ class MonitorNode {
   std::vector<std::pair<std::uint64_t, std::int32_t>> arbitration_;  // (since_period, active id), in order
   double last_error_ = 0.0;  // max_j |q_j - q_dj| of the newest recorded row
   std::int64_t last_live_ns_ = 0;
+  bool live_write_failed_ = false;  // live_monitor.json could not be written (warned once)
   // Trace write failure (disk full, read-only, ...): the first error, and which periods never
   // reached the file. pending_periods_ holds the periods of the rows handed to the writer but not
   // yet on disk (at most one flush block, preallocated).

@@ -146,42 +146,10 @@ nlohmann::json make_report(const RunDescription& run, const TrackingMetrics& met
           {"periods", periods},          {"joints", joints}};
 }
 
-namespace {
-// Writes `text` to `temporary` with write(2) and renames it to `path`. On any error the temporary
-// file is removed (no partial file is left behind) and the message names the file and the errno
-// text (e.g. "No space left on device", "Read-only file system").
-void write_then_rename(const std::string& what, const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write " + what + "'" + temporary + "': " + std::strerror(errno));
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const std::string reason = std::strerror(errno);
-      ::close(fd);
-      ::unlink(temporary.c_str());
-      throw std::runtime_error("cannot write " + what + "'" + temporary + "': " + reason);
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  if (::close(fd) != 0) {
-    const std::string reason = std::strerror(errno);
-    ::unlink(temporary.c_str());
-    throw std::runtime_error("cannot write " + what + "'" + temporary + "': " + reason);
-  }
-  if (::rename(temporary.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    ::unlink(temporary.c_str());
-    throw std::runtime_error("cannot move " + what + "'" + temporary + "' to '" + path + "': " + reason);
-  }
-}
-}  // namespace
 
 void write_report(const std::string& path, const nlohmann::json& report) {
   // 17 significant digits so that a report read back reproduces every double exactly.
-  write_then_rename("report ", path, report.dump(2) + "\n");
+  write_file_atomically(path, report.dump(2) + "\n", "report");
 }
 
 namespace {
@@ -258,7 +226,6 @@ std::vector<TraceRow> read_trace(const std::string& path) {
   return rows;
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) { write_then_rename("", path, text); }
 
 nlohmann::json percentiles_us(const LatencyHistogram& h) {
   const auto us = [](std::int64_t ns) { return static_cast<double>(ns) / 1e3; };

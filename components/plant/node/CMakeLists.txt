@@ -1,7 +1,7 @@
 # scara_plant: thin DDS node around scara::plant_core.
 add_library(scara_plant_node plant_node.cpp conversions.cpp)
 target_include_directories(scara_plant_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(scara_plant_node PUBLIC scara::plant_core scara::scenario scara::inproc_loop scara::dds_common
+target_link_libraries(scara_plant_node PUBLIC scara::period_core scara::scenario scara::dds_common
                                               scara::msgs_fastdds)
 scara_set_warnings(scara_plant_node)
 

@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "plant_node.hpp"
+#include "scara/common/atomic_file.hpp"
 #include "scara/dds/node_main.hpp"
 #include "scara/dds/realtime.hpp"
 #include "scara/dds/signals.hpp"
@@ -32,7 +33,7 @@ std::string event_json(const ArbitrationEvent& e, double period_s) {
 }
 
 // The DDS-free live status of the plant (docs/deployment.md): written by a thread of its own,
-// never by the loop; write to a temporary file and rename, so a reader never sees half a file.
+// never by the loop; written atomically (scara/common/atomic_file.hpp), so a reader never sees half a file.
 void write_status(const std::string& path, const scara::plant_node::LiveFigures& f, double period_s, bool final,
                   const std::string& extra) {
   if (path.empty()) return;
@@ -50,11 +51,12 @@ void write_status(const std::string& path, const scara::plant_node::LiveFigures&
       "\"served_by_standby\": {}, \"controllers_seen\": [{}], \"controller_states\": [{}], \"events\": [{}]{}}}\n",
       final ? "true" : "false", f.periods, f.sim_time_s, f.deadline_misses, f.active_id, f.served_by_standby, ids,
       states, events, extra);
-  const std::string tmp = path + ".tmp";
-  if (FILE* out = std::fopen(tmp.c_str(), "w")) {
-    std::fputs(text.c_str(), out);
-    std::fclose(out);
-    std::rename(tmp.c_str(), path.c_str());
+  try {
+    scara::write_file_atomically(path, text, "live status");
+  } catch (const std::exception& error) {
+    // The loop goes on without its status file; say so once, not once a second.
+    static std::atomic<bool> said{false};
+    if (!said.exchange(true)) spdlog::warn("scara_plant: {} (the run goes on; later failures are not logged)", error.what());
   }
 }
 

@@ -6,9 +6,9 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "conversions.hpp"
+#include "scara/common/nearest_rank.hpp"
 #include "scara/dds/clock.hpp"
 #include "scara/dds/signals.hpp"
-#include "scara/inproc/closed_loop.hpp"
 #include "scara/loop/release_schedule.hpp"
 #include "scara/scenario/factory.hpp"
 #include "scara_msgsPubSubTypes.h"
@@ -59,7 +59,7 @@ class PlantNode::PromotionListener : public DataReaderListener {
     while (reader->take_next_sample(&request_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       node_.promotion_requests_.fetch_add(1, std::memory_order_relaxed);
-      if (node_.arbiter_.accepts(request_.controller_id())) {  // the id list is read-only: safe here
+      if (node_.core_.arbiter().accepts(request_.controller_id())) {  // the id list is read-only: safe here
         node_.requested_active_.store(request_.controller_id(), std::memory_order_release);
       }
     }
@@ -74,12 +74,7 @@ LatencySummary summarize_latency(std::vector<std::int64_t>& samples) {
   LatencySummary summary;
   if (samples.empty()) return summary;
   std::sort(samples.begin(), samples.end());
-  const auto rank = [&](double q) {
-    const auto n = samples.size();
-    auto index = static_cast<std::size_t>(std::ceil(q * static_cast<double>(n)));
-    index = std::clamp<std::size_t>(index, 1, n);
-    return samples[index - 1];
-  };
+  const auto rank = [&](double q) { return samples[nearest_rank(q, samples.size()) - 1]; };
   summary.samples = samples.size();
   summary.p50_ns = rank(0.50);
   summary.p90_ns = rank(0.90);
@@ -112,8 +107,12 @@ Options resolved(Options options, const dds::DdsConfig& config, const Scenario& 
   return options;
 }
 
-loop::ArbiterParameters arbiter_parameters(const Options& options, const Scenario& scenario) {
-  return make_arbiter_parameters(scenario, options.accepted_controller_ids, options.initial_active_id);
+loop::PeriodParameters period_parameters(const Options& options, const Scenario& scenario) {
+  loop::PeriodParameters p{make_arbiter_parameters(scenario, options.accepted_controller_ids, options.initial_active_id),
+                           scenario.loop.command_loss, options.faults, {}, scenario.control_period_s};
+  // As the in-process loop's promote_at: asked before the period J + S opens.
+  for (const loop::ScheduledSwap& swap : options.scheduled_swaps) p.promotions.push_back({swap.promote_period, swap.controller_id});
+  return p;
 }
 
 }  // namespace
@@ -123,10 +122,9 @@ PlantNode::PlantNode(const Scenario& scenario, const dds::DdsConfig& config, Opt
       config_(config),
       options_(resolved(std::move(options), config, scenario)),
       plant_(scenario.plant),
-      arbiter_(arbiter_parameters(options_, scenario_)),
-      command_loss_(scenario_.loop.command_loss),
-      lockstep_wait_(arbiter_.parameters(), options_.launched_controller_ids),
-      periods_(period_count(options_.duration_s, scenario_.control_period_s)),
+      core_(plant_, period_parameters(options_, scenario_)),
+      lockstep_wait_(core_.arbiter().parameters(), options_.launched_controller_ids),
+      periods_(loop::period_count(options_.duration_s, scenario_.control_period_s)),
       realtime_(options_.clock == ClockMode::kRealtime) {
   latency_ns_.assign(static_cast<std::size_t>(periods_), -1);
   for (const loop::ScheduledSwap& swap : options_.scheduled_swaps) lockstep_wait_.join(swap.controller_id, swap.join_period);
@@ -150,7 +148,7 @@ PlantNode::PlantNode(const Scenario& scenario, const dds::DdsConfig& config, Opt
                                config_.promotion.reader_profile, promotion_listener_.get());
   arbitration_writer_ = p.writer(p.topic(config_.arbitration, TypeSupport(new msg::ArbitrationStatusPubSubType())),
                                  config_.arbitration.writer_profile);
-  live_active_.store(arbiter_.active());
+  live_active_.store(core_.arbiter().active());
 }
 
 PlantNode::~PlantNode() {
@@ -164,7 +162,7 @@ PlantNode::~PlantNode() {
 void PlantNode::on_command(const msg::TorqueCommand& command) noexcept {
   const loop::Answer answer{static_cast<std::int32_t>(command.controller_id()), command.state_seq(),
                             torque_of(command), dds::monotonic_ns(), command.adaptive_weight_norm()};
-  switch (loop::screen(arbiter_.parameters(), answer)) {
+  switch (loop::screen(core_.arbiter().parameters(), answer)) {
     case loop::Verdict::kUnknownController: rejected_unknown_.fetch_add(1, std::memory_order_relaxed); return;
     case loop::Verdict::kNonFinite: rejected_non_finite_.fetch_add(1, std::memory_order_relaxed); return;
     case loop::Verdict::kOutOfRange: rejected_out_of_range_.fetch_add(1, std::memory_order_relaxed); return;
@@ -186,7 +184,7 @@ void PlantNode::drain_answers() noexcept {
   std::uint64_t tail = ring_tail_.load(std::memory_order_relaxed);
   for (; tail < head; ++tail) {
     const loop::Answer& answer = ring_[tail % kRing];
-    arbiter_.offer(answer);
+    core_.offer(answer);
     lockstep_wait_.heard_from(answer.controller_id);
   }
   ring_tail_.store(tail, std::memory_order_release);
@@ -206,12 +204,13 @@ void PlantNode::publish_arbitration(std::int32_t active, std::int32_t previous, 
 }
 
 void PlantNode::copy_new_events() noexcept {
+  const loop::Arbiter& arbiter = core_.arbiter();
   std::uint32_t mask = 0;
-  const auto& ids = arbiter_.parameters().controller_ids;
-  for (std::size_t i = 0; i < ids.size(); ++i) mask |= arbiter_.registered(ids[i]) ? (1U << i) : 0U;
+  const auto& ids = arbiter.parameters().controller_ids;
+  for (std::size_t i = 0; i < ids.size(); ++i) mask |= arbiter.registered(ids[i]) ? (1U << i) : 0U;
   registered_mask_.store(mask, std::memory_order_relaxed);
-  for (int n = event_count_.load(std::memory_order_relaxed); n < arbiter_.event_count(); ++n) {
-    events_[static_cast<std::size_t>(n)] = arbiter_.event(n);
+  for (int n = event_count_.load(std::memory_order_relaxed); n < arbiter.event_count(); ++n) {
+    events_[static_cast<std::size_t>(n)] = arbiter.event(n);
     event_count_.store(n + 1, std::memory_order_release);
   }
 }
@@ -226,7 +225,7 @@ LiveFigures PlantNode::live() const {
   const int n = event_count_.load(std::memory_order_acquire);
   for (int i = 0; i < n; ++i) figures.events.push_back(events_[static_cast<std::size_t>(i)]);
   const std::uint32_t mask = registered_mask_.load(std::memory_order_relaxed);
-  const auto& ids = arbiter_.parameters().controller_ids;
+  const auto& ids = core_.arbiter().parameters().controller_ids;
   for (std::size_t i = 0; i < ids.size(); ++i) {
     if ((mask >> i) & 1U) {
       figures.controllers.push_back(ids[i]);
@@ -269,17 +268,18 @@ bool PlantNode::wait_for_monitor(std::uint64_t period) noexcept {
 // Realtime: until the active has answered or the deadline. Lockstep: until every expected
 // controller has answered (loop::LockstepWait); at the watchdog the missing ones count as dead.
 void PlantNode::wait_for_answers(std::int64_t deadline_ns, RunFigures& figures) noexcept {
+  const loop::Arbiter& arbiter = core_.arbiter();
   for (;;) {
     const std::uint32_t seen = wake_.load(std::memory_order_acquire);
     drain_answers();
     const std::int64_t now = dds::monotonic_ns();
     bool done = true;
     if (realtime_) {
-      done = arbiter_.answered(arbiter_.active()) || now >= deadline_ns;
+      done = arbiter.answered(arbiter.active()) || now >= deadline_ns;
     } else {
-      done = lockstep_wait_.complete(arbiter_, options_.faults);
+      done = lockstep_wait_.complete(arbiter, options_.faults);
       if (!done && now >= deadline_ns) {
-        lockstep_wait_.expire(arbiter_, options_.faults);
+        lockstep_wait_.expire(arbiter, options_.faults);
         ++figures.watchdog_expiries;
         figures.controller_silent = true;
         done = true;
@@ -293,18 +293,30 @@ void PlantNode::wait_for_answers(std::int64_t deadline_ns, RunFigures& figures) 
 }
 
 void PlantNode::publish_state(std::int64_t period, std::int64_t send_ns, std::int64_t wake_late_ns) noexcept {
-  to_msg(plant_.state(), static_cast<std::uint64_t>(period), plant_.state().time_s, send_ns, state_msg_);
-  set_timing(period > 0 ? latency_ns_[static_cast<std::size_t>(period - 1)] : -1, arbiter_.misses(), wake_late_ns,
-             state_msg_);
-  set_applied_torque(last_applied_, state_msg_);
+  to_msg(core_.state(), static_cast<std::uint64_t>(period), core_.state().time_s, send_ns, state_msg_);
+  set_timing(period > 0 ? latency_ns_[static_cast<std::size_t>(period - 1)] : -1, core_.arbiter().misses(),
+             wake_late_ns, state_msg_);
+  set_applied_torque(core_.last_applied(), state_msg_);
   state_writer_->write(&state_msg_);
 }
 
-void PlantNode::publish_decision(std::int64_t period, const loop::PeriodDecision& decision,
-                                 const loop::CommandLossPolicy::Output& applied) noexcept {
-  to_msg(period, static_cast<double>(period) * scenario_.control_period_s, dds::monotonic_ns(), decision, applied,
-         arbiter_.active(), decision_msg_);
+void PlantNode::publish_decision(const loop::PeriodOutcome& o) noexcept {
+  to_msg(o.period, o.time_s, dds::monotonic_ns(), o.decision, o.applied, o.active_after, decision_msg_);
   decision_writer_->write(&decision_msg_);
+}
+
+// For the status thread (live()): the arbiter's figures after the period closed.
+void PlantNode::publish_live() noexcept {
+  const loop::Arbiter& arbiter = core_.arbiter();
+  copy_new_events();
+  live_misses_.store(arbiter.misses(), std::memory_order_relaxed);
+  live_served_by_standby_.store(arbiter.served_by_standby(), std::memory_order_relaxed);
+  const auto& ids = arbiter.parameters().controller_ids;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    live_answers_[i].store(arbiter.answers(ids[i]), std::memory_order_relaxed);
+    live_flags_[i].store((arbiter.eligible(ids[i]) ? 1U : 0U) | (arbiter.demoted(ids[i]) ? 2U : 0U),
+                         std::memory_order_relaxed);
+  }
 }
 
 RunFigures PlantNode::run() {
@@ -315,11 +327,8 @@ RunFigures PlantNode::run() {
   const auto watchdog_ns = static_cast<std::int64_t>(options_.lockstep_timeout_s * 1e9);
   loop::RealtimeSchedule schedule(period_ns, static_cast<std::int64_t>(std::llround(options_.wake_early_s * 1e9)),
                                   options_.slip_after_periods, dds::monotonic_ns() + 2 * period_ns);
-  plant_.reset(scenario_.initial_state);
-  last_applied_.setZero();
-  arbiter_.reset();
-  command_loss_.reset();
-  publish_arbitration(arbiter_.active(), -1, 0, 0);
+  core_.reset(scenario_.initial_state);
+  publish_arbitration(core_.arbiter().active(), -1, 0, 0);
   const auto wake_early_ns = static_cast<std::int64_t>(std::llround(options_.wake_early_s * 1e9));
   // Every period's slack d_k - r_k = f·T (the same for every k, re-anchored or not).
   const std::int64_t slack_ns = schedule.deadline_ns(0, options_.deadline_fraction) - schedule.release_ns(0);
@@ -340,48 +349,28 @@ RunFigures PlantNode::run() {
     // eligibility, a pending promotion): offer them while k - 1 is the arbiter's period.
     drain_answers();
     const std::int32_t asked = requested_active_.exchange(-1, std::memory_order_acq_rel);
-    if (asked >= 0) arbiter_.request_promotion(asked);  // pending in the arbiter until it takes effect
-    for (const loop::ScheduledSwap& swap : options_.scheduled_swaps) {  // as the in-process loop's promote_at
-      if (swap.promote_period == k) arbiter_.request_promotion(swap.controller_id);
-    }
-    const std::int32_t before = arbiter_.active();
+    if (asked >= 0) core_.request_promotion(asked);  // pending in the arbiter until it takes effect
+    const std::int32_t before = core_.arbiter().active();
     const std::int64_t send_ns = dds::monotonic_ns();
-    if (arbiter_.open_period(k, send_ns)) publish_arbitration(arbiter_.active(), before, static_cast<std::uint64_t>(k), 1);
-    const std::int32_t opened_with = arbiter_.active();
+    if (core_.open(k, send_ns)) publish_arbitration(core_.arbiter().active(), before, static_cast<std::uint64_t>(k), 1);
     publish_state(k, send_ns, wake_late_ns);
     wait_for_answers(realtime_ ? schedule.deadline_ns(k, options_.deadline_fraction) : send_ns + watchdog_ns, figures);
     if (!realtime_ && dds::stop_requested()) {
       figures.interrupted = true;
       break;
     }
-    const loop::PeriodDecision decision = arbiter_.close_period();
-    if (decision.missed()) {  // loop/miss_cause.hpp: did the host or the loop lose k?
+    const loop::PeriodOutcome& o = core_.close();
+    if (o.decision.missed()) {  // loop/miss_cause.hpp: did the host or the loop lose k?
       figures.miss_causes.add(realtime_ ? loop::classify_miss(wake_late_ns, slack_ns) : loop::MissCause::kLoop);
     }
-    const loop::CommandLossPolicy::Output applied =
-        command_loss_.on_period(k, decision.controller_id >= 0 ? &decision.torque : nullptr);
-    arbiter_.applied(applied.torque);
-    last_applied_ = applied.torque;
-    if (decision.controller_id >= 0) latency_ns_[static_cast<std::size_t>(k)] = decision.received_ns - send_ns;
-    if (arbiter_.active() != opened_with) {
-      publish_arbitration(arbiter_.active(), opened_with, static_cast<std::uint64_t>(k + 1), 2);  // failover
-    }
-    publish_decision(k, decision, applied);
-    copy_new_events();
-    live_misses_.store(arbiter_.misses(), std::memory_order_relaxed);
-    live_served_by_standby_.store(arbiter_.served_by_standby(), std::memory_order_relaxed);
-    const auto& ids = arbiter_.parameters().controller_ids;
-    for (std::size_t i = 0; i < ids.size(); ++i) {
-      live_answers_[i].store(arbiter_.answers(ids[i]), std::memory_order_relaxed);
-      live_flags_[i].store((arbiter_.eligible(ids[i]) ? 1U : 0U) | (arbiter_.demoted(ids[i]) ? 2U : 0U),
-                           std::memory_order_relaxed);
-    }
-    apply_brakes(plant_, applied.mode);
-    plant_.step(applied.torque, period_s);
+    if (o.decision.controller_id >= 0) latency_ns_[static_cast<std::size_t>(k)] = o.decision.received_ns - send_ns;
+    if (o.failed_over()) publish_arbitration(o.active_after, o.opened_with, static_cast<std::uint64_t>(k + 1), 2);
+    publish_decision(o);
+    publish_live();
     figures.periods = static_cast<std::uint64_t>(k + 1);
     figures.sim_time_s = static_cast<double>(k + 1) * period_s;
     live_periods_.store(k + 1, std::memory_order_relaxed);
-    if (plant_.diverged()) {
+    if (o.diverged) {
       // Safe stop: no further torque is applied; the run ends here and says so.
       figures.diverged = true;
       figures.diverged_at_s = figures.sim_time_s;
@@ -397,9 +386,8 @@ RunFigures PlantNode::run() {
 
 void PlantNode::finish(RunFigures& figures) {
   drain_answers();
-  arbiter_.finish();
+  figures.decisions = core_.finish();
   copy_new_events();
-  figures.decisions = loop::record_of(arbiter_, command_loss_);
   figures.decisions.promotion_requests = promotion_requests_.load();  // every request the listener took
   // The listener screened these before they reached the arbiter; a full ring counts as stale.
   loop::RejectionCounts& rejected = figures.decisions.rejected;
@@ -409,7 +397,7 @@ void PlantNode::finish(RunFigures& figures) {
   rejected.stale += ring_overflows_.load();
   figures.plant_solver_fallbacks = static_cast<std::uint64_t>(plant_.fallback_steps());
   figures.torque_rate_limited_periods = static_cast<std::uint64_t>(plant_.rate_limited_periods());
-  if (command_loss_.stopped()) figures.safe_stop = true;
+  if (core_.command_loss().stopped()) figures.safe_stop = true;
   std::vector<std::int64_t> latencies;
   latencies.reserve(static_cast<std::size_t>(figures.periods));
   for (std::uint64_t k = 0; k < figures.periods; ++k) {

@@ -36,6 +36,7 @@
 #include "scara/loop/fault_schedule.hpp"
 #include "scara/loop/lockstep_wait.hpp"
 #include "scara/loop/miss_cause.hpp"
+#include "scara/loop/period_core.hpp"
 #include "scara/loop/swap_schedule.hpp"
 #include "scara/plant/plant.hpp"
 #include "scara/scenario/scenario.hpp"
@@ -141,8 +142,8 @@ class PlantNode {
   bool wait_for_monitor(std::uint64_t period) noexcept;            // lockstep flow control
   void wait_for_answers(std::int64_t deadline_ns, RunFigures& figures) noexcept;
   void publish_state(std::int64_t period, std::int64_t send_ns, std::int64_t wake_late_ns) noexcept;
-  void publish_decision(std::int64_t period, const loop::PeriodDecision& decision,
-                        const loop::CommandLossPolicy::Output& applied) noexcept;
+  void publish_decision(const loop::PeriodOutcome& outcome) noexcept;
+  void publish_live() noexcept;
   void publish_arbitration(std::int32_t active, std::int32_t previous, std::uint64_t since, int reason) noexcept;
   void copy_new_events() noexcept;
   void finish(RunFigures& figures);
@@ -150,9 +151,8 @@ class PlantNode {
   Scenario scenario_;
   dds::DdsConfig config_;
   Options options_;
-  ScaraPlant plant_;
-  loop::Arbiter arbiter_;
-  loop::CommandLossPolicy command_loss_;
+  ScaraPlant plant_;        // stepped only by core_
+  loop::PeriodCore core_;   // the period, as in-process (loop/period_core.hpp); this node moves its data
   loop::LockstepWait lockstep_wait_;
   std::int64_t periods_ = 0;
   bool realtime_ = false;
@@ -183,7 +183,6 @@ class PlantNode {
   std::vector<std::int64_t> latency_ns_;      // per period, -1 = no accepted command
 
   msg::JointState state_msg_;
-  JointVector last_applied_ = JointVector::Zero();  // the torque applied over the last period (state k carries it)
   msg::LoopDecision decision_msg_;
   msg::Metrics metrics_msg_;
   msg::ArbitrationStatus arbitration_msg_;

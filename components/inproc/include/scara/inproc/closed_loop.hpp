@@ -3,20 +3,21 @@
 /// function calls, no middleware. It defines the loop's semantics that the distributed lockstep
 /// mode reproduces to the last bit (faults, standbys and swaps included):
 ///
+/// It drives the one period core (scara/loop/period_core.hpp), as the plant node does:
+///
 ///   for k = 0 … N−1, t_k = k T:
 ///     state_k = plant state;  ref_k = x_1d(t_k)
-///     arbiter: open k (a pending promotion takes effect); answers to k − 1 held back by a late
-///         fault are offered now (they can only be counted late or stale)
+///     core.open(k) (a promotion scheduled for k is asked, a pending one takes effect); answers
+///         to k − 1 held back by a late fault are offered now (they can only be counted late or stale)
 ///     every controller i that has joined and runs at k (loop::FaultSchedule):
 ///         tracking mode: if i answered k − 1 and τ_{k−1} ≠ τ_i,k−1, controller_i.track(τ_{k−1})
 ///         (TrackingMemory; over DDS state k carries τ_{k−1})
 ///         τ_i,k = controller_i.update(t_k, state_k, ref_k)       (non-finite under a nan fault)
-///     arbiter: offer every τ_i,k in id order (not those held back by a late fault), close k
-///         → the applied answer or none (loop::Arbiter)
-///     command loss: applied, held, ramped or stopped → τ_k (loop::CommandLossPolicy)
-///     metrics += |q_k − q_d(t_k)|;  plant integrates over [t_k, t_k + T] holding τ_k.
+///     core.offer every τ_i,k in id order (not those held back by a late fault); core.close():
+///         the arbiter's answer or none, command loss → τ_k, brakes, the plant's step
+///     metrics += |q_k − q_d(t_k)|
 ///
-/// The same three cores decide in scara_plant; only the arrival of the answers differs.
+/// The same core decides in scara_plant; only the arrival of the answers differs.
 
 #include <cstdint>
 #include <functional>
@@ -29,6 +30,7 @@
 #include "scara/loop/command_loss.hpp"
 #include "scara/loop/decision_record.hpp"
 #include "scara/loop/fault_schedule.hpp"
+#include "scara/loop/period_core.hpp"
 #include "scara/monitor/tracking_metrics.hpp"
 #include "scara/plant/plant.hpp"
 #include "scara/scenario/scenario.hpp"
@@ -71,11 +73,9 @@ struct LoopResult {
   loop::DecisionRecord decisions;  ///< the same record scara_plant publishes
 };
 
-std::int64_t period_count(double duration_s, double period_s);
-
-/// The arm's brakes follow the command-loss mode: closed while waiting for the first command and
-/// once the stop has latched, open otherwise. Both loops call this before ScaraPlant::step.
-void apply_brakes(ScaraPlant& plant, loop::CommandMode mode) noexcept;
+/// The number of periods of a run, and the brakes' rule: both live with the period core.
+using loop::apply_brakes;
+using loop::period_count;
 
 /// N controllers, arbitrated, with faults. Throws std::invalid_argument on inconsistent input
 /// (no controller, an id the arbiter does not accept).

@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "scara/common/nearest_rank.hpp"
+
 namespace scara {
 
 class LatencyHistogram {
@@ -35,11 +37,11 @@ class LatencyHistogram {
   // Nearest-rank percentile, p in (0, 1]; 0 when empty.
   std::int64_t percentile_ns(double p) const noexcept {
     if (count_ == 0) return 0;
-    const auto rank = static_cast<std::uint64_t>(std::ceil(std::clamp(p, 0.0, 1.0) * static_cast<double>(count_)));
+    const std::uint64_t rank = nearest_rank(p, count_);
     std::uint64_t cumulative = 0;
     for (std::size_t i = 0; i + 1 < bins_.size(); ++i) {
       cumulative += bins_[i];
-      if (cumulative >= std::max<std::uint64_t>(rank, 1)) {
+      if (cumulative >= rank) {
         return std::min(static_cast<std::int64_t>(i + 1) * bin_width_ns_, max_ns_);
       }
     }

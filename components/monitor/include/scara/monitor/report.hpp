@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scara/common/atomic_file.hpp"  // write_file_atomically, for the report and its files
 #include "scara/common/types.hpp"
 #include "scara/loop/decision_record.hpp"
 #include "scara/monitor/latency_histogram.hpp"
@@ -67,8 +68,6 @@ nlohmann::json percentiles_us(const LatencyHistogram& histogram);
 void write_histogram_csv(const std::string& path, const LatencyHistogram& histogram);
 // deadline_misses.csv: "t,period,source", every stored event in period order.
 void write_misses_csv(const std::string& path, const MissTimeline& timeline);
-// Writes `text` to `path` atomically (temporary file, then rename); throws naming the path.
-void write_file_atomically(const std::string& path, const std::string& text);
 
 // A trace row read back.
 struct TraceRow {
