@@ -35,6 +35,7 @@ add_subdirectory(components/loop)
 add_subdirectory(components/monitor)
 add_subdirectory(components/scenario)
 add_subdirectory(components/inproc)
+add_subdirectory(components/node_runtime)  # vendor-neutral: the Fast DDS and the Cyclone nodes share it
 
 if(SCARA_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
   # Wire types, shared DDS plumbing, then one thin node per component (docs/dds.md).
@@ -46,8 +47,12 @@ if(SCARA_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
 endif()
 
 # Cyclone DDS side (docs/interop.md): built only where the CycloneDDS package is found.
-if(SCARA_BUILD_CYCLONE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/components/controller/cyclone/CMakeLists.txt)
-  add_subdirectory(components/controller/cyclone)
+if(SCARA_BUILD_CYCLONE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/components/cyclone/CMakeLists.txt)
+  add_subdirectory(components/cyclone)
+  if(TARGET scara_cyclone_support)  # Cyclone DDS and tinyxml2 were found
+    add_subdirectory(components/controller/cyclone)
+    add_subdirectory(components/observer)
+  endif()
 endif()
 
 if(SCARA_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)

@@ -29,6 +29,7 @@ set(SCARA_EXPORTED_CORES
     scara_trajgen_core:components/trajgen
     scara_plant_core:components/plant
     scara_controller_core:components/controller
+    scara_controller_runner:components/controller
     scara_loop_core:components/loop
     scara_period_core:components/loop
     scara_monitor_core:components/monitor

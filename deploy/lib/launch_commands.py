@@ -168,10 +168,12 @@ class NodeCommands:
 
     def controller(self, kind, controller_id, promote_after=0, join_at=None):
         a = self.args
-        if controller_id == self.d.ids[0] and a.controller_vendor == "cyclone":
-            return self.cyclone_controller(kind, controller_id)
-        command = [self.binary("controller"), *self.common, *self.discovery, "--kind", kind, "--id", str(controller_id),
-                   "--clock", a.clock, "--disturbance", a.disturbance, *self.overrides, *self.faults]
+        if a.controller_vendor == "cyclone" and (controller_id == self.d.ids[0] or join_at is not None):
+            command = self.cyclone_controller(kind, controller_id)
+        else:
+            command = [self.binary("controller"), *self.common, *self.discovery, "--kind", kind,
+                       "--id", str(controller_id), "--clock", a.clock, "--disturbance", a.disturbance,
+                       *self.overrides, *self.faults]
         if promote_after > 0:
             command += ["--promote-after", str(promote_after)]
         if join_at is not None:
@@ -179,12 +181,13 @@ class NodeCommands:
         return command
 
     def cyclone_controller(self, kind, controller_id):
-        """scara_cyclone_controller as the active controller: it waits for the plant's and the
+        """scara_cyclone_controller, the active or a --swap-at controller (the same runner core as
+        scara_controller, so the same --fault and --join-at): it waits for the plant's and the
         monitor's command readers (no clock option: it answers every state, docs/interop.md)."""
         a = self.args
         return [cyclone_controller_binary(self.d.build_dir), *self.common, *self.discovery, "--kind", kind,
                 "--id", str(controller_id), "--role", "active", "--expect-command-readers", "2",
-                "--disturbance", a.disturbance, *self.overrides]
+                "--disturbance", a.disturbance, *self.overrides, *self.faults]
 
     def monitor(self):
         a = self.args

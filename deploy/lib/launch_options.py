@@ -208,9 +208,9 @@ def check(parser, args, kinds):
     # The Cyclone controller has every registered law (the same registry), so --controller needs
     # no check of its own here.
     if args.controller_vendor == "cyclone":
-        if args.fault or args.swap_at or args.secure:
-            raise InputError("--controller-vendor cyclone: scara_cyclone_controller takes no --fault, --swap-at or "
-                             "--secure (docs/interop.md)")
+        if args.secure:
+            raise InputError("--controller-vendor cyclone: scara_cyclone_controller takes no --secure yet "
+                             "(DDS Security between Cyclone and Fast DDS is not built; docs/interop.md)")
     if args.settle is not None and args.settle < 1:
         raise InputError(f"--settle: must be >= 1, got {args.settle}")
     if args.domain is not None and not 0 <= args.domain <= 232:

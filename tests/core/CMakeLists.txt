@@ -15,3 +15,5 @@ scara_add_test(inproc_faults_test SOURCES inproc_faults_test.cpp LIBS scara::inp
 scara_add_test(state_reference_pairing_test SOURCES state_reference_pairing_test.cpp LIBS scara::controller_core)
 # Tracking mode of every law (docs/controllers.md "Tracking mode").
 scara_add_test(tracking_mode_test SOURCES tracking_mode_test.cpp allocation_counter.cpp LIBS scara::inproc_loop scara::scenario)
+scara_add_test(controller_runner_test SOURCES controller_runner_test.cpp allocation_counter.cpp
+               LIBS scara::controller_runner scara::inproc_loop scara::scenario)

@@ -16,3 +16,6 @@ if(SCARA_HAVE_ARBITRATION)  # issue 4's hot-swap topics in the IDL (components/c
   target_compile_definitions(interop_loop_test PRIVATE SCARA_HAVE_ARBITRATION=1)
 endif()
 add_dependencies(interop_config_test scara_cyclone_controller scara_cyclone_observer)
+# --fault and --swap-at with the Cyclone controller, lockstep against in-process (domains 216..218).
+scara_add_test(interop_faults_test SOURCES interop_faults_test.cpp LIBS nlohmann_json::nlohmann_json LABELS interop
+               TIMEOUT 600 DEPENDS scara_plant scara_trajgen scara_monitor scara_inproc scara_cyclone_controller)

@@ -87,7 +87,8 @@ inline std::string node(const std::string& name) {
   return kBuild + "/components/" + name + "/node/scara_" + name;
 }
 inline std::string cyclone(const std::string& name) {
-  return kBuild + "/components/controller/cyclone/scara_cyclone_" + name;
+  return kBuild + (name == "observer" ? "/components/observer/scara_cyclone_" : "/components/controller/cyclone/scara_cyclone_") +
+         name;
 }
 
 // One distributed run: Fast DDS plant, trajgen and monitor; one or two controllers (Fast DDS or

@@ -64,8 +64,12 @@ TEST(LockstepWait, TheFaultScheduleSaysWhoWillNotAnswer) {
   const FaultSchedule faults = FaultSchedule::parse({"silent:1@5+2", "nan:2@5+1", "drop-state@9+1"});
   arbiter.open_period(5, 0);
   EXPECT_FALSE(wait.expects(arbiter, faults, 1, 5));
-  EXPECT_FALSE(wait.expects(arbiter, faults, 2, 5)) << "a non-finite answer is rejected: not waited for";
-  EXPECT_TRUE(wait.complete(arbiter, faults));
+  EXPECT_TRUE(wait.expects(arbiter, faults, 2, 5)) << "a non-finite answer is sent: waited for, though rejected";
+  EXPECT_FALSE(wait.complete(arbiter, faults));
+  wait.non_finite_answer(2, 4);
+  EXPECT_FALSE(wait.complete(arbiter, faults)) << "a non-finite answer to an earlier period does not answer 5";
+  wait.non_finite_answer(2, 5);
+  EXPECT_TRUE(wait.complete(arbiter, faults)) << "the plant's screening rejected 2's nan answer to 5: it answered";
   EXPECT_TRUE(wait.expects(arbiter, faults, 2, 6));
   EXPECT_FALSE(wait.expects(arbiter, faults, 2, 9));
 }
@@ -83,6 +87,19 @@ TEST(LockstepWait, TheWatchdogMarksTheSilentDeadUntilTheyAreHeardFrom) {
   wait.heard_from(1);
   EXPECT_FALSE(wait.dead(1));
   EXPECT_FALSE(wait.complete(arbiter, none));
+}
+
+TEST(LockstepWait, ANonFiniteAnswerOutsideANanPeriodAnswersNothing) {
+  // A rogue writer may carry any accepted id: its nan must not close a period (DdsLoop.BadCommands...).
+  Arbiter arbiter(params());
+  LockstepWait wait(params(), {1});
+  const FaultSchedule none;
+  arbiter.open_period(0, 0);
+  wait.non_finite_answer(1, 0);
+  EXPECT_FALSE(wait.complete(arbiter, none));
+  wait.non_finite_answer(7, 0);  // an id the arbiter does not accept: ignored
+  arbiter.offer({1, 0, JointVector::Zero(), 0});
+  EXPECT_TRUE(wait.complete(arbiter, none));
 }
 
 TEST(LockstepWait, AnUnknownLaunchedIdIsRefusedNamingIt) {

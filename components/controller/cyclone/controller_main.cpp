@@ -1,6 +1,7 @@
 // scara_cyclone_controller: the DSC/FADSC tracking controller on Cyclone DDS, interoperating with
-// the Fast DDS plant, trajgen and monitor (docs/interop.md). Same options as scara_controller, plus
-// the standby role of the hot swap: --role standby, promoted by SIGUSR1.
+// the Fast DDS plant, trajgen and monitor (docs/interop.md). Same options as scara_controller
+// (--fault, --join-at, --promote-after), plus the ownership standby role: --role standby, promoted
+// by SIGUSR1.
 #include <chrono>
 #include <fstream>
 #include <string>
@@ -28,8 +29,8 @@ struct CycloneCli {
 
 void add_options(CLI::App& app, CycloneCli& o) {
   // The skeleton's shared options, less --clock (the controller answers whatever clock the plant
-  // keeps) and --fault (the Cyclone controller injects no faults; docs/interop.md).
-  scara::dds::add_common_options(app, o.common, {.clock = false, .disturbance = true, .faults = false});
+  // keeps); --fault as scara_controller's (the same runner core applies them).
+  scara::dds::add_common_options(app, o.common, {.clock = false, .disturbance = true, .faults = true});
   app.add_option("--qos-profiles", o.qos_profiles,
                  "the XML QoS profiles the topics config names (default: fastdds_profiles.xml beside it)")
       ->check(CLI::ExistingFile);
@@ -48,6 +49,10 @@ void add_options(CLI::App& app, CycloneCli& o) {
   app.add_option("--promoted-strength", o.promoted_strength,
                  "EXCLUSIVE ownership: strength after promotion (default: the starting strength + 1000)")
       ->check(CLI::Range(0, 2147483647));
+  app.add_option("--join-at", o.options.join_at_s,
+                 "a scripted swap's controller: answer states from period round(T / T_s) on, none before "
+                 "(docs/deployment.md; the plant requests the promotion)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--summary", o.summary_path, "write what this controller did as JSON here at exit");
   app.add_option("--promote-after", o.promote_after,
                  "hot swap by plant arbitration: once this many states are answered, ask the plant to make this "
@@ -81,6 +86,7 @@ int run_controller(CycloneCli& o) {
       o.qos_profiles.empty() ? scara::cyclone::default_profiles_path(o.common.dds_config) : o.qos_profiles);
   auto& options = o.options;
   options.domain = c.domain;
+  options.faults = c.faults;
   if (o.promote_after > 0 && !scara::cyclone_controller::promotion_requests_supported()) {
     throw std::invalid_argument(
         "--promote-after: needs the hot-swap topics of issue 4 (PromotionRequest in idl/scara_msgs.idl), "

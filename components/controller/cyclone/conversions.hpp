@@ -5,16 +5,16 @@
 #include <cstdint>
 
 #include "scara/common/types.hpp"
+#include "scara/controller/controller_runner.hpp"
 #include "scara_msgs.h"
 
 namespace scara::cyclone_controller {
 
-JointState from_msg(const scara_msg_JointState& in) noexcept;
-/// The torque the plant applied over the period before this state (tracking mode).
-JointVector applied_torque_of(const scara_msg_JointState& in) noexcept;
+/// State k as the runner takes it: q, q̇, the plant's time and stamp, and τ_{k−1} (tracking mode).
+StateSample from_msg(const scara_msg_JointState& in) noexcept;
 JointReference from_msg(const scara_msg_JointReference& in) noexcept;
-void to_msg(const JointVector& torque, const scara_msg_JointState& answered, std::uint64_t seq,
-            std::int32_t controller_id, double adaptive_weight_norm, std::int64_t send_time_ns,
+/// The TorqueCommand of `answer`, this writer's `seq`-th (its send time is set when written).
+void to_msg(const ControllerAnswer& answer, std::uint64_t seq, std::int32_t controller_id,
             scara_msg_TorqueCommand& out) noexcept;
 
 }  // namespace scara::cyclone_controller

@@ -1,11 +1,11 @@
 #pragma once
-// scara_cyclone_controller's node: the Fast DDS controller node (components/controller/node/)
-// on Cyclone DDS's C API, with the same topics, types, QoS profiles and pairing:
-// every JointState k is answered with τ_k = update(t_k = k T, state_k, reference_k) from the
-// same TrackingController core (scara::make_controller), paired by the same StateReferencePairing
-// core as the Fast DDS node (scara/controller/state_reference_pairing.hpp). The command
-// is computed and written inside the state listener (Cyclone's receive thread), guarded by one
-// mutex shared with the reference listener.
+// scara_cyclone_controller's node: the Cyclone DDS transport of the controller runner
+// (scara/controller/controller_runner.hpp), the same core as the Fast DDS controller node
+// (components/controller/node/), with the same topics, types and QoS profiles: every JointState k
+// is answered with τ_k = update(t_k = k T, state_k, reference_k), with the same faults (--fault),
+// join period (--join-at), tracking mode and status cadence. The command is computed and written
+// inside the state listener (Cyclone's receive thread), guarded by one mutex shared with the
+// reference listener.
 //
 // Hot swap by plant arbitration (issue 4 as built on the swap branch; docs/interop.md): every
 // controller answers every state with its own --id and the plant applies the active id's answers;
@@ -34,10 +34,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cyclone_dds.hpp"
-#include "scara/controller/state_reference_pairing.hpp"
+#include "scara/controller/controller_runner.hpp"
 #include "scara/controller/tracking_controller.hpp"
-#include "scara/controller/tracking_memory.hpp"
 #include "scara/dds/config.hpp"
+#include "scara/loop/fault_schedule.hpp"
 #include "scara/scenario/scenario.hpp"
 #include "scara_msgs.h"
 
@@ -55,6 +55,8 @@ struct Options {
   Role role = Role::kActive;
   std::optional<int> ownership_strength;  // default: the command writer profile's
   std::optional<int> promoted_strength;   // EXCLUSIVE ownership: the strength after promote()
+  loop::FaultSchedule faults;      // injected faults (the ones that concern this controller are applied)
+  double join_at_s = 0.0;          // a scripted swap's controller: answers states from period round(T / T_s) on
 };
 
 // Whether this build can ask the plant for promotion (issue 4's arbitration topics in the IDL).
@@ -89,9 +91,9 @@ class CycloneControllerNode {
 
   void on_state(const scara_msg_JointState& state);
   void on_reference(const scara_msg_JointReference& reference);
-  void answer_locked(const scara_msg_JointState& state, const JointReference& reference);
-  void write_command_locked();
-  void write_status_locked(double sim_time_s);
+  void write_locked(const ControllerRunner::Output& out);  // the runner's answers and status
+  void write_command_locked(const ControllerAnswer& answer);
+  void write_status_locked();
 
   Scenario scenario_;
   dds::DdsConfig config_;
@@ -103,14 +105,14 @@ class CycloneControllerNode {
   double period_s_;
 
   mutable std::mutex mutex_;  // guards everything below
-  StateReferencePairing<scara_msg_JointState> pairing_;  // the same pairing core as the Fast DDS node
-  TrackingMemory tracking_;                              // tracking mode, the same core as the Fast DDS node
+  ControllerRunner runner_;           // the same core as the Fast DDS node
+  ControllerAnswer last_answer_;      // the newest answer computed (promote() writes it if it went unwritten)
   std::int64_t last_written_ = -1;    // newest state whose command this controller wrote
   std::int64_t first_written_ = -1;
   bool writing_ = true;               // false: SHARED-ownership standby (computes, writes nothing)
   bool promoted_ = false;
   std::int64_t promoted_after_state_ = -1;
-  std::uint64_t updates_ = 0, commands_sent_ = 0, status_seq_ = 0;
+  std::uint64_t commands_sent_ = 0, status_seq_ = 0;  // commands written (TorqueCommand.seq)
   scara_msg_TorqueCommand command_msg_{};
   scara_msg_ControllerStatus status_msg_{};
 

@@ -1,7 +1,7 @@
 # scara_controller: thin DDS node around scara::controller_core.
 add_library(scara_controller_node controller_node.cpp conversions.cpp)
 target_include_directories(scara_controller_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(scara_controller_node PUBLIC scara::controller_core scara::scenario scara::dds_common
+target_link_libraries(scara_controller_node PUBLIC scara::controller_runner scara::scenario scara::dds_common
                                                    scara::msgs_fastdds)
 scara_set_warnings(scara_controller_node)
 

@@ -1,21 +1,14 @@
 #pragma once
-// scara_controller's node: answers every JointState k with a TorqueCommand computed by the
-// TrackingController core from state k and JointReference k (the same pairing as the in-process
-// loop: τ_k = update(t_k = k T, state_k, ref_k)).
+// scara_controller's node: the Fast DDS transport of the controller runner
+// (scara/controller/controller_runner.hpp), which decides everything a controller does with each
+// state and reference: the pairing of state k with reference k (τ_k = update(t_k = k T, state_k,
+// ref_k), as in-process), the injected faults (--fault: dropped states and references, silent,
+// nan, late), the join period of a scripted swap, tracking mode and the status cadence. The
+// Cyclone DDS controller is the same runner on Cyclone's C API.
 //
 // The command is computed and written inside the state reader's listener (no hand-off to another
-// thread: measured cheaper). The pairing of state k with reference k is the StateReferencePairing
-// core (shared with the Cyclone controller). The two listeners can run on different transport
-// threads, so the pairing is guarded by one mutex that is uncontended in practice.
-// Injected faults (--fault, scara/loop/fault_schedule.hpp): this node drops the states and the
-// references the schedule drops, does not run for periods its id is silent, and sends non-finite
-// torques for periods its id is nan, and holds back its answers to periods its id is late until
-// the next state arrives (the plant has closed the period by then): the same effect as in the
-// in-process loop.
-//
-// Tracking mode (scara/controller/tracking_memory.hpp): state k carries the torque the plant
-// applied over k − 1; if that was not this controller's answer to k − 1, the law is conditioned on
-// it before it answers k, as the in-process loop does.
+// thread: measured cheaper). The two listeners can run on different transport threads, so the
+// runner is guarded by one mutex that is uncontended in practice.
 //
 // Active or standby is the plant's decision, not the controller's (docs/deployment.md): every
 // controller answers every state exactly the same way; the plant applies the active's answer. A
@@ -28,8 +21,7 @@
 #include <mutex>
 #include <string>
 
-#include "scara/controller/state_reference_pairing.hpp"
-#include "scara/controller/tracking_memory.hpp"
+#include "scara/controller/controller_runner.hpp"
 #include "scara/controller/tracking_controller.hpp"
 #include "scara/dds/config.hpp"
 #include "scara/dds/participant.hpp"
@@ -72,8 +64,8 @@ class ControllerNode {
 
   void on_state(const msg::JointState& state);          // state listener thread
   void on_reference(const msg::JointReference& reference);  // reference listener thread
-  void answer_locked(const msg::JointState& state, const JointReference& reference);  // mutex_ held
-  void write_status_locked(double sim_time_s);  // fills and writes ControllerStatus; mutex_ held
+  void write_locked(const ControllerRunner::Output& out);  // the runner's answers and status; mutex_ held
+  void write_status_locked();  // fills and writes ControllerStatus; mutex_ held
 
   Scenario scenario_;
   dds::DdsConfig config_;
@@ -83,12 +75,9 @@ class ControllerNode {
   double period_s_;
 
   mutable std::mutex mutex_;  // guards everything below
-  StateReferencePairing<msg::JointState> pairing_;
-  std::uint64_t commands_sent_ = 0, status_seq_ = 0;
+  ControllerRunner runner_;
+  std::uint64_t written_ = 0, status_seq_ = 0;  // TorqueCommand.seq: this writer's count
   msg::TorqueCommand command_msg_;
-  TrackingMemory tracking_;           // its last answer, for tracking mode
-  msg::TorqueCommand held_command_;   // an answer held back by a late fault
-  bool holding_ = false;
   msg::ControllerStatus status_msg_;
 
   std::unique_ptr<StateListener> state_listener_;

@@ -147,15 +147,6 @@ DataReader* Participant::reader(Topic* topic, const std::string& profile, DataRe
   return result;
 }
 
-bool wait_until(const std::function<bool()>& ready, double timeout_s) {
-  const std::int64_t deadline = monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
-  while (!ready()) {
-    if (stop_requested() || monotonic_ns() > deadline) return ready();
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
-}
-
 int matched_readers(DataWriter* writer) {
   PublicationMatchedStatus status;
   writer->get_publication_matched_status(status);

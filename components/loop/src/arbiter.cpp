@@ -274,13 +274,7 @@ PeriodDecision Arbiter::close_period() noexcept {
     consecutive_ = 0;
     if (decision.from_standby) ++served_by_standby_;
   } else {
-    ++misses_;
-    last_miss_period_ = open_;
-    if (++consecutive_ > max_consecutive_) {
-      max_consecutive_ = consecutive_;
-      longest_gap_end_ = open_;
-    }
-    if (swap_pending_ && open_ < swap_event_.period + parameters_.swap_window_periods) ++swap_event_.missed_periods;
+    count_miss();
   }
   if (applied >= 0 && applied == active_index) {
     if (fallback_window_ >= 0) drop_window(fallback_window_);  // the active is back: no switch happened
@@ -304,15 +298,31 @@ PeriodDecision Arbiter::close_period() noexcept {
   const std::uint64_t needed = slots_[static_cast<std::size_t>(applied)].demoted
                                    ? parameters_.demoted_failover_factor * parameters_.failover_after_periods
                                    : parameters_.failover_after_periods;
-  if (active_silent_ < needed) return decision;
-  // Failover: the serving standby becomes the active from the next period.
+  if (active_silent_ >= needed) fail_over(active_index, applied);
+  return decision;
+}
+
+void Arbiter::count_miss() noexcept {
+  ++misses_;
+  last_miss_period_ = open_;
+  if (++consecutive_ > max_consecutive_) {
+    max_consecutive_ = consecutive_;
+    longest_gap_end_ = open_;
+  }
+  if (swap_pending_ && open_ < swap_event_.period + parameters_.swap_window_periods) ++swap_event_.missed_periods;
+}
+
+// The serving standby (slot `applied`) becomes the active from the next period; the old active
+// (slot `active_index`, if any) is demoted.
+void Arbiter::fail_over(int active_index, int applied) noexcept {
+  const std::int32_t to = parameters_.controller_ids[static_cast<std::size_t>(applied)];
   blend_from_ = -1;
   if (swap_pending_) record_swap();
   failover_event_ = ArbitrationEvent{};
   failover_event_.kind = EventKind::kFailover;
   failover_event_.period = open_ + 1;
   failover_event_.from = active_;
-  failover_event_.to = decision.controller_id;
+  failover_event_.to = to;
   failover_event_.last_from_period = last_active_period_;
   failover_event_.first_served_period = first_served_;
   failover_event_.missed_periods = silent_misses_;
@@ -324,12 +334,11 @@ PeriodDecision Arbiter::close_period() noexcept {
     demoted.demoted = true;
   }
   slots_[static_cast<std::size_t>(applied)].demoted = false;
-  active_ = decision.controller_id;
+  active_ = to;
   active_silent_ = 0;
   last_active_period_ = open_;
   first_served_ = -1;
   silent_misses_ = 0;
-  return decision;
 }
 
 void Arbiter::measure_swap_start(const JointVector& step) noexcept {

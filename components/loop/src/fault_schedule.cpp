@@ -112,6 +112,9 @@ bool FaultSchedule::reference_dropped(std::int64_t period) const noexcept {
 bool FaultSchedule::runs(std::int32_t id, std::int64_t period) const noexcept {
   return !silent(id, period) && !state_dropped(period) && !reference_dropped(period);
 }
+bool FaultSchedule::sends_answer(std::int32_t id, std::int64_t period) const noexcept {
+  return runs(id, period) && !late(id, period);
+}
 bool FaultSchedule::delivers_valid_answer(std::int32_t id, std::int64_t period) const noexcept {
   return runs(id, period) && !non_finite(id, period) && !late(id, period);
 }

@@ -127,6 +127,7 @@ PlantNode::PlantNode(const Scenario& scenario, const dds::DdsConfig& config, Opt
       periods_(loop::period_count(options_.duration_s, scenario_.control_period_s)),
       realtime_(options_.clock == ClockMode::kRealtime) {
   latency_ns_.assign(static_cast<std::size_t>(periods_), -1);
+  for (auto& period : non_finite_period_) period.store(-1, std::memory_order_relaxed);
   for (const loop::ScheduledSwap& swap : options_.scheduled_swaps) lockstep_wait_.join(swap.controller_id, swap.join_period);
 
   listener_ = std::make_unique<CommandListener>(*this);
@@ -162,11 +163,28 @@ PlantNode::~PlantNode() {
 void PlantNode::on_command(const msg::TorqueCommand& command) noexcept {
   const loop::Answer answer{static_cast<std::int32_t>(command.controller_id()), command.state_seq(),
                             torque_of(command), dds::monotonic_ns(), command.adaptive_weight_norm()};
-  switch (loop::screen(core_.arbiter().parameters(), answer)) {
-    case loop::Verdict::kUnknownController: rejected_unknown_.fetch_add(1, std::memory_order_relaxed); return;
-    case loop::Verdict::kNonFinite: rejected_non_finite_.fetch_add(1, std::memory_order_relaxed); return;
-    case loop::Verdict::kOutOfRange: rejected_out_of_range_.fetch_add(1, std::memory_order_relaxed); return;
-    default: break;
+  const loop::Verdict verdict = loop::screen(core_.arbiter().parameters(), answer);
+  if (verdict == loop::Verdict::kUnknownController) {
+    rejected_unknown_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  if (verdict == loop::Verdict::kOutOfRange) {
+    rejected_out_of_range_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  if (verdict == loop::Verdict::kNonFinite) {
+    rejected_non_finite_.fetch_add(1, std::memory_order_relaxed);
+    // A nan period of the fault schedule waits for it in lockstep (an accepted id: screened after the id).
+    const auto& ids = core_.arbiter().parameters().controller_ids;
+    const auto period = static_cast<std::int64_t>(answer.state_seq);
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      if (ids[i] == answer.controller_id && period > non_finite_period_[i].load(std::memory_order_relaxed)) {
+        non_finite_period_[i].store(period, std::memory_order_release);
+      }
+    }
+    wake_.fetch_add(1, std::memory_order_release);
+    dds::futex_wake_all(wake_);
+    return;
   }
   const std::uint64_t head = ring_head_.load(std::memory_order_relaxed);
   if (head - ring_tail_.load(std::memory_order_acquire) >= kRing) {
@@ -188,6 +206,14 @@ void PlantNode::drain_answers() noexcept {
     lockstep_wait_.heard_from(answer.controller_id);
   }
   ring_tail_.store(tail, std::memory_order_release);
+}
+
+void PlantNode::note_non_finite_answers() noexcept {
+  const auto& ids = core_.arbiter().parameters().controller_ids;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const std::int64_t period = non_finite_period_[i].load(std::memory_order_acquire);
+    if (period >= 0) lockstep_wait_.non_finite_answer(ids[i], period);
+  }
 }
 
 void PlantNode::publish_arbitration(std::int32_t active, std::int32_t previous, std::uint64_t since,
@@ -272,6 +298,7 @@ void PlantNode::wait_for_answers(std::int64_t deadline_ns, RunFigures& figures) 
   for (;;) {
     const std::uint32_t seen = wake_.load(std::memory_order_acquire);
     drain_answers();
+    if (!realtime_) note_non_finite_answers();
     const std::int64_t now = dds::monotonic_ns();
     bool done = true;
     if (realtime_) {
@@ -319,6 +346,19 @@ void PlantNode::publish_live() noexcept {
   }
 }
 
+// Realtime: sleeps until k's release and measures how late it woke. Lockstep: waits for the
+// monitor's window. False: a stop was requested.
+bool PlantNode::await_release(std::int64_t k, loop::RealtimeSchedule& schedule, std::int64_t wake_early_ns,
+                              std::int64_t& wake_late_ns) noexcept {
+  if (realtime_) {
+    dds::sleep_then_spin_until_ns(schedule.release_ns(k), wake_early_ns);
+    wake_late_ns = schedule.woke(k, dds::monotonic_ns()).late_ns;
+  } else if (!wait_for_monitor(static_cast<std::uint64_t>(k))) {
+    return false;
+  }
+  return !dds::stop_requested();
+}
+
 RunFigures PlantNode::run() {
   RunFigures figures;
   figures.clock = options_.clock;
@@ -334,14 +374,7 @@ RunFigures PlantNode::run() {
   const std::int64_t slack_ns = schedule.deadline_ns(0, options_.deadline_fraction) - schedule.release_ns(0);
   for (std::int64_t k = 0; k < periods_; ++k) {
     std::int64_t wake_late_ns = 0;
-    if (realtime_) {
-      dds::sleep_then_spin_until_ns(schedule.release_ns(k), wake_early_ns);
-      wake_late_ns = schedule.woke(k, dds::monotonic_ns()).late_ns;
-    } else if (!wait_for_monitor(static_cast<std::uint64_t>(k))) {
-      figures.interrupted = true;
-      break;
-    }
-    if (dds::stop_requested()) {
+    if (!await_release(k, schedule, wake_early_ns, wake_late_ns)) {
       figures.interrupted = true;
       break;
     }

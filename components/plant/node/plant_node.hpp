@@ -37,6 +37,7 @@
 #include "scara/loop/lockstep_wait.hpp"
 #include "scara/loop/miss_cause.hpp"
 #include "scara/loop/period_core.hpp"
+#include "scara/loop/release_schedule.hpp"
 #include "scara/loop/swap_schedule.hpp"
 #include "scara/plant/plant.hpp"
 #include "scara/scenario/scenario.hpp"
@@ -139,7 +140,10 @@ class PlantNode {
   void on_command(const msg::TorqueCommand& command) noexcept;  // listener thread
   // Loop thread only, below.
   void drain_answers() noexcept;                                   // ring → arbiter
+  void note_non_finite_answers() noexcept;                         // non_finite_period_ → lockstep wait
   bool wait_for_monitor(std::uint64_t period) noexcept;            // lockstep flow control
+  bool await_release(std::int64_t k, loop::RealtimeSchedule& schedule, std::int64_t wake_early_ns,
+                     std::int64_t& wake_late_ns) noexcept;         // until period k may open
   void wait_for_answers(std::int64_t deadline_ns, RunFigures& figures) noexcept;
   void publish_state(std::int64_t period, std::int64_t send_ns, std::int64_t wake_late_ns) noexcept;
   void publish_decision(const loop::PeriodOutcome& outcome) noexcept;
@@ -169,6 +173,9 @@ class PlantNode {
   std::atomic<std::uint64_t> promotion_requests_{0};
   std::atomic<std::uint64_t> rejected_non_finite_{0}, rejected_unknown_{0}, rejected_out_of_range_{0},
       ring_overflows_{0};
+  // Per accepted id (arbiter slot order): the newest period of a non-finite answer carrying it that
+  // the listener rejected (-1: none); lockstep's nan periods wait for it (loop::LockstepWait).
+  std::array<std::atomic<std::int64_t>, loop::kMaxControllers> non_finite_period_{};
   // Events for the status thread: copied from the arbiter by the loop, published by the count.
   std::array<ArbitrationEvent, loop::kMaxEvents> events_{};
   std::atomic<int> event_count_{0};

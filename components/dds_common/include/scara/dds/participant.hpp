@@ -20,6 +20,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "scara/dds/config.hpp"
+#include "scara/dds/signals.hpp"  // wait_until
 
 namespace scara::dds {
 
@@ -60,9 +61,6 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
 };
-
-// Polls until `ready()` or stop is requested or timeout_s passes. Returns ready().
-bool wait_until(const std::function<bool()>& ready, double timeout_s);
 
 // Matched counts (what the discovery handshake has established so far).
 int matched_readers(eprosima::fastdds::dds::DataWriter* writer);

@@ -218,6 +218,8 @@ class Arbiter {
   bool eligible_index(int index) const noexcept;
   int record(const ArbitrationEvent& event) noexcept;  // its index, −1 when the array is full
   void record_swap() noexcept;
+  void count_miss() noexcept;                           // close_period: no answer applied
+  void fail_over(int active_index, int applied) noexcept;  // close_period: the standby in slot `applied` takes over
   void measure_swap_start(const JointVector& step) noexcept;
   /// Nearest-rank p99 and the max of the newest `n` |Δτ| in the ring (n ≤ kTorqueHistory).
   void recent_level(std::int64_t n, JointVector& p99, JointVector& max) noexcept;

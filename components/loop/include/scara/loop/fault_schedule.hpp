@@ -65,6 +65,8 @@ class FaultSchedule {
   /// Will controller ID deliver an answer the plant can accept (it runs, its torque is finite and
   /// it arrives before the period closes)?
   bool delivers_valid_answer(std::int32_t controller_id, std::int64_t period) const noexcept;
+  /// It sends an answer to `period` before the period closes (valid or not: runs, not late).
+  bool sends_answer(std::int32_t controller_id, std::int64_t period) const noexcept;
 
  private:
   bool any(FaultKind kind, std::int32_t controller_id, std::int64_t period) const noexcept;

@@ -12,6 +12,7 @@
 #include <ctime>
 #include <thread>
 
+#include "scara/dds/clock.hpp"
 #include "scara/dds/realtime.hpp"
 
 namespace scara::dds {
@@ -97,6 +98,15 @@ void wait_for_stop() {
 void arm_shutdown_watchdog(int exit_code) noexcept {
   g_exit_code.store(exit_code);
   g_armed.store(true);  // the watchdog sees it within 50 ms and starts the budget
+}
+
+bool wait_until(const std::function<bool()>& ready, double timeout_s) {
+  const std::int64_t deadline = monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+  while (!ready()) {
+    if (stop_requested() || monotonic_ns() > deadline) return ready();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
 }
 
 }  // namespace scara::dds

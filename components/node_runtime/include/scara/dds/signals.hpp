@@ -3,6 +3,8 @@
 // and the shutdown watchdog that bounds how long a node may take to exit (docs/deployment.md
 // "Bounded shutdown").
 
+#include <functional>
+
 namespace scara::dds {
 
 // Seconds from SIGTERM/SIGINT, or from the end of a node's run, to a forced _exit() if the node is
@@ -18,6 +20,10 @@ inline constexpr int kShutdownGuardErrorExit = 2;
 // watchdog thread, the only one that takes them. Call it first in main, before any thread exists.
 void install_stop_signals();
 bool stop_requested() noexcept;
+
+/// Polls every 5 ms until `ready()`, a stop request or `timeout_s`. Returns ready(). Vendor-neutral:
+/// the Fast DDS and the Cyclone nodes wait for discovery with it.
+bool wait_until(const std::function<bool()>& ready, double timeout_s);
 void request_stop() noexcept;
 // SIGUSR1 is an operator's request to the node (scara_controller: "ask the plant to make me
 // active", deploy/swap --to-id; the Cyclone controller: promote a --role standby). The watchdog

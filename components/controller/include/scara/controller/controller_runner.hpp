@@ -1,0 +1,103 @@
+#pragma once
+/// The controller side of the loop, written once for every transport (the Fast DDS node in
+/// components/controller/node, the Cyclone DDS node in components/controller/cyclone): what a
+/// controller process does with each state and reference it receives. The transports only convert
+/// samples to the types below, write what an Output names, and publish statuses and promotion
+/// requests.
+///
+///   reference k arrives:  kept for state k (StateReferencePairing); dropped if the fault schedule
+///                         drops reference k
+///   state k arrives:      an answer held back by a late fault is released first (a newer state
+///                         shows its period closed); dropped if the schedule drops state k; paired
+///                         with reference k (or parked until it arrives)
+///   answering k:          none before the join period J (a scripted swap's controller), none while
+///                         the schedule silences this id; tracking mode: if τ_{k−1} (carried by
+///                         state k) was not this law's answer to k − 1, law.track(τ_{k−1})
+///                         (TrackingMemory); τ_k = law.update(t_k = k T, state_k, ref_k), timed;
+///                         non-finite under a nan fault; held back under a late fault
+///   status:               due every `status_every` answers
+///
+/// Pure: Eigen and std only; the clock that times update() is an input; no allocation, no lock
+/// (the transport serialises the calls). `ctest -R ControllerRunner` checks each step.
+
+#include <cstdint>
+
+#include "scara/common/types.hpp"
+#include "scara/controller/state_reference_pairing.hpp"
+#include "scara/controller/tracking_controller.hpp"
+#include "scara/controller/tracking_memory.hpp"
+#include "scara/loop/fault_schedule.hpp"
+
+namespace scara {
+
+/// What a controller needs of state k.
+struct StateSample {
+  std::int64_t period = -1;                        ///< k (JointState.seq)
+  JointState state;                                ///< q, q̇ and the plant's time
+  JointVector applied_torque = JointVector::Zero(); ///< τ_{k−1}, the torque the plant applied over k − 1
+  std::int64_t send_time_ns = 0;                   ///< the plant's stamp, echoed in the answer
+};
+
+/// An answer for the transport to write.
+struct ControllerAnswer {
+  std::int64_t period = -1;       ///< the state it answers (TorqueCommand.state_seq)
+  double sim_time_s = 0.0;        ///< that state's time
+  std::int64_t state_send_time_ns = 0;
+  JointVector torque = JointVector::Zero();
+  double adaptive_weight_norm = 0.0;
+  std::int64_t computed_at_ns = 0;   ///< when update() returned (the runner's clock)
+  std::int64_t compute_time_ns = 0;  ///< how long tracking and update() took
+};
+
+struct ControllerRunnerOptions {
+  std::int32_t controller_id = 1;
+  loop::FaultSchedule faults;   ///< the faults that concern this id and the samples it receives
+  std::int64_t join_period = 0; ///< J: no state before it is answered (loop/swap_schedule.hpp)
+  int status_every = 500;       ///< answers between ControllerStatus samples (0: never)
+};
+
+class ControllerRunner {
+ public:
+  /// CLOCK_MONOTONIC ns in a node; anything monotonic in a test.
+  using Clock = std::int64_t (*)() noexcept;
+
+  /// What the transport writes after a call, in this order: `release`, then `answer`; then a
+  /// ControllerStatus if `status_due`. Pointers stay valid until the next call.
+  struct Output {
+    const ControllerAnswer* release = nullptr;
+    const ControllerAnswer* answer = nullptr;
+    bool status_due = false;
+  };
+
+  /// `law` is reset here and must outlive the runner.
+  ControllerRunner(TrackingController& law, ControllerRunnerOptions options, double period_s, Clock clock);
+
+  Output on_state(const StateSample& state) noexcept;
+  Output on_reference(std::int64_t period, const JointReference& reference) noexcept;
+
+  std::int32_t controller_id() const noexcept { return options_.controller_id; }
+  /// Answers computed (sent or held back): ControllerStatus.commands_sent, the promotion's count.
+  std::uint64_t answers() const noexcept { return answers_; }
+  std::uint64_t states_received() const noexcept { return pairing_.states_received(); }
+  std::uint64_t reference_waits() const noexcept { return pairing_.reference_waits(); }
+  std::int64_t last_answered() const noexcept { return pairing_.last_answered(); }
+  /// t of the newest state answered (0 before any): the stamp of a status or a promotion request.
+  double last_answered_time_s() const noexcept;
+  std::uint64_t tracked_periods() const noexcept { return tracking_.tracked_periods(); }
+  const TrackingController& law() const noexcept { return law_; }
+
+ private:
+  Output answer(const StateSample& state, const JointReference& reference) noexcept;
+
+  TrackingController& law_;
+  ControllerRunnerOptions options_;
+  double period_s_;
+  Clock clock_;
+  StateReferencePairing<StateSample> pairing_;
+  TrackingMemory tracking_;
+  ControllerAnswer answer_, held_, released_;
+  bool holding_ = false;
+  std::uint64_t answers_ = 0;
+};
+
+}  // namespace scara
