@@ -35,23 +35,25 @@ add_subdirectory(components/loop)
 add_subdirectory(components/monitor)
 add_subdirectory(components/scenario)
 add_subdirectory(components/inproc)
-add_subdirectory(components/node_runtime)  # vendor-neutral: the Fast DDS and the Cyclone nodes share it
+# The nodes (components/nodes, docs/architecture.md): apart from the cores above, which never
+# include them. First the vendor-neutral node runtime, which the Fast DDS and the Cyclone nodes share.
+add_subdirectory(components/nodes/node_runtime)
 
 if(SCARA_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
-  # Wire types, shared DDS plumbing, then one thin node per component (docs/dds.md).
+  # Wire types, the Fast DDS runtime, then one thin node per component (docs/dds.md).
   add_subdirectory(idl)
-  add_subdirectory(components/dds_common)
+  add_subdirectory(components/nodes/fastdds_runtime)
   foreach(node plant controller trajgen monitor)
-    add_subdirectory(components/${node}/node)
+    add_subdirectory(components/nodes/${node})
   endforeach()
 endif()
 
 # Cyclone DDS side (docs/interop.md): built only where the CycloneDDS package is found.
-if(SCARA_BUILD_CYCLONE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/components/cyclone/CMakeLists.txt)
-  add_subdirectory(components/cyclone)
+if(SCARA_BUILD_CYCLONE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/components/nodes/cyclone_runtime/CMakeLists.txt)
+  add_subdirectory(components/nodes/cyclone_runtime)
   if(TARGET scara_cyclone_support)  # Cyclone DDS and tinyxml2 were found
-    add_subdirectory(components/controller/cyclone)
-    add_subdirectory(components/observer)
+    add_subdirectory(components/nodes/cyclone_controller)
+    add_subdirectory(components/nodes/cyclone_observer)
   endif()
 endif()
 

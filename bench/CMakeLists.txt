@@ -31,7 +31,7 @@ endif()
 # The same ping-pong on Cyclone DDS (the other vendor's floor), built where the Cyclone side is.
 if(TARGET scara_cyclone_support)
   add_executable(scara_bench_cyclone_pingpong cyclone_pingpong.cpp)
-  target_include_directories(scara_bench_cyclone_pingpong PRIVATE ${PROJECT_SOURCE_DIR}/components/controller/cyclone)
+  target_include_directories(scara_bench_cyclone_pingpong PRIVATE ${PROJECT_SOURCE_DIR}/components/nodes/cyclone_runtime)
   target_link_libraries(scara_bench_cyclone_pingpong PRIVATE scara_cyclone_support CLI11::CLI11)
   scara_set_warnings(scara_bench_cyclone_pingpong)
 endif()

@@ -7,7 +7,7 @@
 #   P/share/scara_fadsc/deploy/           deploy/ as in the repository (launcher, dds, scenarios, ...)
 #   P/share/scara_fadsc/idl/              the wire types
 #   P/libexec/scara_fadsc/                the executables again (relative symlinks into P/bin) at
-#                                         their build-tree paths, e.g. components/plant/node/scara_plant
+#                                         their build-tree paths, e.g. components/nodes/plant/scara_plant
 #   P/share/scara_fadsc/build             -> ../../libexec/scara_fadsc
 # The deploy scripts take their binaries from <build dir>/<path in the build tree> and their
 # configuration from the folder above deploy/, with <that folder>/build as the default build dir;

@@ -34,11 +34,11 @@ def scenario_file(name, repo):
 
 
 def node_binary(build_dir, node):
-    return os.path.join(build_dir, "components", node, "node", "scara_" + node)
+    return os.path.join(build_dir, "components", "nodes", node, "scara_" + node)
 
 
 def cyclone_controller_binary(build_dir):
-    return os.path.join(build_dir, "components", "controller", "cyclone", "scara_cyclone_controller")
+    return os.path.join(build_dir, "components", "nodes", "cyclone_controller", "scara_cyclone_controller")
 
 
 def inproc_binary(build_dir):
@@ -138,10 +138,15 @@ def initial_controllers(args):
     return [args.controller] + list(args.standby)
 
 
+def swaps_of(checked):
+    """--swap-at as scara_inproc --check parsed it: [(T seconds, KIND)] in command-line order."""
+    return [(swap["at_s"], swap["kind"]) for swap in checked.get("swaps", [])]
+
+
 def scripted_swaps(args, ids):
     """--swap-at as the plant's and the controllers' schedule: the ids after the initial ones, in
-    command-line order (as scara_inproc numbers them). Scripted swaps are periods, not wall-clock
-    moments (loop/swap_schedule.hpp): their controllers start with the others and answer from
+    command-line order (as scara_inproc numbers them); `args.swaps` is swaps_of(the check).
+    Scripted swaps are periods, not wall-clock moments (loop/swap_schedule.hpp): their controllers start with the others and answer from
     period round(T / T_s); the plant requests the promotion `settle` periods later, so the swap
     happens at the same period in every clock."""
     initial = initial_controllers(args)

@@ -7,7 +7,6 @@ the help text quotes.
 """
 import argparse
 import os
-import re
 
 BUILD_FIRST = "run cmake --build first to list the registered laws"
 
@@ -32,8 +31,6 @@ MULTIPROCESS_DEFAULTS = {
 }
 SETTLE_DEFAULT = 1000
 
-SWAP_AT = re.compile(r"([0-9]*\.?[0-9]+):([a-z0-9_]+)")
-FAULT = re.compile(r"(silent|nan|late):\d+@\d+\+0*[1-9]\d*|(drop-state|drop-reference)@\d+\+0*[1-9]\d*")
 
 MODE_BOTH = "options of both modes (--inproc and multi-process)"
 MODE_MULTI = "multi-process only (without --inproc)"
@@ -124,7 +121,7 @@ def build_parser(kinds, repo, description=None):
                             "loop.failover_after_periods=N); default: the scenario's loop.failover_after_periods")
     multi.add_argument("--deadline-fraction", type=float, default=None, metavar="F",
                        help="realtime: a command must arrive within F of the period, 0.05..0.99; default: "
-                            "scara_plant's (0.9, components/plant/node/plant_node.hpp)")
+                            "scara_plant's (0.9, components/nodes/plant/plant_node.hpp)")
     multi.add_argument("--expect-command-writers", type=int, default=None, metavar="N",
                        help="the plant waits for N command writers (tests add a rogue); default: one per controller")
     multi.add_argument("--expect-state-readers", type=int, default=None, metavar="N",
@@ -176,7 +173,7 @@ class InputError(Exception):
 
 
 def finish(parser, args, kinds):
-    """Checks what argparse cannot (mode, swap and fault syntax, ranges) and fills in the
+    """Checks what argparse cannot (mode, ranges; not the swap and fault grammar) and fills in the
     multi-process defaults. Refuses through parser.error (exit 2, usage on stderr)."""
     try:
         check(parser, args, kinds)
@@ -193,18 +190,9 @@ def check(parser, args, kinds):
                  if getattr(args, action.dest) is not None]
         if given:
             raise InputError(f"{', '.join(given)}: multi-process only; not with --inproc")
-    swaps = []
-    for text in args.swap_at:
-        match = SWAP_AT.fullmatch(text)
-        if not match or (kinds is not None and match.group(2) not in kinds):
-            choices = ", ".join(kinds) if kinds else "a registered law"
-            raise InputError(f"--swap-at: expected T:KIND with T >= 0 seconds and KIND one of {choices}, got '{text}'")
-        swaps.append((float(match.group(1)), match.group(2)))
-    args.swaps = swaps  # command-line order: the ids follow it, as scara_inproc numbers them
-    for spec in args.fault:
-        if not FAULT.fullmatch(spec):
-            raise InputError(f"--fault '{spec}': expected silent:ID@P+N, nan:ID@P+N, late:ID@P+N, drop-state@P+N or "
-                             f"drop-reference@P+N (P >= 0, N >= 1)")
+    # --swap-at and --fault have one grammar, the C++ one: scara_inproc --check parses them (and
+    # refuses a bad one naming it and the form) before anything starts, and the launcher takes the
+    # parsed swaps from its answer (launch_commands.swaps_of).
     # The Cyclone controller has every registered law (the same registry), so --controller needs
     # no check of its own here.
     if args.controller_vendor == "cyclone":

@@ -203,7 +203,7 @@ TEST(DdsLoop, DivergedPlantStopsSafelyAndReports) {
 
 TEST(DdsNode, RefusesToStartWithoutProfilesFile) {
   const std::string dir = fresh_dir("no_profiles");
-  Child plant({kBuild + "/components/plant/node/scara_plant", "--scenario", kSource + "/deploy/scenarios/default.yaml",
+  Child plant({kBuild + "/components/nodes/plant/scara_plant", "--scenario", kSource + "/deploy/scenarios/default.yaml",
                "--dds-config", kTopics, "--domain", "81", "--discovery-timeout", "1"},
               dir + "/plant.log", /*with_profiles=*/false);
   EXPECT_EQ(plant.wait(30), 2);
@@ -216,7 +216,7 @@ TEST(DdsNode, RejectsBadConfigNamingTheKey) {
   std::string text = read_file(kTopics);
   text.replace(text.find("domain_id: 42"), 13, "domain_id: 999");
   std::ofstream(dir + "/topics.yaml") << text;
-  Child plant({kBuild + "/components/plant/node/scara_plant", "--scenario", kSource + "/deploy/scenarios/default.yaml",
+  Child plant({kBuild + "/components/nodes/plant/scara_plant", "--scenario", kSource + "/deploy/scenarios/default.yaml",
                "--dds-config", dir + "/topics.yaml"},
               dir + "/plant.log");
   EXPECT_EQ(plant.wait(30), 2);

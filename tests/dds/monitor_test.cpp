@@ -244,7 +244,7 @@ TEST(DdsMonitor, KilledMonitorRestartedMidRunResumesAndSaysWhatIsMissing) {
   }
   // Wait a little more than the writers' history (256 periods) so that the restart has a gap.
   std::this_thread::sleep_for(std::chrono::milliseconds(400));
-  Child again({kBuild + "/components/monitor/node/scara_monitor", "--scenario", kSource + "/deploy/scenarios/default.yaml",
+  Child again({kBuild + "/components/nodes/monitor/scara_monitor", "--scenario", kSource + "/deploy/scenarios/default.yaml",
                "--dds-config", kTopics, "--domain", "143", "--out", dir, "--clock", "realtime", "--duration", "4",
                "--resume"},
               dir + "/monitor2.log");

@@ -1,4 +1,4 @@
-// The shutdown watchdog (components/dds_common signals, docs/deployment.md "Bounded shutdown"):
+// The shutdown watchdog (components/nodes/fastdds_runtime signals, docs/deployment.md "Bounded shutdown"):
 // a node whose teardown hangs (a middleware thread that never returns, as a Fast DDS
 // DataSharingListener did after a SIGKILLed launcher) still exits within 2 s of SIGTERM or of the
 // end of its run, with the status it had decided. Each case runs in a forked child that really

@@ -283,7 +283,7 @@ TEST(FaultConfigFuzz, TopicsEveryKeyVariantIsRefusedNamingFileAndKey) {
   const auto result = fuzz(
       "fuzz_topics", kTopics,
       [](const std::string& path, const std::string&) {
-        return std::vector<std::string>{kBuild + "/components/plant/node/scara_plant", "--scenario",
+        return std::vector<std::string>{kBuild + "/components/nodes/plant/scara_plant", "--scenario",
                                         kSource + "/deploy/scenarios/default.yaml", "--dds-config", path, "--domain",
                                         "170", "--discovery-timeout", "0.2"};
       },

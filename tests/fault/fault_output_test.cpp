@@ -15,7 +15,7 @@ namespace {
 
 const std::string kScenario = kSource + "/deploy/scenarios/default.yaml";
 
-std::string node(const std::string& name) { return kBuild + "/components/" + name + "/node/scara_" + name; }
+std::string node(const std::string& name) { return kBuild + "/components/nodes/" + name + "/scara_" + name; }
 
 // `inner` (a shell command) run inside a private mount namespace after mounting a tmpfs at `dir`.
 std::vector<std::string> in_namespace(const std::string& dir, const std::string& options, const std::string& inner) {

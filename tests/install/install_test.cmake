@@ -94,7 +94,7 @@ if(SCARA_STEP STREQUAL "prefix")
   if(SCARA_WITH_DDS)
     foreach(node plant controller trajgen monitor)
       list(APPEND expected ${SCARA_INSTALL_BINDIR}/scara_${node}
-                           ${SCARA_INSTALL_LIBEXECDIR}/scara_fadsc/components/${node}/node/scara_${node})
+                           ${SCARA_INSTALL_LIBEXECDIR}/scara_fadsc/components/nodes/${node}/scara_${node})
     endforeach()
   endif()
   foreach(relative IN LISTS expected)

@@ -12,7 +12,7 @@ scara_add_test(interop_config_test SOURCES interop_config_test.cpp
 scara_add_test(interop_loop_test SOURCES interop_loop_test.cpp LIBS nlohmann_json::nlohmann_json LABELS interop
                TIMEOUT 400 SERIAL DEPENDS scara_plant scara_controller scara_trajgen scara_monitor scara_inproc
                scara_cyclone_controller scara_cyclone_observer)
-if(SCARA_HAVE_ARBITRATION)  # issue 4's hot-swap topics in the IDL (components/controller/cyclone)
+if(SCARA_HAVE_ARBITRATION)  # issue 4's hot-swap topics in the IDL (components/nodes/cyclone_controller)
   target_compile_definitions(interop_loop_test PRIVATE SCARA_HAVE_ARBITRATION=1)
 endif()
 add_dependencies(interop_config_test scara_cyclone_controller scara_cyclone_observer)

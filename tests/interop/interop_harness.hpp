@@ -84,10 +84,10 @@ inline std::string fresh_dir(const std::string& name) { return test::fresh_dir("
 using test::wait_for_text;
 
 inline std::string node(const std::string& name) {
-  return kBuild + "/components/" + name + "/node/scara_" + name;
+  return kBuild + "/components/nodes/" + name + "/scara_" + name;
 }
 inline std::string cyclone(const std::string& name) {
-  return kBuild + (name == "observer" ? "/components/observer/scara_cyclone_" : "/components/controller/cyclone/scara_cyclone_") +
+  return kBuild + (name == "observer" ? "/components/nodes/cyclone_observer/scara_cyclone_" : "/components/nodes/cyclone_controller/scara_cyclone_") +
          name;
 }
 

@@ -37,6 +37,7 @@ class Check(unittest.TestCase):
         swap = resolved["controllers"][2]
         self.assertEqual((swap["first_period"], swap["promote_at"]), (500, 600))
         self.assertEqual(resolved["faults"], ["nan:2@10+3"])
+        self.assertEqual(resolved["swaps"], [{"at_s": 0.5, "kind": "ctc"}], "the one parse deploy/launch takes")
 
     def test_duration_given(self):
         result = check(self, "--duration", "2.5")

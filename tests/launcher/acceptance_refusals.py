@@ -34,6 +34,22 @@ class RefusedBeforeAnyProcessStarts(unittest.TestCase):
         if os.path.exists(out):
             self.fail(f"{out} exists: something started ({os.listdir(out)})")
 
+    def test_a_bad_swap_at_names_the_option_and_the_form(self):
+        # Moved from test_launch_options.py: one grammar now, scara_inproc --check's, in both modes.
+        for text in ("3", "x:dsc", "3:pid", "-1:dsc"):
+            for mode in ([], ["--inproc"]):
+                with self.subTest(text=text, mode=mode):
+                    result, out = launch(self, f"--swap-at={text}", *mode)
+                    self.assert_refused(result, out, f"--swap-at '{text}'", "(form: T:KIND")
+
+    def test_a_bad_fault_names_the_spec(self):
+        # Moved from test_launch_options.py, as above.
+        for spec in ("silent:1@5", "loud:1@5+1", "drop-state@5+0"):
+            for mode in ([], ["--inproc"]):
+                with self.subTest(spec=spec, mode=mode):
+                    result, out = launch(self, "--fault", spec, *mode)
+                    self.assert_refused(result, out, f"--fault '{spec}'", "(forms: silent:ID@P+N")
+
     def test_a_bad_set_in_the_multi_process_mode(self):
         result, out = launch(self, "--set", "controllers.fadsc.k=abc", "--duration", "1")
         self.assert_refused(result, out, "controllers.fadsc.k", "must be a number, got 'abc'",

@@ -12,8 +12,13 @@ REPO = launcher_env.REPO
 
 
 def options(*argv):
+    """The options as deploy/launch has them after scara_inproc --check: the parsed swaps are the
+    check's answer (launch_commands.swaps_of), given here as the check would give them."""
     p = launch_options.build_parser(KINDS, REPO)
-    return launch_options.finish(p, p.parse_args(list(argv)), KINDS)
+    args = launch_options.finish(p, p.parse_args(list(argv)), KINDS)
+    checked = {"swaps": [{"at_s": float(text.split(":")[0]), "kind": text.split(":")[1]} for text in args.swap_at]}
+    args.swaps = launch_commands.swaps_of(checked)
+    return args
 
 
 def deployment(args, ids=(1, 2, 3, 4), roles=None):

@@ -105,18 +105,10 @@ class TheChecksArgparseCannotMake(unittest.TestCase):
         args, error = parse(["--inproc", "--standby", "dsc", "--swap-at", "2.5:ctc", "--settle", "10",
                              "--fault", "silent:1@5+2", "--set", "a.b=1"])
         self.assertIsNone(error)
-        self.assertEqual(args.swaps, [(2.5, "ctc")])
-
-    def test_a_bad_swap_at_names_the_option_and_the_form(self):
-        for text in ("3", "x:dsc", "3:pid", "-1:dsc"):
-            _, error = parse([f"--swap-at={text}"])
-            self.assertIn(f"--swap-at: expected T:KIND with T >= 0 seconds and KIND one of dsc, fadsc, ctc, got '{text}'",
-                          error)
-
-    def test_a_bad_fault_names_the_spec(self):
-        for spec in ("silent:1@5", "loud:1@5+1", "drop-state@5+0"):
-            _, error = parse(["--fault", spec])
-            self.assertIn(f"--fault '{spec}': expected", error)
+        self.assertEqual(args.swap_at, ["2.5:ctc"])
+    # The swap and fault grammar is the C++ one, parsed once by scara_inproc --check: the refusals
+    # of a bad --swap-at or --fault moved to acceptance_refusals.py (deploy/launch end to end) and
+    # the parsed swaps to acceptance_check.py.
 
     def test_ranges(self):
         for argv, text in ((["--settle", "0"], "--settle: must be >= 1, got 0"),

@@ -98,7 +98,7 @@ class MultiHost(unittest.TestCase):
     def setUp(self):
         self.assertEqual(os.geteuid(), 0, "the multihost tests make network namespaces: run them as root (CI does)")
         for node in ("plant", "controller", "trajgen", "monitor"):
-            path = os.path.join(BUILD, "components", node, "node", "scara_" + node)
+            path = os.path.join(BUILD, "components", "nodes", node, "scara_" + node)
             self.assertTrue(os.access(path, os.X_OK), f"{path} not built (SCARA_BUILD_DIR)")
         folder = tempfile.TemporaryDirectory(prefix="scara-multihost-")
         self.addCleanup(folder.cleanup)

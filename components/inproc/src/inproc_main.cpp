@@ -125,6 +125,7 @@ struct PreparedRun {
   std::vector<std::unique_ptr<scara::TrackingController>> owned;
   std::vector<scara::LoopController> controllers;
   std::vector<std::string> kinds;  // per controller, in id order
+  std::vector<Swap> swaps;         // --swap-at, parsed, in command-line order
   scara::LoopDecisions decisions;
 };
 
@@ -148,6 +149,7 @@ PreparedRun prepare(const Options& o) {
   for (const std::string& kind : o.standbys) add(kind, 0, -1);
   for (const std::string& text : o.swaps) {
     const Swap swap = parse_swap(text);
+    p.swaps.push_back(swap);
     const scara::loop::ScheduledSwap periods_of = scara::loop::schedule_swap(
         static_cast<std::int32_t>(p.controllers.size() + 1), swap.at_s, o.settle, p.period_s);
     add(swap.kind, periods_of.join_period, periods_of.promote_period);
@@ -162,6 +164,9 @@ int check(const Options& o) {
   const PreparedRun p = prepare(o);
   scara::ScaraPlant plant(p.scenario.plant);  // its constructor checks the plant's parameters too
   (void)scara::make_trajectory(o.trajectory, p.scenario);
+  // The one parse of --swap-at and --fault (deploy/launch takes them from here, never parses them).
+  nlohmann::json swaps = nlohmann::json::array();
+  for (const Swap& swap : p.swaps) swaps.push_back({{"at_s", swap.at_s}, {"kind", swap.kind}});
   nlohmann::json controllers = nlohmann::json::array();
   for (std::size_t i = 0; i < p.controllers.size(); ++i) {
     controllers.push_back({{"id", p.controllers[i].id},
@@ -177,6 +182,7 @@ int check(const Options& o) {
                                    {"trajectory", o.trajectory},
                                    {"disturbance", o.disturbance},
                                    {"controllers", controllers},
+                                   {"swaps", swaps},
                                    {"faults", p.decisions.faults.specs()}};
   std::printf("%s\n", resolved.dump().c_str());
   return 0;

@@ -1,6 +1,6 @@
 #pragma once
 /// The controller side of the loop, written once for every transport (the Fast DDS node in
-/// components/controller/node, the Cyclone DDS node in components/controller/cyclone): what a
+/// components/nodes/controller, the Cyclone DDS node in components/nodes/cyclone_controller): what a
 /// controller process does with each state and reference it receives. The transports only convert
 /// samples to the types below, write what an Output names, and publish statuses and promotion
 /// requests.

@@ -1,6 +1,6 @@
 #pragma once
 /// The loop's period, written once. Both drivers, the in-process loop (scara/inproc/closed_loop.hpp)
-/// and the plant node (components/plant/node), run one PeriodCore; they differ only in how the
+/// and the plant node (components/nodes/plant), run one PeriodCore; they differ only in how the
 /// answers arrive (function calls, or DDS samples before a deadline or the lockstep watchdog):
 ///
 ///   open(k):   every promotion scheduled for k is asked (a swap's J + S, ScheduledPromotion),

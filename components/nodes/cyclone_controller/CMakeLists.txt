@@ -1,5 +1,5 @@
 # scara_cyclone_controller: the controller runner (scara/controller/controller_runner.hpp) on
-# Cyclone DDS's C API (components/cyclone), the Cyclone twin of components/controller/node.
+# Cyclone DDS's C API (components/nodes/cyclone_runtime), the Cyclone twin of components/nodes/controller.
 add_library(scara_cyclone_controller_node cyclone_controller.cpp conversions.cpp)
 target_link_libraries(scara_cyclone_controller_node PUBLIC scara_cyclone_support scara::controller_runner
                                                            scara::scenario nlohmann_json::nlohmann_json)

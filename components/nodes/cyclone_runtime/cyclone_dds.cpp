@@ -32,7 +32,7 @@ void only_known(const tinyxml2::XMLElement* parent, const std::set<std::string>&
       for (const auto& name : known) list += (list.empty() ? "" : ", ") + name;
       fail_profile(path, profile,
                    "element <" + where + "/" + child->Name() + "> has no Cyclone translation (supported: " + list +
-                       "); add one in components/controller/cyclone/cyclone_dds.cpp");
+                       "); add one in components/nodes/cyclone_runtime/cyclone_dds.cpp");
     }
   }
 }

@@ -1,6 +1,6 @@
 # The Cyclone DDS part (issue 6, docs/interop.md): the wire types for Cyclone and the participant
-# with the QoS translation, which scara_cyclone_controller (components/controller/cyclone) and
-# scara_cyclone_observer (components/observer) are built on. Optional: built only where the
+# with the QoS translation, which scara_cyclone_controller (components/nodes/cyclone_controller) and
+# scara_cyclone_observer (components/nodes/cyclone_observer) are built on. Optional: built only where the
 # CycloneDDS CMake package (Debian: cyclonedds-dev, cyclonedds-tools) and tinyxml2 are found, so
 # that a checkout without Cyclone still builds. Links Cyclone; never Fast DDS.
 find_package(CycloneDDS QUIET)
@@ -20,7 +20,7 @@ target_include_directories(scara_msgs_cyclone SYSTEM PUBLIC ${CMAKE_CURRENT_BINA
 set_target_properties(scara_msgs_cyclone PROPERTIES LINKER_LANGUAGE C)
 
 # The Cyclone participant and QoS translation, on the vendor-neutral node runtime
-# (components/node_runtime: topics config, skeleton, clock, signals) that the Fast DDS nodes share.
+# (components/nodes/node_runtime: topics config, skeleton, clock, signals) that the Fast DDS nodes share.
 add_library(scara_cyclone_support cyclone_dds.cpp)
 target_include_directories(scara_cyclone_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scara_cyclone_support PUBLIC scara_msgs_cyclone scara::node_runtime scara::scenario scara::loop_core

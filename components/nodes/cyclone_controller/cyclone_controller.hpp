@@ -1,7 +1,7 @@
 #pragma once
 // scara_cyclone_controller's node: the Cyclone DDS transport of the controller runner
 // (scara/controller/controller_runner.hpp), the same core as the Fast DDS controller node
-// (components/controller/node/), with the same topics, types and QoS profiles: every JointState k
+// (components/nodes/controller/), with the same topics, types and QoS profiles: every JointState k
 // is answered with τ_k = update(t_k = k T, state_k, reference_k), with the same faults (--fault),
 // join period (--join-at), tracking mode and status cadence. The command is computed and written
 // inside the state listener (Cyclone's receive thread), guarded by one mutex shared with the

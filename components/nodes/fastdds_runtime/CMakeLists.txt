@@ -1,6 +1,6 @@
 # The Fast DDS part of the nodes: the participant from the XML profile and its endpoints, matched
 # counts, the placement of Fast DDS's own threads. On top of the vendor-neutral node runtime
-# (components/node_runtime). Links Fast DDS; no core does.
+# (components/nodes/node_runtime). Links Fast DDS; no core does.
 find_package(fastrtps REQUIRED)
 add_library(scara_dds_common src/participant.cpp src/sender_threads.cpp)
 add_library(scara::dds_common ALIAS scara_dds_common)
