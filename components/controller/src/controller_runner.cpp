@@ -5,7 +5,13 @@
 #include <string>
 #include <utility>
 
+#include "scara/loop/swap_schedule.hpp"
+
 namespace scara {
+
+ControllerRunnerOptions ControllerProcessOptions::runner(double period_s) const {
+  return {controller_id, faults, loop::join_period(join_at_s, period_s), status_every};
+}
 
 ControllerRunner::ControllerRunner(TrackingController& law, ControllerRunnerOptions options, double period_s,
                                    Clock clock)

@@ -2,48 +2,15 @@
 
 #include <limits>
 
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-
 #include "conversions.hpp"
 #include "scara/dds/clock.hpp"
 #include "scara/controller/control_laws.hpp"
-#include "scara/loop/swap_schedule.hpp"
 #include "scara/scenario/factory.hpp"
 #include "scara_msgsPubSubTypes.h"
 
 namespace scara::controller_node {
 
 using namespace eprosima::fastdds::dds;
-
-class ControllerNode::StateListener : public DataReaderListener {
- public:
-  explicit StateListener(ControllerNode& node) : node_(node) {}
-  void on_data_available(DataReader* reader) override {
-    SampleInfo info;
-    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) node_.on_state(sample_);
-    }
-  }
-
- private:
-  ControllerNode& node_;
-  msg::JointState sample_;
-};
-
-class ControllerNode::ReferenceListener : public DataReaderListener {
- public:
-  explicit ReferenceListener(ControllerNode& node) : node_(node) {}
-  void on_data_available(DataReader* reader) override {
-    SampleInfo info;
-    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) node_.on_reference(sample_);
-    }
-  }
-
- private:
-  ControllerNode& node_;
-  msg::JointReference sample_;
-};
 
 ControllerNode::ControllerNode(const Scenario& scenario, const dds::DdsConfig& config, Options options)
     : scenario_(scenario),
@@ -52,12 +19,9 @@ ControllerNode::ControllerNode(const Scenario& scenario, const dds::DdsConfig& c
       controller_(make_controller(options_.kind, scenario_)),
       wire_kind_(control_law(options_.kind).wire_kind),
       period_s_(scenario_.control_period_s),
-      runner_(*controller_,
-              {options_.controller_id, options_.faults, loop::join_period(options_.join_at_s, period_s_),
-               options_.status_every},
-              period_s_, &dds::monotonic_ns) {
-  state_listener_ = std::make_unique<StateListener>(*this);
-  reference_listener_ = std::make_unique<ReferenceListener>(*this);
+      runner_(*controller_, options_.runner(period_s_), period_s_, &dds::monotonic_ns) {
+  state_listener_ = std::make_unique<dds::TakeListener<msg::JointState, ControllerNode>>(*this);
+  reference_listener_ = std::make_unique<dds::TakeListener<msg::JointReference, ControllerNode>>(*this);
   participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_controller");
   state_topic_ = participant_->topic(config_.state, TypeSupport(new msg::JointStatePubSubType()));
   Topic* reference = participant_->topic(config_.reference, TypeSupport(new msg::JointReferencePubSubType()));
@@ -117,12 +81,12 @@ void ControllerNode::write_status_locked() {
   status_writer_->write(&status_msg_);
 }
 
-void ControllerNode::on_state(const msg::JointState& state) {
+void ControllerNode::on_sample(const msg::JointState& state) {
   std::lock_guard<std::mutex> lock(mutex_);
   write_locked(runner_.on_state(from_msg(state)));
 }
 
-void ControllerNode::on_reference(const msg::JointReference& reference) {
+void ControllerNode::on_sample(const msg::JointReference& reference) {
   std::lock_guard<std::mutex> lock(mutex_);
   write_locked(runner_.on_reference(static_cast<std::int64_t>(reference.seq()), from_msg(reference)));
 }

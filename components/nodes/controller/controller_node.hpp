@@ -25,22 +25,15 @@
 #include "scara/controller/tracking_controller.hpp"
 #include "scara/dds/config.hpp"
 #include "scara/dds/participant.hpp"
+#include "scara/dds/take_listener.hpp"
 #include "scara/loop/fault_schedule.hpp"
 #include "scara/scenario/scenario.hpp"
 #include "scara_msgs.h"
 
 namespace scara::controller_node {
 
-struct Options {
-  std::string kind = "fadsc";
-  std::int32_t controller_id = 1;
-  int domain = 0;
-  int expect_command_readers = 2;  // plant, monitor
-  double discovery_timeout_s = 20.0;
-  int status_every = 500;          // periods between ControllerStatus samples
-  bool realtime = false;           // the loop runs on the realtime clock: the state reader uses its realtime profile
-  loop::FaultSchedule faults;      // injected faults (the ones that concern this controller are applied)
-  double join_at_s = 0.0;          // a scripted swap's controller: answers states from period round(T / T_s) on
+struct Options : ControllerProcessOptions {
+  bool realtime = false;  // the loop runs on the realtime clock: the state reader uses its realtime profile
 };
 
 class ControllerNode {
@@ -59,11 +52,11 @@ class ControllerNode {
   void request_promotion();
 
  private:
-  class StateListener;
-  class ReferenceListener;
+  template <typename, typename>
+  friend class dds::TakeListener;  // calls on_sample
 
-  void on_state(const msg::JointState& state);          // state listener thread
-  void on_reference(const msg::JointReference& reference);  // reference listener thread
+  void on_sample(const msg::JointState& state);          // state listener thread
+  void on_sample(const msg::JointReference& reference);  // reference listener thread
   void write_locked(const ControllerRunner::Output& out);  // the runner's answers and status; mutex_ held
   void write_status_locked();  // fills and writes ControllerStatus; mutex_ held
 
@@ -80,8 +73,8 @@ class ControllerNode {
   msg::TorqueCommand command_msg_;
   msg::ControllerStatus status_msg_;
 
-  std::unique_ptr<StateListener> state_listener_;
-  std::unique_ptr<ReferenceListener> reference_listener_;
+  std::unique_ptr<dds::TakeListener<msg::JointState, ControllerNode>> state_listener_;
+  std::unique_ptr<dds::TakeListener<msg::JointReference, ControllerNode>> reference_listener_;
   std::unique_ptr<dds::Participant> participant_;
   eprosima::fastdds::dds::Topic* state_topic_ = nullptr;
   eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;

@@ -4,7 +4,6 @@
 #include "scara/dds/clock.hpp"
 #include "scara/dds/signals.hpp"
 #include "scara/controller/control_laws.hpp"
-#include "scara/loop/swap_schedule.hpp"
 #include "scara/scenario/factory.hpp"
 
 #include <chrono>
@@ -22,10 +21,7 @@ CycloneControllerNode::CycloneControllerNode(const Scenario& scenario, const dds
       controller_(make_controller(options_.kind, scenario_)),
       wire_kind_(control_law(options_.kind).wire_kind),
       period_s_(scenario_.control_period_s),
-      runner_(*controller_,
-              {options_.controller_id, options_.faults, loop::join_period(options_.join_at_s, period_s_),
-               options_.status_every},
-              period_s_, &dds::monotonic_ns) {
+      runner_(*controller_, options_.runner(period_s_), period_s_, &dds::monotonic_ns) {
   if (options_.ownership_strength) command_qos_.strength = *options_.ownership_strength;
   if (options_.role == Role::kStandby && !command_qos_.exclusive) writing_ = false;
   state_qos_ = profiles.reader(config_.state.reader_profile);

@@ -45,18 +45,10 @@ namespace scara::cyclone_controller {
 
 enum class Role { kActive, kStandby };
 
-struct Options {
-  std::string kind = "fadsc";
-  std::int32_t controller_id = 1;
-  int domain = 0;
-  int expect_command_readers = 2;  // plant, monitor
-  double discovery_timeout_s = 20.0;
-  int status_every = 500;          // commands between ControllerStatus samples
+struct Options : ControllerProcessOptions {
   Role role = Role::kActive;
   std::optional<int> ownership_strength;  // default: the command writer profile's
   std::optional<int> promoted_strength;   // EXCLUSIVE ownership: the strength after promote()
-  loop::FaultSchedule faults;      // injected faults (the ones that concern this controller are applied)
-  double join_at_s = 0.0;          // a scripted swap's controller: answers states from period round(T / T_s) on
 };
 
 // Whether this build can ask the plant for promotion (issue 4's arbitration topics in the IDL).

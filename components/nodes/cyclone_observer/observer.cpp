@@ -311,6 +311,27 @@ bool Observer::final_seen() const {
   return final_.has_value();
 }
 
+// The plant's final Metrics as seen here, and the states no command answered (mutex_ held).
+void Observer::add_final_locked(nlohmann::json& out) const {
+  if (final_) {
+    const std::uint64_t periods = final_->periods;
+    std::uint64_t unanswered = 0;
+    for (std::uint64_t k = 0; k < periods; ++k) {
+      if (k >= answered_.size() || !answered_[static_cast<std::size_t>(k)]) ++unanswered;
+    }
+    out["periods"] = periods;
+    out["unanswered_states"] = unanswered;
+    out["final_metrics"] = {{"clock_mode", final_->clock_mode},
+                            {"periods", final_->periods},
+                            {"deadline_misses", final_->deadline_misses},
+                            {"rejected_non_finite", final_->rejected_non_finite},
+                            {"rejected_stale", final_->rejected_stale},
+                            {"rejected_unknown_controller", final_->rejected_unknown_controller},
+                            {"rejected_late", final_->rejected_late},
+                            {"diverged", final_->diverged}};
+  }
+}
+
 nlohmann::json Observer::summary() const {
   std::lock_guard<std::mutex> lock(mutex_);
   nlohmann::json topics = nlohmann::json::object();
@@ -352,23 +373,7 @@ nlohmann::json Observer::summary() const {
                         {"out_of_order", out_of_order}, {"non_finite", non_finite},
                         {"implausible", implausible},   {"problems_total", problems_total_},
                         {"problems", problems_},        {"final_metrics_seen", final_.has_value()}};
-  if (final_) {
-    const std::uint64_t periods = final_->periods;
-    std::uint64_t unanswered = 0;
-    for (std::uint64_t k = 0; k < periods; ++k) {
-      if (k >= answered_.size() || !answered_[static_cast<std::size_t>(k)]) ++unanswered;
-    }
-    out["periods"] = periods;
-    out["unanswered_states"] = unanswered;
-    out["final_metrics"] = {{"clock_mode", final_->clock_mode},
-                            {"periods", final_->periods},
-                            {"deadline_misses", final_->deadline_misses},
-                            {"rejected_non_finite", final_->rejected_non_finite},
-                            {"rejected_stale", final_->rejected_stale},
-                            {"rejected_unknown_controller", final_->rejected_unknown_controller},
-                            {"rejected_late", final_->rejected_late},
-                            {"diverged", final_->diverged}};
-  }
+  add_final_locked(out);
   if (last_status_) {
     out["last_controller_status"] = {{"controller_id", last_status_->controller_id},
                                      {"states_received", last_status_->states_received},

@@ -63,6 +63,7 @@ class Observer {
   nlohmann::json summary() const;
 
  private:
+  void add_final_locked(nlohmann::json& out) const;  // summary(): the final Metrics part
   dds_entity_t metrics_reader_ = 0;
   dds_entity_t state_topic_ = 0;
   cyclone::EndpointQos state_qos_;

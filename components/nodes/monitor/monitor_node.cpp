@@ -40,22 +40,6 @@ nlohmann::json joints_json(const JointVector& v) {
 }
 }  // namespace
 
-template <typename Sample>
-class MonitorNode::Listener : public DataReaderListener {
- public:
-  explicit Listener(MonitorNode& node) : node_(node) {}
-  void on_data_available(DataReader* reader) override {
-    SampleInfo info;
-    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) node_.on_sample(sample_);
-    }
-  }
-
- private:
-  MonitorNode& node_;
-  Sample sample_;
-};
-
 MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config, Options options)
     : scenario_(scenario),
       config_(config),
@@ -78,13 +62,13 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
   }
   trace_ = std::make_unique<TraceWriter>(options_.out_dir + "/trace.csv", kTraceRowsPerFlush, options_.resume);
   pending_periods_.reserve(kTraceRowsPerFlush + 1);
-  state_listener_ = std::make_unique<Listener<msg::JointState>>(*this);
-  reference_listener_ = std::make_unique<Listener<msg::JointReference>>(*this);
-  command_listener_ = std::make_unique<Listener<msg::TorqueCommand>>(*this);
-  status_listener_ = std::make_unique<Listener<msg::ControllerStatus>>(*this);
-  metrics_listener_ = std::make_unique<Listener<msg::Metrics>>(*this);
-  arbitration_listener_ = std::make_unique<Listener<msg::ArbitrationStatus>>(*this);
-  decision_listener_ = std::make_unique<Listener<msg::LoopDecision>>(*this);
+  state_listener_ = std::make_unique<dds::TakeListener<msg::JointState, MonitorNode>>(*this);
+  reference_listener_ = std::make_unique<dds::TakeListener<msg::JointReference, MonitorNode>>(*this);
+  command_listener_ = std::make_unique<dds::TakeListener<msg::TorqueCommand, MonitorNode>>(*this);
+  status_listener_ = std::make_unique<dds::TakeListener<msg::ControllerStatus, MonitorNode>>(*this);
+  metrics_listener_ = std::make_unique<dds::TakeListener<msg::Metrics, MonitorNode>>(*this);
+  arbitration_listener_ = std::make_unique<dds::TakeListener<msg::ArbitrationStatus, MonitorNode>>(*this);
+  decision_listener_ = std::make_unique<dds::TakeListener<msg::LoopDecision, MonitorNode>>(*this);
   participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_monitor");
   auto& p = *participant_;
   // A watcher joins a running loop: it asks for no history (VOLATILE), so that the writers replay
@@ -468,16 +452,8 @@ nlohmann::json MonitorNode::run() {
   return report;
 }
 
-nlohmann::json MonitorNode::report_locked(const Recording& recording) {
-  const std::uint64_t periods = recording.periods;
-  const bool complete = recording.complete;
-  nlohmann::json report = make_report(options_.run, metrics_, effort_, static_cast<std::int64_t>(periods));
-  const PlantFigures f = final_.value_or(PlantFigures{});
-  // Complete: this monitor (with the rows it resumed) saw every period from 0 on.
-  // ... and none of them was lost (a gap the straggler timeout gave up on is not "complete").
-  report["complete"] = complete && recording_from_ == resume_next_ && !trace_->failed() &&
-                       missing_state_ + missing_reference_ + missing_decision_ == 0;
-  report["plant_final_report"] = final_.has_value();
+// The plant's figures, from its final Metrics.
+void MonitorNode::add_plant_figures(const PlantFigures& f, nlohmann::json& report) const {
   // The plant's own figures come only with its final report. Without it (the plant was killed or
   // never finished) they are unknown: null, never a 0 that reads as "no miss, no rejection".
   const auto plant_figure = [&](auto&& value) { return final_ ? nlohmann::json(value) : nlohmann::json(nullptr); };
@@ -509,14 +485,10 @@ nlohmann::json MonitorNode::report_locked(const Recording& recording) {
   report["loop_latency_us"] = plant_figure(nlohmann::json{{"p50", us(f.latency_ns[0])},  {"p90", us(f.latency_ns[1])},
                                                           {"p99", us(f.latency_ns[2])},  {"p999", us(f.latency_ns[3])},
                                                           {"max", us(f.latency_ns[4])}, {"samples", f.latency_samples}});
-  if (status_) {
-    report["controller_status"] = {{"id", status_->controller_id()},
-                                   {"states_received", status_->states_received()},
-                                   {"commands_sent", status_->commands_sent()},
-                                   {"reference_waits", status_->reference_waits()}};
-  }
-  const nlohmann::json timing = timing_report(timing_);
-  for (const auto& [key, value] : timing.items()) report[key] = value;
+}
+
+// What this monitor recorded of the run: the trace, the periods it covered and what it lost.
+void MonitorNode::add_coverage_locked(std::uint64_t periods, nlohmann::json& report) const {
   const std::uint64_t recorded = resumed_rows_ + static_cast<std::uint64_t>(trace_->rows_on_disk());
   report["trace"] = {{"complete", !trace_->failed()},
                      {"rows", recorded},
@@ -537,6 +509,28 @@ nlohmann::json MonitorNode::report_locked(const Recording& recording) {
                                                     : nlohmann::json(nullptr)},
                             {"state_gaps", timing_.states().missing()},
                             {"reference_gaps", timing_.references().missing()}};
+}
+
+nlohmann::json MonitorNode::report_locked(const Recording& recording) {
+  const std::uint64_t periods = recording.periods;
+  const bool complete = recording.complete;
+  nlohmann::json report = make_report(options_.run, metrics_, effort_, static_cast<std::int64_t>(periods));
+  const PlantFigures f = final_.value_or(PlantFigures{});
+  // Complete: this monitor (with the rows it resumed) saw every period from 0 on.
+  // ... and none of them was lost (a gap the straggler timeout gave up on is not "complete").
+  report["complete"] = complete && recording_from_ == resume_next_ && !trace_->failed() &&
+                       missing_state_ + missing_reference_ + missing_decision_ == 0;
+  report["plant_final_report"] = final_.has_value();
+  add_plant_figures(f, report);
+  if (status_) {
+    report["controller_status"] = {{"id", status_->controller_id()},
+                                   {"states_received", status_->states_received()},
+                                   {"commands_sent", status_->commands_sent()},
+                                   {"reference_waits", status_->reference_waits()}};
+  }
+  const nlohmann::json timing = timing_report(timing_);
+  for (const auto& [key, value] : timing.items()) report[key] = value;
+  add_coverage_locked(periods, report);
   return report;
 }
 

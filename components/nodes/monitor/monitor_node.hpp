@@ -27,6 +27,7 @@
 
 #include "scara/dds/config.hpp"
 #include "scara/dds/participant.hpp"
+#include "scara/dds/take_listener.hpp"
 #include "scara/loop/arbiter.hpp"
 #include "scara/monitor/report.hpp"
 #include "scara/monitor/timing_monitor.hpp"
@@ -81,14 +82,16 @@ class MonitorNode {
   bool output_failed() const noexcept { return output_failed_; }
 
  private:
-  template <typename Sample>
-  class Listener;
+  template <typename, typename>
+  friend class dds::TakeListener;  // calls on_sample
   struct Recording {
     std::uint64_t periods = 0;
     bool complete = false;  // the run's end was seen (every period recorded or counted lost)
   };
   Recording record();
   nlohmann::json report_locked(const Recording& recording);
+  void add_plant_figures(const PlantFigures& figures, nlohmann::json& report) const;  // report_locked's parts
+  void add_coverage_locked(std::uint64_t periods, nlohmann::json& report) const;
   void write_outputs_locked(const nlohmann::json& report);
 
   struct Row {
@@ -173,13 +176,13 @@ class MonitorNode {
   void write_trace_row_locked(std::uint64_t period, const Row& row);
   void record_trace_failure_locked(const std::exception& error);  // once: the trace's first write error
 
-  std::unique_ptr<Listener<msg::JointState>> state_listener_;
-  std::unique_ptr<Listener<msg::JointReference>> reference_listener_;
-  std::unique_ptr<Listener<msg::TorqueCommand>> command_listener_;
-  std::unique_ptr<Listener<msg::ControllerStatus>> status_listener_;
-  std::unique_ptr<Listener<msg::Metrics>> metrics_listener_;
-  std::unique_ptr<Listener<msg::ArbitrationStatus>> arbitration_listener_;
-  std::unique_ptr<Listener<msg::LoopDecision>> decision_listener_;
+  std::unique_ptr<dds::TakeListener<msg::JointState, MonitorNode>> state_listener_;
+  std::unique_ptr<dds::TakeListener<msg::JointReference, MonitorNode>> reference_listener_;
+  std::unique_ptr<dds::TakeListener<msg::TorqueCommand, MonitorNode>> command_listener_;
+  std::unique_ptr<dds::TakeListener<msg::ControllerStatus, MonitorNode>> status_listener_;
+  std::unique_ptr<dds::TakeListener<msg::Metrics, MonitorNode>> metrics_listener_;
+  std::unique_ptr<dds::TakeListener<msg::ArbitrationStatus, MonitorNode>> arbitration_listener_;
+  std::unique_ptr<dds::TakeListener<msg::LoopDecision, MonitorNode>> decision_listener_;
   std::unique_ptr<dds::Participant> participant_;
   eprosima::fastdds::dds::DataWriter* progress_writer_ = nullptr;
   msg::MonitorStatus progress_msg_;

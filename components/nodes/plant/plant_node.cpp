@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-
 #include "conversions.hpp"
 #include "scara/common/nearest_rank.hpp"
 #include "scara/dds/clock.hpp"
@@ -16,59 +14,6 @@
 namespace scara::plant_node {
 
 using namespace eprosima::fastdds::dds;
-
-class PlantNode::CommandListener : public DataReaderListener {
- public:
-  explicit CommandListener(PlantNode& node) : node_(node) {}
-  void on_data_available(DataReader* reader) override {
-    SampleInfo info;
-    while (reader->take_next_sample(&command_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) node_.on_command(command_);
-    }
-  }
-
- private:
-  PlantNode& node_;
-  msg::TorqueCommand command_;  // reused: taking a sample allocates nothing
-};
-
-class PlantNode::MonitorListener : public DataReaderListener {
- public:
-  explicit MonitorListener(PlantNode& node) : node_(node) {}
-  void on_data_available(DataReader* reader) override {
-    SampleInfo info;
-    while (reader->take_next_sample(&status_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      node_.monitor_ready_.store(true, std::memory_order_release);  // its first status says its readers matched
-      node_.monitor_rows_.store(status_.rows_recorded(), std::memory_order_release);
-      node_.monitor_wake_.fetch_add(1, std::memory_order_release);
-      dds::futex_wake_all(node_.monitor_wake_);
-    }
-  }
-
- private:
-  PlantNode& node_;
-  msg::MonitorStatus status_;
-};
-
-class PlantNode::PromotionListener : public DataReaderListener {
- public:
-  explicit PromotionListener(PlantNode& node) : node_(node) {}
-  void on_data_available(DataReader* reader) override {
-    SampleInfo info;
-    while (reader->take_next_sample(&request_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      node_.promotion_requests_.fetch_add(1, std::memory_order_relaxed);
-      if (node_.core_.arbiter().accepts(request_.controller_id())) {  // the id list is read-only: safe here
-        node_.requested_active_.store(request_.controller_id(), std::memory_order_release);
-      }
-    }
-  }
-
- private:
-  PlantNode& node_;
-  msg::PromotionRequest request_;
-};
 
 LatencySummary summarize_latency(std::vector<std::int64_t>& samples) {
   LatencySummary summary;
@@ -130,9 +75,9 @@ PlantNode::PlantNode(const Scenario& scenario, const dds::DdsConfig& config, Opt
   for (auto& period : non_finite_period_) period.store(-1, std::memory_order_relaxed);
   for (const loop::ScheduledSwap& swap : options_.scheduled_swaps) lockstep_wait_.join(swap.controller_id, swap.join_period);
 
-  listener_ = std::make_unique<CommandListener>(*this);
-  monitor_listener_ = std::make_unique<MonitorListener>(*this);
-  promotion_listener_ = std::make_unique<PromotionListener>(*this);
+  listener_ = std::make_unique<dds::TakeListener<msg::TorqueCommand, PlantNode>>(*this);
+  monitor_listener_ = std::make_unique<dds::TakeListener<msg::MonitorStatus, PlantNode>>(*this);
+  promotion_listener_ = std::make_unique<dds::TakeListener<msg::PromotionRequest, PlantNode>>(*this);
   participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_plant");
   dds::Participant& p = *participant_;
   command_reader_ = p.reader(p.topic(config_.command, TypeSupport(new msg::TorqueCommandPubSubType())),
@@ -157,10 +102,26 @@ PlantNode::~PlantNode() {
   participant_.reset();
 }
 
+// The monitor's status: its first says its readers matched; its rows pace lockstep (listener thread).
+void PlantNode::on_sample(const msg::MonitorStatus& status) noexcept {
+  monitor_ready_.store(true, std::memory_order_release);
+  monitor_rows_.store(status.rows_recorded(), std::memory_order_release);
+  monitor_wake_.fetch_add(1, std::memory_order_release);
+  dds::futex_wake_all(monitor_wake_);
+}
+
+// An operator's or a settled standby's PromotionRequest (listener thread); the id list is read-only.
+void PlantNode::on_sample(const msg::PromotionRequest& request) noexcept {
+  promotion_requests_.fetch_add(1, std::memory_order_relaxed);
+  if (core_.arbiter().accepts(request.controller_id())) {
+    requested_active_.store(request.controller_id(), std::memory_order_release);
+  }
+}
+
 // Listener thread. Fast DDS calls one reader's listener from one thread at a time, so the ring has
 // a single producer. The rules that need no loop state are applied here (a flood of unknown ids
 // or NaNs never reaches the loop); the arbiter applies the rest when the loop drains the ring.
-void PlantNode::on_command(const msg::TorqueCommand& command) noexcept {
+void PlantNode::on_sample(const msg::TorqueCommand& command) noexcept {
   const loop::Answer answer{static_cast<std::int32_t>(command.controller_id()), command.state_seq(),
                             torque_of(command), dds::monotonic_ns(), command.adaptive_weight_norm()};
   const loop::Verdict verdict = loop::screen(core_.arbiter().parameters(), answer);

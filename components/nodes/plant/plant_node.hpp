@@ -30,6 +30,7 @@
 
 #include "scara/dds/config.hpp"
 #include "scara/dds/participant.hpp"
+#include "scara/dds/take_listener.hpp"
 #include "scara/loop/arbiter.hpp"
 #include "scara/loop/command_loss.hpp"
 #include "scara/loop/decision_record.hpp"
@@ -132,12 +133,13 @@ class PlantNode {
   LiveFigures live() const;
 
  private:
-  class CommandListener;
-  class MonitorListener;
-  class PromotionListener;
+  template <typename, typename>
+  friend class dds::TakeListener;  // calls on_sample
   static constexpr std::size_t kRing = 1024;  // answers in flight between the listener and the loop
 
-  void on_command(const msg::TorqueCommand& command) noexcept;  // listener thread
+  void on_sample(const msg::TorqueCommand& command) noexcept;     // listener threads, below
+  void on_sample(const msg::MonitorStatus& status) noexcept;
+  void on_sample(const msg::PromotionRequest& request) noexcept;
   // Loop thread only, below.
   void drain_answers() noexcept;                                   // ring → arbiter
   void note_non_finite_answers() noexcept;                         // non_finite_period_ → lockstep wait
@@ -194,9 +196,9 @@ class PlantNode {
   msg::Metrics metrics_msg_;
   msg::ArbitrationStatus arbitration_msg_;
 
-  std::unique_ptr<CommandListener> listener_;   // outlives the participant's entities
-  std::unique_ptr<MonitorListener> monitor_listener_;
-  std::unique_ptr<PromotionListener> promotion_listener_;
+  std::unique_ptr<dds::TakeListener<msg::TorqueCommand, PlantNode>> listener_;  // outlive the participant's entities
+  std::unique_ptr<dds::TakeListener<msg::MonitorStatus, PlantNode>> monitor_listener_;
+  std::unique_ptr<dds::TakeListener<msg::PromotionRequest, PlantNode>> promotion_listener_;
   std::unique_ptr<dds::Participant> participant_;
   eprosima::fastdds::dds::DataWriter* state_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* decision_writer_ = nullptr;

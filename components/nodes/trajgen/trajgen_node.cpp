@@ -1,7 +1,5 @@
 #include "trajgen_node.hpp"
 
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-
 #include "conversions.hpp"
 #include "scara/dds/clock.hpp"
 #include "scara/scenario/factory.hpp"
@@ -11,28 +9,13 @@ namespace scara::trajgen_node {
 
 using namespace eprosima::fastdds::dds;
 
-class TrajgenNode::StateListener : public DataReaderListener {
- public:
-  explicit StateListener(TrajgenNode& node) : node_(node) {}
-  void on_data_available(DataReader* reader) override {
-    SampleInfo info;
-    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) node_.on_state(sample_);
-    }
-  }
-
- private:
-  TrajgenNode& node_;
-  msg::JointState sample_;
-};
-
 TrajgenNode::TrajgenNode(const Scenario& scenario, const dds::DdsConfig& config, Options options)
     : scenario_(scenario),
       config_(config),
       options_(std::move(options)),
       generator_(make_trajectory(options_.trajectory, scenario_)),
       lookahead_(static_cast<std::uint64_t>(config_.reference_lookahead)) {
-  listener_ = std::make_unique<StateListener>(*this);
+  listener_ = std::make_unique<dds::TakeListener<msg::JointState, TrajgenNode>>(*this);
   participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_trajgen");
   state_topic_ = participant_->topic(config_.state, TypeSupport(new msg::JointStatePubSubType()));
   Topic* reference = participant_->topic(config_.reference, TypeSupport(new msg::JointReferencePubSubType()));
@@ -60,6 +43,6 @@ void TrajgenNode::publish_through(std::uint64_t last) {
   }
 }
 
-void TrajgenNode::on_state(const msg::JointState& state) { publish_through(state.seq() + lookahead_); }
+void TrajgenNode::on_sample(const msg::JointState& state) { publish_through(state.seq() + lookahead_); }
 
 }  // namespace scara::trajgen_node

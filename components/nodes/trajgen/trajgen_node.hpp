@@ -13,6 +13,7 @@
 
 #include "scara/dds/config.hpp"
 #include "scara/dds/participant.hpp"
+#include "scara/dds/take_listener.hpp"
 #include "scara/scenario/scenario.hpp"
 #include "scara/trajgen/trajectory.hpp"
 #include "scara_msgs.h"
@@ -40,9 +41,10 @@ class TrajgenNode {
   std::uint64_t published() const noexcept { return next_; }
 
  private:
-  class StateListener;
+  template <typename, typename>
+  friend class dds::TakeListener;  // calls on_sample
   void publish_through(std::uint64_t last);  // publishes next_ … last
-  void on_state(const msg::JointState& state);
+  void on_sample(const msg::JointState& state);
 
   Scenario scenario_;
   dds::DdsConfig config_;
@@ -52,7 +54,7 @@ class TrajgenNode {
   std::uint64_t next_ = 0;  // only the state listener touches it once started
   msg::JointReference reference_msg_;
 
-  std::unique_ptr<StateListener> listener_;
+  std::unique_ptr<dds::TakeListener<msg::JointState, TrajgenNode>> listener_;
   std::unique_ptr<dds::Participant> participant_;
   eprosima::fastdds::dds::Topic* state_topic_ = nullptr;
   eprosima::fastdds::dds::DataWriter* reference_writer_ = nullptr;

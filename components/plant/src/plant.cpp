@@ -87,6 +87,33 @@ struct VelocityProblem {
   std::array<Stribeck, kJointCount> law;
 };
 
+// Newton on one active-set guess: the sliding joints' smooth equations (A v − b plus their
+// weighted friction), v_j = 0 for the sticking ones. True once a step is within tolerance.
+bool newton(const VelocityProblem& problem, const JointMatrix& a, const JointVector& b, const JointVector& weight,
+            const std::array<double, kJointCount>& direction, JointVector& v) {
+  for (int iteration = 0; iteration < kMaxNewtonIterations; ++iteration) {
+    JointVector residual = a * v - b;
+    JointMatrix jacobian = a;
+    for (int j = 0; j < kJointCount; ++j) {
+      if (direction[j] == 0.0) {
+        // Sticking joint: v_j = 0 is its equation.
+        jacobian.row(j).setZero();
+        jacobian(j, j) = 1.0;
+        residual(j) = v(j);
+      } else {
+        const double w = std::abs(v(j));
+        residual(j) += weight(j) * direction[j] * problem.law[j].magnitude(w);
+        jacobian(j, j) += weight(j) * problem.law[j].slope(w);
+      }
+    }
+    const JointVector delta = jacobian.partialPivLu().solve(residual);
+    if (!delta.allFinite()) return false;
+    v -= delta;
+    if (delta.cwiseAbs().maxCoeff() <= kVelocityTolerance) return true;
+  }
+  return false;
+}
+
 // Active-set Newton: guess which joints stick (v_j = 0) and which slide with which sign, solve
 // the smooth equations of the sliding ones by Newton, then check that each sticking joint's
 // friction lies within ±f_s and each sliding joint kept its sign; move the joints that violate
@@ -111,31 +138,7 @@ bool solve_active_set(const VelocityProblem& problem, JointVector& v) {
         v(j) = direction[j] * 1e-9;
       }
     }
-    bool converged = false;
-    for (int iteration = 0; iteration < kMaxNewtonIterations; ++iteration) {
-      JointVector residual = a * v - b;
-      JointMatrix jacobian = a;
-      for (int j = 0; j < kJointCount; ++j) {
-        if (direction[j] == 0.0) {
-          // Sticking joint: v_j = 0 is its equation.
-          jacobian.row(j).setZero();
-          jacobian(j, j) = 1.0;
-          residual(j) = v(j);
-        } else {
-          const double w = std::abs(v(j));
-          residual(j) += weight(j) * direction[j] * problem.law[j].magnitude(w);
-          jacobian(j, j) += weight(j) * problem.law[j].slope(w);
-        }
-      }
-      const JointVector delta = jacobian.partialPivLu().solve(residual);
-      if (!delta.allFinite()) return false;
-      v -= delta;
-      if (delta.cwiseAbs().maxCoeff() <= kVelocityTolerance) {
-        converged = true;
-        break;
-      }
-    }
-    if (!converged) return false;
+    if (!newton(problem, a, b, weight, direction, v)) return false;
     bool consistent = true;
     const JointVector friction = b - a * v;  // the friction each sticking joint must supply
     for (int j = 0; j < kJointCount; ++j) {

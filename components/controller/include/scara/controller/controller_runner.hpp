@@ -21,6 +21,7 @@
 /// (the transport serialises the calls). `ctest -R ControllerRunner` checks each step.
 
 #include <cstdint>
+#include <string>
 
 #include "scara/common/types.hpp"
 #include "scara/controller/state_reference_pairing.hpp"
@@ -54,6 +55,22 @@ struct ControllerRunnerOptions {
   loop::FaultSchedule faults;   ///< the faults that concern this id and the samples it receives
   std::int64_t join_period = 0; ///< J: no state before it is answered (loop/swap_schedule.hpp)
   int status_every = 500;       ///< answers between ControllerStatus samples (0: never)
+};
+
+/// What every controller process is told, whatever its transport (scara_controller,
+/// scara_cyclone_controller): each transport's Options add only its own.
+struct ControllerProcessOptions {
+  std::string kind = "fadsc";         ///< the law (the registry's name)
+  std::int32_t controller_id = 1;
+  int domain = 0;
+  int expect_command_readers = 2;     ///< plant, monitor
+  double discovery_timeout_s = 20.0;
+  int status_every = 500;             ///< answers between ControllerStatus samples
+  loop::FaultSchedule faults;         ///< injected faults (the ones that concern this controller are applied)
+  double join_at_s = 0.0;             ///< a scripted swap's controller: answers states from period round(T / T_s) on
+
+  /// The runner's options, J = round(join_at_s / period_s) (loop/swap_schedule.hpp).
+  ControllerRunnerOptions runner(double period_s) const;
 };
 
 class ControllerRunner {
