@@ -12,7 +12,7 @@ target_link_libraries(scara_bench_fixtures INTERFACE scara::inproc_loop scara::s
 target_compile_definitions(scara_bench_fixtures INTERFACE SCARA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Google Benchmark timings of controller, fuzzy basis, plant and in-process loop.
-add_executable(scara_controller_bench controller_bench.cpp allocation_counter.cpp)
+add_executable(scara_controller_bench controller_bench.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
 target_link_libraries(scara_controller_bench PRIVATE scara_bench_fixtures benchmark::benchmark)
 scara_set_warnings(scara_controller_bench)
 

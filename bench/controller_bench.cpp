@@ -17,7 +17,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "allocation_counter.hpp"
+#include "../tests/support/allocation_counter.hpp"
 #include "bench_fixtures.hpp"
 #include "scara/controller/dsc_controller.hpp"
 #include "scara/controller/fadsc_controller.hpp"
@@ -33,9 +33,9 @@ using scara::bench::recorded_samples;
 // Allocations counted from construction to report(), reported per iteration.
 class AllocationProbe {
  public:
-  AllocationProbe() : start_(scara::bench::allocation_count()) {}
+  AllocationProbe() : start_(scara::test::allocation_count()) {}
   void report(benchmark::State& state) const {
-    const long count = scara::bench::allocation_count() - start_;
+    const long count = scara::test::allocation_count() - start_;
     state.counters["allocs"] = benchmark::Counter(static_cast<double>(count), benchmark::Counter::kAvgIterations);
   }
 

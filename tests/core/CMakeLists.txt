@@ -1,7 +1,7 @@
 scara_add_test(trajectory_test SOURCES trajectory_test.cpp LIBS scara::trajgen_core)
 scara_add_test(metrics_test SOURCES metrics_test.cpp LIBS scara::monitor_core)
 scara_add_test(plant_test SOURCES plant_test.cpp LIBS scara::inproc_loop scara::scenario)
-scara_add_test(controller_test SOURCES controller_test.cpp allocation_counter.cpp LIBS scara::inproc_loop scara::scenario)
+scara_add_test(controller_test SOURCES controller_test.cpp ../support/allocation_counter.cpp LIBS scara::inproc_loop scara::scenario)
 scara_add_test(scenario_test SOURCES scenario_test.cpp LIBS scara::inproc_loop scara::scenario)
 scara_add_test(paper_findings_test SOURCES paper_findings_test.cpp LIBS scara::inproc_loop scara::scenario)
 scara_add_test(inproc_smoke_test SOURCES inproc_smoke_test.cpp LIBS nlohmann_json::nlohmann_json)
@@ -14,6 +14,6 @@ scara_add_test(trace_test SOURCES trace_test.cpp LIBS scara::monitor_report)
 scara_add_test(inproc_faults_test SOURCES inproc_faults_test.cpp LIBS scara::inproc_loop scara::scenario)
 scara_add_test(state_reference_pairing_test SOURCES state_reference_pairing_test.cpp LIBS scara::controller_core)
 # Tracking mode of every law (docs/controllers.md "Tracking mode").
-scara_add_test(tracking_mode_test SOURCES tracking_mode_test.cpp allocation_counter.cpp LIBS scara::inproc_loop scara::scenario)
-scara_add_test(controller_runner_test SOURCES controller_runner_test.cpp allocation_counter.cpp
+scara_add_test(tracking_mode_test SOURCES tracking_mode_test.cpp ../support/allocation_counter.cpp LIBS scara::inproc_loop scara::scenario)
+scara_add_test(controller_runner_test SOURCES controller_runner_test.cpp ../support/allocation_counter.cpp
                LIBS scara::controller_runner scara::inproc_loop scara::scenario)

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "allocation_counter.hpp"
+#include "../support/allocation_counter.hpp"
 #include "test_support.hpp"
 
 namespace scara {

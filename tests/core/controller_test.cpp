@@ -11,7 +11,7 @@
 #include "scara/controller/fuzzy_basis.hpp"
 #include "test_support.hpp"
 
-#include "allocation_counter.hpp"
+#include "../support/allocation_counter.hpp"
 
 namespace scara {
 namespace {

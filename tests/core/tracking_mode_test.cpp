@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "allocation_counter.hpp"
+#include "../support/allocation_counter.hpp"
 #include "scara/controller/control_laws.hpp"
 #include "scara/controller/fadsc_controller.hpp"
 #include "scara/controller/fuzzy_basis.hpp"

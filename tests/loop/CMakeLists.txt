@@ -6,5 +6,5 @@ scara_add_test(miss_cause_test SOURCES miss_cause_test.cpp LIBS scara::loop_core
 scara_add_test(fault_schedule_test SOURCES fault_schedule_test.cpp LIBS scara::loop_core LABELS core)
 scara_add_test(lockstep_wait_test SOURCES lockstep_wait_test.cpp LIBS scara::loop_core LABELS core)
 scara_add_test(swap_schedule_test SOURCES swap_schedule_test.cpp LIBS scara::loop_core LABELS core)
-scara_add_test(period_core_test SOURCES period_core_test.cpp ../core/allocation_counter.cpp
+scara_add_test(period_core_test SOURCES period_core_test.cpp ../support/allocation_counter.cpp
                LIBS scara::period_core scara::scenario LABELS core)

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "../core/allocation_counter.hpp"
+#include "../support/allocation_counter.hpp"
 #include "scara/scenario/scenario.hpp"
 
 namespace scara::loop {
