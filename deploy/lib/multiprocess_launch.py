@@ -39,6 +39,7 @@ import launch_commands
 import netns
 import placement
 import results
+import shm_segments
 import supervision
 import teardown
 from files import read_json
@@ -319,6 +320,16 @@ def main(args, repo, kinds, checked, scenario_path):
                 print(f"deploy/launch: --hosts: {error}", file=sys.stderr, flush=True)
 
 
+def remove_left_segments(before):
+    """The data-sharing segments created during the run that no live process maps any more: the
+    run's processes that died left them (a clean exit removes its own)."""
+    left = [name for name in shm_segments.present() if name not in before]
+    removed, _, _ = shm_segments.clean(candidates=left)
+    if removed:
+        print(f"deploy/launch: removed {len(removed)} data-sharing segment(s) its processes left in "
+              f"{shm_segments.SHM}", flush=True)
+
+
 def run(args, repo, checked, deployment, kinds):
     env = dict(os.environ)
     env["FASTRTPS_DEFAULT_PROFILES_FILE"] = os.path.join(repo, "deploy", "dds", "fastdds_profiles.xml")
@@ -347,6 +358,7 @@ def run(args, repo, checked, deployment, kinds):
         raise KeyboardInterrupt
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    segments_before = set(shm_segments.present())  # what the run's processes create is new
     try:
         for spec in plan:
             sup.start(spec)
@@ -371,6 +383,7 @@ def run(args, repo, checked, deployment, kinds):
             sup.swaps.done
         report = teardown.merge_report(deployment.out, deployment.plant_status, sup.controller_records(), swaps_done,
                                        sup.failures, interrupted)
+        remove_left_segments(segments_before)
         for s, handler in previous.items():
             signal.signal(s, handler)
 

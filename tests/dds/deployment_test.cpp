@@ -80,6 +80,7 @@ TEST(Deployment, SwapFadscToDscToFadscKeepsTrackingBoundedAndIsRecorded) {
 
 void failover_test(const std::string& name, int domain, bool kill_it) {
   const std::string dir = fresh_dir(name);
+  const std::set<std::string> segments_before = shm_segments();
   Child dds(launch(dir, domain, "realtime", "4", {"--controller", "fadsc", "--standby", "fadsc"}),
             dir + "/launch.log");
   ASSERT_TRUE(wait_for_text(dir + "/plant.log", "starting the loop", 60)) << read_file(dir + "/launch.log");
@@ -103,6 +104,9 @@ void failover_test(const std::string& name, int domain, bool kill_it) {
   } else {
     EXPECT_EQ(code, 0) << log;
   }
+  // The killed controller's data-sharing segments are gone with the run (the launcher's teardown).
+  const std::vector<std::string> left = segments_left_since(segments_before);
+  EXPECT_TRUE(left.empty()) << left.size() << " segment(s) left in /dev/shm, e.g. " << (left.empty() ? "" : left[0]);
   const auto r = read_json(dir + "/report.json");
   EXPECT_EQ(r["periods"], 4000);
   EXPECT_TRUE(r["complete"].get<bool>());
