@@ -101,7 +101,6 @@ class ControllerRunner {
   /// t of the newest state answered (0 before any): the stamp of a status or a promotion request.
   double last_answered_time_s() const noexcept;
   std::uint64_t tracked_periods() const noexcept { return tracking_.tracked_periods(); }
-  const TrackingController& law() const noexcept { return law_; }
 
  private:
   Output answer(const StateSample& state, const JointReference& reference) noexcept;

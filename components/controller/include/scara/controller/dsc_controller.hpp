@@ -43,7 +43,6 @@ class DscController final : public TrackingController {
                      const JointReference& reference) noexcept override;
   void track(const JointVector& applied) noexcept override { bias_.condition(applied); }
   std::string_view kind() const noexcept override { return "dsc"; }
-  const TrackingBias& tracking_bias() const noexcept { return bias_; }
 
  private:
   DscParameters parameters_;

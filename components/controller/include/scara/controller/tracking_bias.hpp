@@ -51,8 +51,6 @@ class TrackingBias {
     active_ = true;
     decay_pending_ = false;
   }
-  const JointVector& bias() const noexcept { return bias_; }
-  bool active() const noexcept { return active_; }
 
  private:
   double release_ = 0.0;

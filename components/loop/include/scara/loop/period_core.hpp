@@ -93,11 +93,9 @@ class PeriodCore {
   const JointState& state() const noexcept { return plant_.state(); }
   /// τ_{k−1}: the torque applied over the last closed period (zero before the first).
   const JointVector& last_applied() const noexcept { return last_applied_; }
-  const PeriodOutcome& last() const noexcept { return outcome_; }
   const Arbiter& arbiter() const noexcept { return arbiter_; }
   const CommandLossPolicy& command_loss() const noexcept { return command_loss_; }
   const FaultSchedule& faults() const noexcept { return parameters_.faults; }
-  const PeriodParameters& parameters() const noexcept { return parameters_; }
   const ScaraPlant& plant() const noexcept { return plant_; }
 
  private:
