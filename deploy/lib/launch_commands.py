@@ -198,10 +198,14 @@ class NodeCommands:
         a = self.args
         command = [self.binary("monitor"), *self.common, "--out", self.d.out, "--controller", a.controller,
                    "--trajectory", str(a.trajectory), "--clock", a.clock, "--disturbance", a.disturbance,
-                   *self.overrides]
+                   "--launch-record", os.path.join(self.d.out, "launch.json"), *self.overrides]
         if a.duration is not None:
             command += ["--duration", repr(a.duration)]  # its live view's period count
         return command
+
+    def monitor_stand_in(self):
+        """scara_monitor --stand-in: report.json from the plant's status file when the monitor wrote none."""
+        return [*self.monitor(), "--stand-in", self.d.plant_status]
 
     def trajgen(self):
         a = self.args

@@ -376,13 +376,15 @@ def run(args, repo, checked, deployment, kinds):
         # No second signal may cut the clean-up short.
         for s in previous:
             signal.signal(s, signal.SIG_IGN)
-        teardown.stop_everything(sup.procs, sup.codes, sup.plant_lost)
+        teardown.stop_all_but_monitor(sup.procs, sup.codes)
         sup.execute(sup.swaps.finish())
         sup.write_pids()
-        swaps_done = teardown.scripted_outcomes(deployment.scripted, read_json(deployment.plant_status) or {}) + \
-            sup.swaps.done
-        report = teardown.merge_report(deployment.out, deployment.plant_status, sup.controller_records(), swaps_done,
-                                       sup.failures, interrupted)
+        live = read_json(deployment.plant_status) or {}
+        swaps_done = teardown.scripted_outcomes(deployment.scripted, live) + sup.swaps.done
+        teardown.write_launch_record(deployment.out, teardown.launch_record(
+            live, sup.controller_records(), swaps_done, sup.failures, interrupted))
+        teardown.stop_monitor(sup.procs, sup.codes, sup.plant_lost)
+        report = teardown.report_or_stand_in(deployment.out, commands.monitor_stand_in(), role_env.get("monitor"), repo)
         remove_left_segments(segments_before)
         for s, handler in previous.items():
             signal.signal(s, handler)

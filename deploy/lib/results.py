@@ -75,14 +75,16 @@ def multiprocess_summary(report, out, domain):
     """Every line the multi-process job ends with, from its report.json (None: there is none)."""
     if report is None:
         return ["no report.json: the run wrote no figures", run_folder_line(out, False)]
-    by_launcher = "note" in report and not report.get("joints")
-    if by_launcher:
+    by_launcher = "note" in report  # only the stand-in (scara_monitor --stand-in) has a note
+    if by_launcher and not report.get("joints"):
         # The monitor wrote no report: only the plant's status file's counts are known.
         lines = [f"no tracking figures: {report['note']} ({_count(report.get('periods'))} periods, "
                  f"{_count(report.get('deadline_misses'))} deadline misses)",
                  run_folder_line(out, by_launcher)]
         return lines
     lines = [run_header(report)]
+    if by_launcher:
+        lines.append(f"  stand-in report: {report['note']}")
     if report.get("diverged"):
         lines.append(f"  DIVERGED at t = {report.get('diverged_at_s', float('nan')):.3f} s "
                      f"(plant state left its bounds)")

@@ -257,12 +257,8 @@ class Supervisor:
                 next_status += interval
                 if live:
                     self.status_line(live, sim)
-        # The monitor ends by itself after the plant's final figures (or its own straggler timeout).
-        try:
-            self.codes["monitor"] = self.procs["monitor"].popen.wait(
-                timeout=15.0 if self.codes.get("plant") is not None and not self.plant_lost else 0.1)
-        except subprocess.TimeoutExpired:
-            pass
+        # The monitor ends after the plant's final figures and the launcher's record (launch.json),
+        # which the teardown writes once the others have stopped: teardown.stop_monitor waits for it.
 
     def controller_records(self):
         return [{"id": c.id, "kind": c.kind, "pid": c.pid, "exit": c.code, "stopped_by_launcher": c.expected}

@@ -1,10 +1,12 @@
-"""The end of a multi-process run: stop every child in a safe order, collect the exit codes, merge
-the launcher's view into report.json and decide the launcher's own exit status
-(docs/exit-codes.md). The decisions are pure functions (tests/launcher); `stop_everything` and
-`merge_report` do the I/O.
+"""The end of a multi-process run: stop every child in a safe order, collect the exit codes, hand
+the launcher's record (launch.json) to the monitor and decide the launcher's own exit status
+(docs/exit-codes.md). The decisions are pure functions (tests/launcher); the stop_* functions,
+`write_launch_record` and `report_or_stand_in` do the I/O.
 
-Order: the plant first (it then publishes its final figures), the controllers and trajgen, the
-monitor last (it writes report.json with what it has); each by its own process group.
+Order: the plant first (it then publishes its final figures), the controllers and trajgen, then
+launch.json, the monitor last (it writes report.json once, with the plant's figures and that
+record); each by its own process group. report.json is written only by the report library
+(scara_monitor, or scara_monitor --stand-in when the monitor died), never here.
 """
 import os
 import subprocess
@@ -12,6 +14,8 @@ import sys
 
 from exit_codes import FAILED, OK, SAFE_STOP
 from files import read_json, try_write_json
+
+LAUNCH_RECORD = "launch.json"
 
 
 def stop_order(names):
@@ -31,21 +35,42 @@ def code_after_stop(name, is_controller, was_running, expected, code):
     return code if (is_controller or name == "trajgen") else (code or -1)
 
 
-def stop_everything(procs, codes, plant_lost, monitor_grace_s=6.0):
-    """Stops every process of `procs` (name -> Proc) in stop_order; fills `codes` (name -> code)
-    for those without one."""
+def stop_all_but_monitor(procs, codes):
+    """Stops every process of `procs` (name -> Proc) but the monitor, in stop_order; fills `codes`
+    (name -> code) for those without one."""
     for name in stop_order(procs):
-        proc = procs[name]
-        if name == "monitor" and proc.poll() is None and not plant_lost:
-            try:
-                proc.popen.wait(timeout=monitor_grace_s)  # it ends by itself once it has the plant's final figures
-            except subprocess.TimeoutExpired:
-                pass
-        was_running = proc.poll() is None
-        code = proc.stop()
-        if name not in codes:
-            codes[name] = code_after_stop(name, proc.id is not None, was_running, proc.expected, code)
+        if name != "monitor":
+            _stop(procs[name], name, codes)
     return codes
+
+
+def stop_monitor(procs, codes, plant_lost, monitor_grace_s=15.0):
+    """Lets the monitor end by itself (it does once it has the plant's final figures, its
+    stragglers and the launcher's record), then stops it. Without the plant's final figures
+    (`plant_lost`) it is stopped at once: they cannot come."""
+    proc = procs.get("monitor")
+    if proc is None:
+        return codes
+    if proc.poll() is None and not plant_lost:
+        try:
+            proc.popen.wait(timeout=monitor_grace_s)
+        except subprocess.TimeoutExpired:
+            pass
+    _stop(proc, "monitor", codes)
+    return codes
+
+
+def _stop(proc, name, codes):
+    was_running = proc.poll() is None
+    code = proc.stop()
+    if name not in codes:
+        codes[name] = code_after_stop(name, proc.id is not None, was_running, proc.expected, code)
+
+
+def stop_everything(procs, codes, plant_lost, monitor_grace_s=15.0):
+    """Every process in stop_order: the others, then the monitor."""
+    stop_all_but_monitor(procs, codes)
+    return stop_monitor(procs, codes, plant_lost, monitor_grace_s)
 
 
 def exit_status(codes, failures, interrupted):
@@ -72,50 +97,37 @@ def scripted_outcomes(scripted, live):
     return outcomes
 
 
-def merged_report(report, live, controllers, swaps_done, failures, interrupted):
-    """report.json with the launcher's additions: the controllers' kinds and the processes' fates.
-    `report`: the monitor's (whose "arbitration" is the plant's own record, carried by its final
-    Metrics over DDS), or None when it wrote none: then the plant's status file stands in, and the
-    report says so ("note", "arbitration"."source"). `controllers`: dicts id, kind, pid, exit,
-    stopped_by_launcher, in start order."""
-    if report is None:
-        report = {"complete": False, "periods": live.get("periods"), "deadline_misses": live.get("deadline_misses"),
-                  "note": "the monitor wrote no report; figures from the plant's status file"}
-    kinds = {c["id"]: c["kind"] for c in controllers}
-    arbitration = report.get("arbitration")
-    if arbitration is None:
-        arbitration = {"final_active_id": live.get("active_controller"),
-                       "served_by_standby": live.get("served_by_standby"),
-                       "promotion_requests": live.get("promotion_requests"),
-                       "events": live.get("events", []),
-                       "source": "the plant's status file (its final Metrics never reached the monitor)"}
-    else:
-        arbitration["source"] = "the plant's final Metrics (DDS)"
-    events = [{**event, "from_kind": kinds.get(event["from"]), "to_kind": kinds.get(event["to"])}
-              for event in arbitration.get("events", [])]
-    arbitration.update({
-        "events": events,
-        "active_controller_final": arbitration.get("final_active_id"),
-        "active_kind_final": kinds.get(arbitration.get("final_active_id")),
-        "plant_status_final": bool(live.get("final")),
-        "swaps": [e for e in events if e["kind"] == "swap"],
-        "failovers": [e for e in events if e["kind"] == "failover"],
-        "launcher_swaps": swaps_done,
-    })
-    report["arbitration"] = arbitration
-    report["processes"] = {
-        "controllers": controllers,
-        "failed": [{"process": label, "exit": code} for label, code in failures],
-        "interrupted_by_signal": interrupted[-1] if interrupted else None,
-    }
-    return report
+def launch_record(live, controllers, swaps_done, failures, interrupted):
+    """The launcher's record of a run (OUT/launch.json, docs/report-schema.md "The launcher's
+    record"): what only the launcher knows. The monitor folds it into report.json with the one report
+    library (scara/monitor/report.hpp add_launch_record); the launcher never writes report.json.
+    `controllers`: dicts id, kind, pid, exit, stopped_by_launcher, in start order."""
+    return {"processes": {"controllers": controllers,
+                          "failed": [{"process": label, "exit": code} for label, code in failures],
+                          "interrupted_by_signal": interrupted[-1] if interrupted else None},
+            "launcher_swaps": swaps_done,
+            "plant_status_final": bool(live.get("final")),
+            "plant_status": live}
 
 
-def merge_report(out, plant_status, controllers, swaps_done, failures, interrupted):
-    """Reads, merges and rewrites out/report.json (merged_report); says so when it cannot."""
+def write_launch_record(out, record):
+    """Writes OUT/launch.json atomically (the monitor waits for it); says so when it cannot."""
+    path = os.path.join(out, LAUNCH_RECORD)
+    if not try_write_json(path, record):
+        print(f"deploy/launch: could not write {path}: report.json will have no \"processes\"", file=sys.stderr,
+              flush=True)
+
+
+def report_or_stand_in(out, stand_in_command, env=None, cwd=None):
+    """The run's report.json as the monitor wrote it; when it wrote none (it died), the stand-in that
+    `stand_in_command` (scara_monitor --stand-in: the same report library) writes from the plant's
+    status file and the trace. None when there is neither."""
     path = os.path.join(out, "report.json")
-    report = merged_report(read_json(path), read_json(plant_status) or {}, controllers, swaps_done, failures,
-                           interrupted)
-    if not try_write_json(path, report):
-        print(f"deploy/launch: the report below is not in {path} (see the monitor's log)", file=sys.stderr, flush=True)
-    return report
+    report = read_json(path)
+    if report is not None:
+        return report
+    result = subprocess.run(stand_in_command, env=env, cwd=cwd, capture_output=True, text=True, check=False)
+    if result.returncode != 0:
+        print(f"deploy/launch: the stand-in report failed ({result.returncode}): {result.stderr.strip()}",
+              file=sys.stderr, flush=True)
+    return read_json(path)

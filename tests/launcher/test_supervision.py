@@ -138,7 +138,9 @@ class TheSupervisionLoop(unittest.TestCase):
         self.assertEqual(pids["controllers"][0]["kind"], "fadsc")
         self.assertEqual(pids["plant"], sup.plant.pid)
         sup.supervise(time.monotonic() + 60)
-        self.assertEqual(sup.codes, {"plant": 0, "monitor": 0})
+        # The monitor's code is collected in the teardown: it ends after the launcher's record
+        # (launch.json), which the teardown writes (docs/report-schema.md "One run record").
+        self.assertEqual(sup.codes, {"plant": 0})
         teardown.stop_everything(sup.procs, sup.codes, sup.plant_lost, monitor_grace_s=1.0)
         self.assertEqual(sup.codes, {"plant": 0, "monitor": 0, "trajgen": 0, "controller": 0})
         self.assertEqual(teardown.exit_status(sup.codes, sup.failures, []), 0)

@@ -1,5 +1,5 @@
 """The end of a multi-process run (deploy/lib/teardown.py): stop order, the codes that count, the
-launcher's exit status, the report.json merge."""
+launcher's exit status, the launcher's record (launch.json) and the stand-in report."""
 import json
 import os
 import unittest
@@ -45,36 +45,44 @@ class Report(unittest.TestCase):
     event = {"kind": "failover", "period": 40, "t_s": 0.04, "from": 1, "to": 2, "torque_step": 1.0,
              "missed_periods": 1}
 
-    def test_the_monitors_report_gets_kinds_and_fates(self):
-        monitor = {"joints": [], "arbitration": {"final_active_id": 2, "events": [self.event]}}
-        report = teardown.merged_report(monitor, {"final": True}, self.controllers, [{"result": "done"}],
+    # The kinds, fates and stand-in assertions that were here moved with the code to the report
+    # library: tests/report/run_record_test.cpp (RunRecord.TheLaunchersRecordGivesKindsAndFates,
+    # RunRecord.WithoutTheMonitorsReportThePlantsStatusStandsInAndSaysSo).
+    def test_the_launch_record_holds_what_only_the_launcher_knows(self):
+        record = teardown.launch_record({"final": True}, self.controllers, [{"result": "done"}],
                                         [("scara_controller id 2", -9)], [])
-        a = report["arbitration"]
-        self.assertEqual(a["source"], "the plant's final Metrics (DDS)")
-        self.assertEqual(a["failovers"][0]["from_kind"], "fadsc")
-        self.assertEqual(a["failovers"][0]["to_kind"], "dsc")
-        self.assertEqual(a["active_kind_final"], "dsc")
-        self.assertTrue(a["plant_status_final"])
-        self.assertEqual(a["launcher_swaps"], [{"result": "done"}])
-        self.assertEqual(report["processes"]["failed"], [{"process": "scara_controller id 2", "exit": -9}])
-        self.assertIsNone(report["processes"]["interrupted_by_signal"])
+        self.assertEqual(record["processes"]["controllers"], self.controllers)
+        self.assertEqual(record["processes"]["failed"], [{"process": "scara_controller id 2", "exit": -9}])
+        self.assertIsNone(record["processes"]["interrupted_by_signal"])
+        self.assertEqual(record["launcher_swaps"], [{"result": "done"}])
+        self.assertTrue(record["plant_status_final"])
+        self.assertEqual(record["plant_status"], {"final": True})
+        self.assertEqual(teardown.launch_record({}, [], [], [], [15, 2])["processes"]["interrupted_by_signal"], 2)
 
-    def test_without_the_monitors_report_the_plants_status_stands_in_and_says_so(self):
-        live = {"periods": 120, "deadline_misses": 3, "active_controller": 1, "events": [self.event]}
-        report = teardown.merged_report(None, live, self.controllers, [], [], [2])
-        self.assertFalse(report["complete"])
-        self.assertEqual(report["periods"], 120)
-        self.assertIn("the monitor wrote no report", report["note"])
-        self.assertIn("status file", report["arbitration"]["source"])
-        self.assertEqual(report["processes"]["interrupted_by_signal"], 2)
-
-    def test_merge_report_rewrites_the_file(self):
+    def test_the_launcher_never_rewrites_the_monitors_report(self):
         out = launcher_env.scratch(self)
-        with open(os.path.join(out, "report.json"), "w") as handle:
+        path = os.path.join(out, "report.json")
+        with open(path, "w") as handle:
             json.dump({"joints": [], "arbitration": {"events": []}}, handle)
-        teardown.merge_report(out, os.path.join(out, "missing.json"), self.controllers, [], [], [])
-        with open(os.path.join(out, "report.json")) as handle:
-            self.assertIn("processes", json.load(handle))
+        with open(path, "rb") as handle:
+            before = handle.read()
+        # A stand-in command that would fail if it ran: with a report there, it must not run.
+        report = teardown.report_or_stand_in(out, ["false"])
+        self.assertEqual(report, {"joints": [], "arbitration": {"events": []}})
+        with open(path, "rb") as handle:
+            self.assertEqual(handle.read(), before)
+
+    def test_without_a_report_the_stand_in_command_writes_it(self):
+        out = launcher_env.scratch(self)
+        writer = ["/bin/sh", "-c", f"echo '{{\"note\": \"stand-in\"}}' > {out}/report.json"]
+        self.assertEqual(teardown.report_or_stand_in(out, writer), {"note": "stand-in"})
+        self.assertIsNone(teardown.report_or_stand_in(launcher_env.scratch(self), ["false"]))
+
+    def test_write_launch_record(self):
+        out = launcher_env.scratch(self)
+        teardown.write_launch_record(out, {"processes": {}})
+        with open(os.path.join(out, "launch.json")) as handle:
+            self.assertEqual(json.load(handle), {"processes": {}})
 
     def test_scripted_outcomes(self):
         scripted = [{"to_id": 3, "to": "dsc"}, {"to_id": 4, "to": "ctc"}]

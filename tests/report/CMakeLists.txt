@@ -21,3 +21,9 @@ if(TARGET scara_plant)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(ReportSchema.Lockstep PROPERTIES LABELS "report;dds" TIMEOUT 180 RUN_SERIAL TRUE)
 endif()
+
+# One run record: Metrics <-> loop::RunFigures through a real serialization, one report writer.
+if(TARGET scara_run_figures_msg)
+  scara_add_test(run_record_test SOURCES run_record_test.cpp
+                 LIBS scara::run_figures_msg scara::monitor_report LABELS report)
+endif()

@@ -250,6 +250,35 @@ class LockstepReport(ProvenanceChecks, unittest.TestCase):
         self.assertTrue(schema_errors(dict(report, lost_samples=None)))
         self.assertTrue(schema_errors({k: v for k, v in report.items() if k != "coverage"}))
 
+    def test_the_stand_in_comes_from_the_same_library_and_validates(self):
+        """The monitor died: scara_monitor --stand-in writes report.json from the plant's status file,
+        the trace and the launcher's record (as deploy/launch runs it), and it validates too."""
+        self.assertEqual(self.result.returncode, 0, self.result.stdout)
+        scratch = os.path.join(self.folder, "stand-in")
+        os.makedirs(scratch)
+        for name in ("live_plant.json", "trace.csv", "launch.json"):
+            shutil.copy(os.path.join(self.out, name), scratch)
+        monitor = os.path.join(OPTIONS.build_dir, "components", "nodes", "monitor", "scara_monitor")
+        argv = [monitor, "--domain", str(OPTIONS.domain), "--scenario", self.scenario, "--clock", "lockstep",
+                "--out", scratch, "--launch-record", os.path.join(scratch, "launch.json"),
+                "--stand-in", os.path.join(scratch, "live_plant.json")]
+        result = run_command(argv, 30)
+        self.assertEqual(result.returncode, 0, result.stdout)
+        with open(os.path.join(scratch, "report.json")) as handle:
+            stand_in = json.load(handle)
+        self.assertEqual(schema_errors(stand_in), [])
+        with open(os.path.join(self.out, "report.json")) as handle:
+            report = json.load(handle)
+        self.assertFalse(stand_in["complete"])
+        self.assertIn("the monitor wrote no report", stand_in["note"])
+        self.assertIn("status file", stand_in["arbitration"]["source"])
+        self.assertEqual(stand_in["periods"], report["periods"])
+        self.assertEqual(stand_in["processes"], report["processes"])
+        # The tracking figures of the whole trace are the monitor's own, to the last bit.
+        self.assertEqual(stand_in["joints"], report["joints"])
+        self.assertEqual([e["to_kind"] for e in stand_in["arbitration"]["swaps"]],
+                         [e["to_kind"] for e in report["arbitration"]["swaps"]])
+
 
 class BuildCommitScript(unittest.TestCase):
     """components/monitor/provenance/build_commit.cmake on scratch repositories: the commit and the

@@ -104,14 +104,20 @@ void print_summary(const scara::RunDescription& run, const scara::LoopResult& re
   }
 }
 
-nlohmann::json decisions_report(nlohmann::json report, const scara::LoopResult& result, double period_s) {
-  const scara::loop::DecisionRecord& d = result.decisions;
-  report["deadline_misses"] = d.misses;
-  report["rejected_commands"] = scara::rejected_commands_json(d.rejected);
-  report["arbitration"] = scara::arbitration_json(d, period_s, false);
-  report["command_loss"] = scara::command_loss_json(d, period_s);
-  report["safe_stop"] = result.diverged || d.stop_period >= 0;
-  return report;
+// The in-process loop's run figures: what scara_plant publishes in its final Metrics, without the
+// figures only a clock has (loop/run_figures.hpp).
+scara::loop::RunFigures figures_of(const scara::LoopResult& result, const scara::ScaraPlant& plant) {
+  scara::loop::RunFigures f;
+  f.clock = scara::loop::RunClock::kInProcess;
+  f.periods = static_cast<std::uint64_t>(result.periods);
+  f.decisions = result.decisions;
+  f.diverged = result.diverged;
+  f.diverged_at_s = result.diverged_at_s;
+  f.safe_stop = result.diverged || result.decisions.stop_period >= 0;
+  f.plant_solver_fallbacks = plant.fallback_steps();
+  f.torque_rate_limited_periods = plant.rate_limited_periods();
+  f.miss_causes.loop = result.decisions.misses;  // no clock: every miss is the loop's (loop/miss_cause.hpp)
+  return f;
 }
 
 // Everything a run is made of, built and checked before anything is written: the scenario with
@@ -125,6 +131,11 @@ struct PreparedRun {
   std::vector<std::unique_ptr<scara::TrackingController>> owned;
   std::vector<scara::LoopController> controllers;
   std::vector<std::string> kinds;  // per controller, in id order
+  scara::ControllerKinds kinds_by_id() const {
+    scara::ControllerKinds by_id;
+    for (std::size_t i = 0; i < controllers.size(); ++i) by_id[controllers[i].id] = kinds[i];
+    return by_id;
+  }
   std::vector<Swap> swaps;         // --swap-at, parsed, in command-line order
   scara::LoopDecisions decisions;
 };
@@ -210,12 +221,10 @@ int run(const Options& o, const scara::provenance::ProcessStart& start) {
 
   const scara::RunDescription run{scenario.name, o.controller, o.trajectory, "inproc", o.disturbance == "on",
                                   provenance};
-  nlohmann::json report = decisions_report(scara::make_report(run, result.metrics, result.effort, result.periods), result, period_s);
-  report["diverged"] = result.diverged;
-  if (result.diverged) report["diverged_at_s"] = result.diverged_at_s;
+  nlohmann::json report = scara::make_report(run, result.metrics, result.effort, result.periods);
+  const scara::loop::RunFigures figures = figures_of(result, plant);
+  scara::add_run_figures(report, &figures, period_s, p.kinds_by_id(), "the in-process loop");
   report["adaptive_weight_norm"] = result.adaptive_weight_norm;
-  report["plant_solver_fallbacks"] = plant.fallback_steps();
-  report["torque_rate_limited_periods"] = plant.rate_limited_periods();
   report["faults"] = p.decisions.faults.specs();
   scara::write_report(o.out + "/report.json", report);
   if (!o.quiet) print_summary(run, result, o.out, !o.no_trace);

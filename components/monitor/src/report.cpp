@@ -46,48 +46,193 @@ nlohmann::json bumpless_json(const loop::ArbitrationEvent& e) {
           {"settled_periods", e.level_settled_samples}};
 }
 
-nlohmann::json arbitration_json(const loop::DecisionRecord& f, double period_s, bool wall_clock) {
-  nlohmann::json events = nlohmann::json::array();
-  const auto joints = joint_list;
+namespace {
+nlohmann::json kind_of(const ControllerKinds& kinds, std::int32_t id) {
+  const auto it = kinds.find(id);
+  return it == kinds.end() ? nlohmann::json(nullptr) : nlohmann::json(it->second);
+}
+
+// A swap's smoothness: the largest |Δτ| after the swap against the loop's own p99 before it, per joint.
+nlohmann::json swap_smoothness_json(const loop::ArbitrationEvent& e) {
+  std::vector<double> ratio;
+  for (int j = 0; j < kJointCount; ++j) {
+    ratio.push_back(e.p99_change_before(j) > 0.0 ? e.max_change_after(j) / e.p99_change_before(j)
+                                                 : std::numeric_limits<double>::quiet_NaN());
+  }
+  return {{"blend_periods", e.blend_periods},
+          {"step", joint_list(e.step)},
+          {"max_change_after", joint_list(e.max_change_after)},
+          {"p99_change_before", joint_list(e.p99_change_before)},
+          {"before_periods", e.before_samples},
+          {"after_periods", 100},
+          {"max_after_over_p99_before", ratio}};
+}
+}  // namespace
+
+nlohmann::json event_json(const loop::ArbitrationEvent& e, double period_s, bool wall_clock,
+                          const ControllerKinds& kinds) {
+  nlohmann::json smoothness = e.kind == loop::EventKind::kSwap ? swap_smoothness_json(e) : nlohmann::json(nullptr);
+  if (e.switch_period >= 0) {
+    if (smoothness.is_null()) smoothness = nlohmann::json::object();
+    smoothness.update(bumpless_json(e));
+  }
+  return {{"smoothness", smoothness},
+          {"kind", loop::to_string(e.kind)},
+          {"period", e.period},
+          {"t_s", static_cast<double>(e.period) * period_s},
+          {"from", e.from},
+          {"to", e.to},
+          {"from_kind", kind_of(kinds, e.from)},
+          {"to_kind", kind_of(kinds, e.to)},
+          {"torque_step", e.torque_step},
+          {"last_from_period", e.last_from_period},
+          {"first_served_period", e.first_served_period},
+          {"missed_periods", e.missed_periods},
+          {"blend_periods", e.blend_periods},
+          {"takeover_ms", wall_clock && e.takeover_ns >= 0 ? nlohmann::json(static_cast<double>(e.takeover_ns) / 1e6)
+                                                           : nlohmann::json(nullptr)}};
+}
+
+nlohmann::json arbitration_json(const loop::DecisionRecord& f, double period_s, bool wall_clock,
+                                const ControllerKinds& kinds, const std::string& source) {
+  nlohmann::json events = nlohmann::json::array(), swaps = nlohmann::json::array(),
+                 failovers = nlohmann::json::array();
   for (const loop::ArbitrationEvent& e : f.events) {
-    nlohmann::json smoothness = nullptr;
-    if (e.kind == loop::EventKind::kSwap) {
-      // The largest |Δτ| after the swap against the loop's own p99 before it, per joint.
-      std::vector<double> ratio;
-      for (int j = 0; j < kJointCount; ++j) {
-        ratio.push_back(e.p99_change_before(j) > 0.0 ? e.max_change_after(j) / e.p99_change_before(j)
-                                                     : std::numeric_limits<double>::quiet_NaN());
-      }
-      smoothness = {{"blend_periods", e.blend_periods},
-                    {"step", joints(e.step)},
-                    {"max_change_after", joints(e.max_change_after)},
-                    {"p99_change_before", joints(e.p99_change_before)},
-                    {"before_periods", e.before_samples},
-                    {"after_periods", 100},
-                    {"max_after_over_p99_before", ratio}};
-    }
-    if (e.switch_period >= 0) {
-      if (smoothness.is_null()) smoothness = nlohmann::json::object();
-      smoothness.update(bumpless_json(e));
-    }
-    events.push_back({{"smoothness", smoothness},
-                      {"kind", loop::to_string(e.kind)},
-                      {"period", e.period},
-                      {"t_s", static_cast<double>(e.period) * period_s},
-                      {"from", e.from},
-                      {"to", e.to},
-                      {"torque_step", e.torque_step},
-                      {"last_from_period", e.last_from_period},
-                      {"first_served_period", e.first_served_period},
-                      {"missed_periods", e.missed_periods},
-                      {"takeover_ms", wall_clock && e.takeover_ns >= 0 ? nlohmann::json(static_cast<double>(e.takeover_ns) / 1e6)
-                                                                       : nlohmann::json(nullptr)}});
+    events.push_back(event_json(e, period_s, wall_clock, kinds));
+    (e.kind == loop::EventKind::kSwap ? swaps : failovers).push_back(events.back());
   }
   return {{"final_active_id", f.final_active_id},
+          {"active_controller_final", f.final_active_id},
+          {"active_kind_final", kind_of(kinds, f.final_active_id)},
           {"served_by_standby", f.served_by_standby},
           {"promotion_requests", f.promotion_requests},
           {"slew_limited_periods", f.slew_limited_periods},
-          {"events", events}};
+          {"source", source},
+          {"events", events},
+          {"swaps", swaps},
+          {"failovers", failovers}};
+}
+
+void add_run_figures(nlohmann::json& report, const loop::RunFigures* figures, double period_s,
+                     const ControllerKinds& kinds, const std::string& source) {
+  const bool clock = figures == nullptr || figures->clock != loop::RunClock::kInProcess;
+  const auto figure = [&](auto&& value) { return figures ? nlohmann::json(value) : nlohmann::json(nullptr); };
+  const loop::RunFigures f = figures ? *figures : loop::RunFigures{};
+  const loop::DecisionRecord& d = f.decisions;
+  report["diverged"] = figure(f.diverged);
+  if (f.diverged) report["diverged_at_s"] = f.diverged_at_s;
+  report["safe_stop"] = figure(f.safe_stop);
+  report["plant_solver_fallbacks"] = figure(f.plant_solver_fallbacks);
+  report["torque_rate_limited_periods"] = figure(f.torque_rate_limited_periods);
+  report["deadline_misses"] = figure(d.misses);
+  report["deadline_miss_detail"] = figure(nlohmann::json{{"max_consecutive", d.max_consecutive_misses},
+                                                         {"last_period", d.last_miss_period},
+                                                         {"answered_after_longest_gap", clock ? nlohmann::json(f.answered_after_longest_gap)
+                                                                                                : nlohmann::json(nullptr)}});
+  // The plant's classification of its misses (loop/miss_cause.hpp): host + loop = deadline_misses.
+  report["deadline_miss_causes"] = figure(nlohmann::json{{"host", f.miss_causes.host}, {"loop", f.miss_causes.loop}});
+  report["rejected_commands"] = figure(rejected_commands_json(d.rejected));
+  report["arbitration"] = figure(arbitration_json(d, period_s, f.clock == loop::RunClock::kRealtime, kinds, source));
+  report["command_loss"] = figure(command_loss_json(d, period_s));
+  if (!clock) return;
+  report["release_slips"] = figure(nlohmann::json{{"count", f.release_slips}, {"slipped_periods", f.slipped_periods}});
+  report["lockstep_watchdog_expiries"] = figure(f.watchdog_expiries);
+  const auto us = [](std::int64_t ns) { return static_cast<double>(ns) / 1e3; };
+  report["loop_latency_us"] = figure(nlohmann::json{{"p50", us(f.latency.p50_ns)}, {"p90", us(f.latency.p90_ns)},
+                                                    {"p99", us(f.latency.p99_ns)}, {"p999", us(f.latency.p999_ns)},
+                                                    {"max", us(f.latency.max_ns)}, {"samples", f.latency.samples}});
+}
+
+ControllerKinds kinds_of(const nlohmann::json& launch) {
+  ControllerKinds kinds;
+  if (!launch.is_object() || !launch.contains("processes")) return kinds;
+  for (const auto& c : launch["processes"].value("controllers", nlohmann::json::array())) {
+    kinds[c.at("id").get<std::int32_t>()] = c.at("kind").get<std::string>();
+  }
+  return kinds;
+}
+
+namespace {
+// The kinds of a record's ids, filled into an "arbitration" object written without them.
+void add_kinds(nlohmann::json& arbitration, const ControllerKinds& kinds) {
+  const auto kind = [&](const nlohmann::json& id) { return id.is_number_integer() ? kind_of(kinds, id.get<std::int32_t>())
+                                                                                  : nlohmann::json(nullptr); };
+  for (const char* list : {"events", "swaps", "failovers"}) {
+    for (auto& e : arbitration[list]) {
+      e["from_kind"] = kind(e["from"]);
+      e["to_kind"] = kind(e["to"]);
+    }
+  }
+  arbitration["active_kind_final"] = kind(arbitration["active_controller_final"]);
+}
+}  // namespace
+
+nlohmann::json arbitration_from_status(const nlohmann::json& status, const ControllerKinds& kinds) {
+  if (!status.is_object()) return nullptr;
+  nlohmann::json a;
+  if (status.value("final", false) && status.contains("arbitration")) {
+    a = status["arbitration"];  // the plant's whole record, written there at its end
+  } else {
+    a = {{"final_active_id", status.value("active_controller", -1)},
+         {"active_controller_final", status.value("active_controller", -1)},
+         {"served_by_standby", status.value("served_by_standby", 0)},
+         {"promotion_requests", status.value("promotion_requests", 0)},
+         {"slew_limited_periods", status.value("slew_limited_periods", 0)},
+         {"events", status.value("events", nlohmann::json::array())},
+         {"swaps", nlohmann::json::array()},
+         {"failovers", nlohmann::json::array()}};
+    for (const auto& e : a["events"]) (e.value("kind", "") == "swap" ? a["swaps"] : a["failovers"]).push_back(e);
+  }
+  a["source"] = "the plant's status file (its final Metrics never reached the monitor)";
+  add_kinds(a, kinds);
+  return a;
+}
+
+void add_launch_record(nlohmann::json& report, const nlohmann::json& launch) {
+  if (!launch.is_object()) return;
+  report["processes"] = launch.value("processes", nlohmann::json(nullptr));
+  auto& arbitration = report["arbitration"];
+  if (arbitration.is_null()) arbitration = arbitration_from_status(launch.value("plant_status", nlohmann::json()), kinds_of(launch));
+  if (!arbitration.is_object()) return;
+  arbitration["launcher_swaps"] = launch.value("launcher_swaps", nlohmann::json::array());
+  arbitration["plant_status_final"] = launch.value("plant_status_final", false);
+}
+
+nlohmann::json stand_in_report(const RunDescription& run, const std::vector<TraceRow>& trace, double period_s,
+                               const nlohmann::json& plant_status, const nlohmann::json& launch) {
+  TrackingMetrics metrics;
+  ControlEffort effort;
+  for (const TraceRow& row : trace) {
+    metrics.add(row.q - row.qd, period_s);
+    effort.add(row.tau, period_s);
+  }
+  const nlohmann::json status = plant_status.is_object() ? plant_status : nlohmann::json::object();
+  nlohmann::json report = make_report(run, metrics, effort, status.value("periods", std::int64_t{0}));
+  add_run_figures(report, nullptr, period_s, {}, "");
+  report["complete"] = false;
+  report["plant_final_report"] = false;
+  report["note"] = "the monitor wrote no report; figures from the plant's status file and the " +
+                   std::to_string(trace.size()) + " complete rows of its trace.csv";
+  report["deadline_misses"] = status.value("deadline_misses", nlohmann::json(nullptr));
+  report["arbitration"] = arbitration_from_status(plant_status, kinds_of(launch));
+  report["adaptive_weight_norm"] = 0.0;  // the applied answers' ||phi|| went with the monitor
+  const auto rows = static_cast<std::int64_t>(trace.size());
+  const std::int64_t periods = report["periods"].get<std::int64_t>();
+  // The periods past the last complete row are the ones the monitor lost by dying.
+  report["lost_samples"] = periods > rows ? periods - rows : 0;
+  report["lost_samples_detail"] = {{"state", report["lost_samples"]}, {"reference", 0}, {"decision", 0},
+                                   {"first_missing_state", rows < periods ? rows : -1}};
+  const TimingMonitor no_timing(TimingMonitor::Config{.event_capacity = 0});
+  const nlohmann::json timing = timing_report(no_timing);  // the monitor's timing went with it: empty
+  for (const auto& [key, value] : timing.items()) report[key] = value;
+  report["trace"] = {{"complete", false}, {"rows", rows}, {"error", "the monitor died"},
+                     {"first_missing_period", rows < periods ? rows : -1}, {"rows_not_written", 0}};
+  report["coverage"] = {{"mode", "run"}, {"joined_at_period", 0}, {"first_period", 0}, {"resumed_rows", 0},
+                        {"rows_recorded", rows}, {"trace_rows", rows},
+                        {"not_in_trace", periods > rows ? periods - rows : 0}, {"metrics_periods", rows}};
+  report["monitor_lost"] = {{"before_join", 0}, {"gap_periods", nullptr}, {"state_gaps", 0}, {"reference_gaps", 0}};
+  add_launch_record(report, launch);
+  return report;
 }
 
 nlohmann::json rejected_commands_json(const loop::RejectionCounts& r) {

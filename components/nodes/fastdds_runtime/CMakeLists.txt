@@ -7,3 +7,10 @@ add_library(scara::dds_common ALIAS scara_dds_common)
 target_include_directories(scara_dds_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(scara_dds_common PUBLIC fastrtps scara::node_runtime PRIVATE ${CMAKE_DL_LIBS} spdlog::spdlog)
 scara_set_warnings(scara_dds_common)
+
+# The one Metrics <-> loop::RunFigures conversion, shared by the plant (writes) and the monitor (reads).
+add_library(scara_run_figures_msg src/run_figures_msg.cpp)
+add_library(scara::run_figures_msg ALIAS scara_run_figures_msg)
+target_include_directories(scara_run_figures_msg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(scara_run_figures_msg PUBLIC scara::loop_core scara::msgs_fastdds)
+scara_set_warnings(scara_run_figures_msg)

@@ -6,12 +6,9 @@
 
 namespace scara::monitor_node {
 
-struct PlantFigures;  // monitor_node.hpp
-
 JointVector position_of(const msg::JointState& state) noexcept;
 JointVector position_of(const msg::JointReference& reference) noexcept;
 JointVector torque_of(const msg::TorqueCommand& command) noexcept;
 std::int64_t compute_time_of(const msg::TorqueCommand& command) noexcept;  // update() time, ns (< 0: none)
-PlantFigures from_msg(const msg::Metrics& metrics) noexcept;
 
 }  // namespace scara::monitor_node

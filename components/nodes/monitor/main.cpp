@@ -1,6 +1,7 @@
 // scara_monitor: records the distributed loop; writes report.json and trace.csv.
 // Built on the node skeleton (scara/dds/node_main.hpp): configure → activate → run → stop.
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -24,7 +25,13 @@ struct MonitorCli {
   scara::monitor_node::Options node;
   bool out_given = false;
   double duration_s = 0.0;
+  std::string stand_in_from;  // the plant's status file: write the stand-in report, start no DDS entity
 };
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  return in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json(nullptr);
+}
 
 void add_monitor_options(CLI::App& app, MonitorCli& o) {
   scara::dds::add_common_options(app, o.common, {true, true, false});
@@ -47,6 +54,12 @@ void add_monitor_options(CLI::App& app, MonitorCli& o) {
       ->check(CLI::PositiveNumber);
   app.add_option("--duration", o.duration_s, "simulated seconds of the run (for the live view; default: the scenario's)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--launch-record", n.launch_record,
+                 "deploy/launch's record of the run (launch.json): report.json waits for it after the plant's "
+                 "final figures, up to 30 s, and carries the processes' fates, its swaps and the controllers' kinds");
+  app.add_option("--stand-in", o.stand_in_from,
+                 "the monitor died: write --out/report.json from this plant status file (live_plant.json), the "
+                 "complete rows of --out/trace.csv and --launch-record, with the same library; no DDS");
   app.add_option("--fallback-out", n.fallback_dir,
                  "folder for report.json when --out cannot take it (disk full); default: none");
 }
@@ -62,6 +75,15 @@ int run_monitor(MonitorCli& o) {
   options.run.provenance = scara::provenance::gather(process_start, o.common.scenario_path, o.common.overrides);
   options.run.provenance.fastdds = FASTRTPS_VERSION_STR;  // the headers it was built against; no Cyclone here
   if (options.watch && !o.out_given) options.out_dir = "runs/watch-" + std::to_string(options.domain);
+  if (!o.stand_in_from.empty()) {
+    const nlohmann::json report = scara::stand_in_report(
+        options.run, scara::read_trace(options.out_dir + "/trace.csv"), c.scenario.control_period_s,
+        read_json_file(o.stand_in_from), options.launch_record.empty() ? nlohmann::json(nullptr)
+                                                                       : read_json_file(options.launch_record));
+    scara::write_report(options.out_dir + "/report.json", report);  // throws naming the path
+    spdlog::info("scara_monitor: wrote the stand-in {}/report.json ({})", options.out_dir, report["note"].get<std::string>());
+    return scara::dds::kExitOk;
+  }
   std::filesystem::create_directories(options.out_dir);
   scara::monitor_node::MonitorNode node(c.scenario, c.config, options);
   scara::dds::ShutdownGuard shutdown;  // bounds the teardown below (docs/deployment.md)

@@ -14,6 +14,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "conversions.hpp"
+#include "scara/dds/run_figures_msg.hpp"
 #include "scara/dds/clock.hpp"
 #include "scara/dds/signals.hpp"
 #include "scara/scenario/factory.hpp"
@@ -203,7 +204,7 @@ void MonitorNode::on_sample(const msg::ControllerStatus& sample) {
 void MonitorNode::on_sample(const msg::Metrics& sample) {
   if (!sample.final_report()) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  final_ = from_msg(sample);
+  final_ = dds::from_msg(sample);
 }
 
 void MonitorNode::start_locked() {
@@ -429,9 +430,28 @@ MonitorNode::Recording MonitorNode::record() {
   return r;
 }
 
+nlohmann::json MonitorNode::wait_for_launch_record() const {
+  if (options_.launch_record.empty()) return nullptr;
+  const std::int64_t give_up_ns = dds::monotonic_ns() + static_cast<std::int64_t>(options_.launch_record_timeout_s * 1e9);
+  for (;;) {
+    std::ifstream in(options_.launch_record);
+    if (in) {
+      const nlohmann::json record = nlohmann::json::parse(in, nullptr, false);
+      if (!record.is_discarded()) return record;  // written atomically: whole or not there
+    }
+    if (dds::stop_requested() || dds::monotonic_ns() > give_up_ns) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  spdlog::warn("scara_monitor: no launcher's record in {} ({}): report.json has no \"processes\" and no controller kinds",
+               options_.launch_record, dds::stop_requested() ? "stopped first" : "timed out");
+  return nullptr;
+}
+
 nlohmann::json MonitorNode::run() {
   const Recording recording = record();
+  const nlohmann::json launch = wait_for_launch_record();
   std::lock_guard<std::mutex> lock(mutex_);
+  kinds_ = kinds_of(launch);
   if (!trace_->failed()) {
     try {
       trace_->flush();
@@ -447,44 +467,20 @@ nlohmann::json MonitorNode::run() {
   }
 
   nlohmann::json report = report_locked(recording);
+  add_launch_record(report, launch);
   write_outputs_locked(report);
   write_status_locked("done", false);
   return report;
 }
 
-// The plant's figures, from its final Metrics.
-void MonitorNode::add_plant_figures(const PlantFigures& f, nlohmann::json& report) const {
-  // The plant's own figures come only with its final report. Without it (the plant was killed or
-  // never finished) they are unknown: null, never a 0 that reads as "no miss, no rejection".
-  const auto plant_figure = [&](auto&& value) { return final_ ? nlohmann::json(value) : nlohmann::json(nullptr); };
-  report["diverged"] = plant_figure(f.diverged);
-  if (f.diverged) report["diverged_at_s"] = f.diverged_at_s;
-  report["safe_stop"] = plant_figure(f.safe_stop);
-  report["plant_solver_fallbacks"] = plant_figure(f.plant_solver_fallbacks);
-  report["torque_rate_limited_periods"] = plant_figure(f.torque_rate_limited_periods);
+// The plant's figures, from its final Metrics (null without them), and what this monitor lost.
+void MonitorNode::add_plant_figures(nlohmann::json& report) const {
+  add_run_figures(report, final_ ? &*final_ : nullptr, period_s_, kinds_, "the plant's final Metrics (DDS)");
   report["adaptive_weight_norm"] = last_weight_norm_;
-  report["deadline_misses"] = plant_figure(f.decisions.misses);
-  report["deadline_miss_detail"] =
-      plant_figure(nlohmann::json{{"max_consecutive", f.decisions.max_consecutive_misses},
-                                  {"last_period", f.decisions.last_miss_period},
-                                  {"answered_after_longest_gap", f.answered_after_longest_gap}});
   report["lost_samples"] = missing_state_ + missing_reference_ + missing_decision_;
   report["lost_samples_detail"] = {{"state", missing_state_}, {"reference", missing_reference_},
                                    {"decision", missing_decision_},
                                    {"first_missing_state", first_missing_state_}};
-  report["release_slips"] =
-      plant_figure(nlohmann::json{{"count", f.release_slips}, {"slipped_periods", f.slipped_periods}});
-  // The plant's classification of its misses (loop/miss_cause.hpp): host + loop = deadline_misses.
-  report["deadline_miss_causes"] = plant_figure(nlohmann::json{{"host", f.misses_host}, {"loop", f.misses_loop}});
-  report["rejected_commands"] = plant_figure(rejected_commands_json(f.decisions.rejected));
-  // The plant's own record of its decisions (over DDS, in the final Metrics); null without it.
-  report["arbitration"] = plant_figure(arbitration_json(f.decisions, period_s_, f.clock_mode == 2));
-  report["command_loss"] = plant_figure(command_loss_json(f.decisions, period_s_));
-  report["lockstep_watchdog_expiries"] = plant_figure(f.lockstep_watchdog_expiries);
-  const auto us = [](std::int64_t ns) { return static_cast<double>(ns) / 1e3; };
-  report["loop_latency_us"] = plant_figure(nlohmann::json{{"p50", us(f.latency_ns[0])},  {"p90", us(f.latency_ns[1])},
-                                                          {"p99", us(f.latency_ns[2])},  {"p999", us(f.latency_ns[3])},
-                                                          {"max", us(f.latency_ns[4])}, {"samples", f.latency_samples}});
 }
 
 // What this monitor recorded of the run: the trace, the periods it covered and what it lost.
@@ -515,13 +511,12 @@ nlohmann::json MonitorNode::report_locked(const Recording& recording) {
   const std::uint64_t periods = recording.periods;
   const bool complete = recording.complete;
   nlohmann::json report = make_report(options_.run, metrics_, effort_, static_cast<std::int64_t>(periods));
-  const PlantFigures f = final_.value_or(PlantFigures{});
   // Complete: this monitor (with the rows it resumed) saw every period from 0 on.
   // ... and none of them was lost (a gap the straggler timeout gave up on is not "complete").
   report["complete"] = complete && recording_from_ == resume_next_ && !trace_->failed() &&
                        missing_state_ + missing_reference_ + missing_decision_ == 0;
   report["plant_final_report"] = final_.has_value();
-  add_plant_figures(f, report);
+  add_plant_figures(report);
   if (status_) {
     report["controller_status"] = {{"id", status_->controller_id()},
                                    {"states_received", status_->states_received()},

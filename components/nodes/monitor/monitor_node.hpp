@@ -37,23 +37,6 @@
 
 namespace scara::monitor_node {
 
-struct PlantFigures {
-  int clock_mode = 0;
-  std::uint64_t periods = 0;
-  std::uint64_t answered_after_longest_gap = 0;
-  std::uint64_t release_slips = 0, slipped_periods = 0;
-  std::uint64_t misses_host = 0, misses_loop = 0;  // deadline misses by cause (loop/miss_cause.hpp)
-  bool diverged = false;
-  double diverged_at_s = 0.0;
-  bool safe_stop = false;
-  std::uint64_t plant_solver_fallbacks = 0;
-  std::uint64_t torque_rate_limited_periods = 0;  // the drive's slew limit clipped (plant.torque_rate_limit)
-  std::uint64_t latency_samples = 0;
-  std::array<std::int64_t, 5> latency_ns{};  // p50, p90, p99, p99.9, max
-  loop::DecisionRecord decisions;            // misses, rejections, arbitration events, command loss
-  std::uint64_t lockstep_watchdog_expiries = 0;
-};
-
 struct Options {
   RunDescription run;
   std::string out_dir;
@@ -63,6 +46,11 @@ struct Options {
   bool resume = false;           // keep the rows of an existing trace.csv (a killed monitor's) and append
   double status_every_s = 1.0;   // status.json and the status line
   std::string fallback_dir;      // where report.json goes when --out cannot take it (disk full); "" none
+  // deploy/launch's record of the run (launch.json: the processes' fates, its swaps, the kinds):
+  // the report waits for it after the plant's final Metrics, up to launch_record_timeout_s or a
+  // stop request, so that report.json is written once, whole. "": none (a monitor run by hand).
+  std::string launch_record;
+  double launch_record_timeout_s = 30.0;
 };
 
 class MonitorNode {
@@ -90,7 +78,8 @@ class MonitorNode {
   };
   Recording record();
   nlohmann::json report_locked(const Recording& recording);
-  void add_plant_figures(const PlantFigures& figures, nlohmann::json& report) const;  // report_locked's parts
+  void add_plant_figures(nlohmann::json& report) const;
+  nlohmann::json wait_for_launch_record() const;  // null: none asked for, or none came  // report_locked's parts
   void add_coverage_locked(std::uint64_t periods, nlohmann::json& report) const;
   void write_outputs_locked(const nlohmann::json& report);
 
@@ -148,7 +137,8 @@ class MonitorNode {
   std::uint64_t missing_state_ = 0, missing_reference_ = 0, missing_decision_ = 0;
   std::int32_t recorded_active_ = -1;  // the plant's active after the newest recorded row
   std::int64_t first_missing_state_ = -1;
-  std::optional<PlantFigures> final_;
+  std::optional<loop::RunFigures> final_;
+  ControllerKinds kinds_;  // from the launcher's record (Options::launch_record), when there is one
   std::optional<msg::ControllerStatus> status_;
   std::unique_ptr<TraceWriter> trace_;
   TimingMonitor timing_;

@@ -10,7 +10,6 @@
 
 namespace scara::plant_node {
 
-struct RunFigures;  // plant_node.hpp
 
 void to_msg(const JointState& state, std::uint64_t period, double sim_time_s, std::int64_t send_time_ns,
             msg::JointState& out) noexcept;
@@ -23,6 +22,5 @@ JointVector torque_of(const msg::TorqueCommand& command) noexcept;
 // LoopDecision k: whose answer the plant applied and how (the torque as applied, before saturation).
 void to_msg(std::int64_t period, double sim_time_s, std::int64_t send_time_ns, const loop::PeriodDecision& decision,
             const loop::CommandLossPolicy::Output& applied, std::int32_t active_id, msg::LoopDecision& out) noexcept;
-void to_msg(const RunFigures& figures, std::int64_t send_time_ns, msg::Metrics& out) noexcept;
 
 }  // namespace scara::plant_node

@@ -17,28 +17,19 @@
 #include "scara/dds/node_main.hpp"
 #include "scara/dds/realtime.hpp"
 #include "scara/dds/signals.hpp"
+#include "scara/monitor/report.hpp"  // event_json: the events as report.json writes them
 
 namespace {
 using scara::plant_node::ArbitrationEvent;
 using scara::plant_node::EventKind;
 
-std::string event_json(const ArbitrationEvent& e, double period_s) {
-  return fmt::format(
-      "{{\"kind\": \"{}\", \"period\": {}, \"t_s\": {:.6f}, \"from\": {}, \"to\": {}, \"torque_step\": {:.9g}, "
-      "\"last_from_period\": {}, \"first_served_period\": {}, \"missed_periods\": {}, \"takeover_ms\": {:.6f}, "
-      "\"blend_periods\": {}}}",
-      to_string(e.kind), e.period, static_cast<double>(e.period) * period_s, e.from,
-      e.to, e.torque_step, e.last_from_period, e.first_served_period, e.missed_periods,
-      e.takeover_ns < 0 ? -1.0 : static_cast<double>(e.takeover_ns) / 1e6, e.blend_periods);
-}
-
 // The DDS-free live status of the plant (docs/deployment.md): written by a thread of its own,
 // never by the loop; written atomically (scara/common/atomic_file.hpp), so a reader never sees half a file.
-void write_status(const std::string& path, const scara::plant_node::LiveFigures& f, double period_s, bool final,
-                  const std::string& extra) {
+void write_status(const std::string& path, const scara::plant_node::LiveFigures& f, double period_s, bool realtime,
+                  bool final, const std::string& extra) {
   if (path.empty()) return;
   std::string events;
-  for (const auto& e : f.events) events += (events.empty() ? "" : ", ") + event_json(e, period_s);
+  for (const auto& e : f.events) events += (events.empty() ? "" : ", ") + scara::event_json(e, period_s, realtime).dump();
   std::string ids;
   for (const auto id : f.controllers) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
   std::string states;
@@ -48,9 +39,10 @@ void write_status(const std::string& path, const scara::plant_node::LiveFigures&
   }
   const std::string text = fmt::format(
       "{{\"final\": {}, \"periods\": {}, \"sim_time_s\": {:.6f}, \"deadline_misses\": {}, \"active_controller\": {}, "
-      "\"served_by_standby\": {}, \"controllers_seen\": [{}], \"controller_states\": [{}], \"events\": [{}]{}}}\n",
-      final ? "true" : "false", f.periods, f.sim_time_s, f.deadline_misses, f.active_id, f.served_by_standby, ids,
-      states, events, extra);
+      "\"served_by_standby\": {}, \"promotion_requests\": {}, \"slew_limited_periods\": {}, \"controllers_seen\": [{}], "
+      "\"controller_states\": [{}], \"events\": [{}]{}}}\n",
+      final ? "true" : "false", f.periods, f.sim_time_s, f.deadline_misses, f.active_id, f.served_by_standby,
+      f.promotion_requests, f.slew_limited_periods, ids, states, events, extra);
   try {
     scara::write_file_atomically(path, text, "live status");
   } catch (const std::exception& error) {
@@ -115,8 +107,8 @@ void add_plant_options(CLI::App& app, PlantCli& o) {
 // Rewrites the status file every 200 ms while the loop runs, from its own thread (never the loop's).
 class StatusThread {
  public:
-  StatusThread(const scara::plant_node::PlantNode& node, std::string path, double period_s)
-      : node_(node), path_(std::move(path)), period_s_(period_s), thread_([this] { loop(); }) {}
+  StatusThread(const scara::plant_node::PlantNode& node, std::string path, double period_s, bool realtime)
+      : node_(node), path_(std::move(path)), period_s_(period_s), realtime_(realtime), thread_([this] { loop(); }) {}
   ~StatusThread() {
     done_.store(true);
     thread_.join();
@@ -129,22 +121,25 @@ class StatusThread {
     last.deadline_misses = f.decisions.misses;
     last.active_id = f.decisions.final_active_id;
     last.served_by_standby = f.decisions.served_by_standby;
+    last.promotion_requests = f.decisions.promotion_requests;
+    last.slew_limited_periods = f.decisions.slew_limited_periods;
     last.events = f.decisions.events;
-    write_status(path_, last, period_s_, true,
-                 fmt::format(", \"promotion_requests\": {}, \"interrupted\": {}", f.decisions.promotion_requests,
-                             f.interrupted ? "true" : "false"));
+    write_status(path_, last, period_s_, realtime_, true,
+                 fmt::format(", \"interrupted\": {}, \"arbitration\": {}", f.interrupted ? "true" : "false",
+                             scara::arbitration_json(f.decisions, period_s_, realtime_).dump()));
   }
 
  private:
   void loop() {
     while (!done_.load()) {
-      write_status(path_, node_.live(), period_s_, false, "");
+      write_status(path_, node_.live(), period_s_, realtime_, false, "");
       for (int i = 0; i < 20 && !done_.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
   const scara::plant_node::PlantNode& node_;
   std::string path_;
   double period_s_;
+  bool realtime_;
   std::atomic<bool> done_{false};
   std::thread thread_;
 };
@@ -227,7 +222,7 @@ int run_plant(PlantCli& o) {
   spdlog::info("scara_plant: peers matched, starting the loop");
   scara::plant_node::RunFigures f;
   {
-    StatusThread status(node, o.status_file, c.scenario.control_period_s);
+    StatusThread status(node, o.status_file, c.scenario.control_period_s, c.realtime);
     f = node.run();  // run
     status.write_final(f);
   }

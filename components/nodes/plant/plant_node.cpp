@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "conversions.hpp"
+#include "scara/dds/run_figures_msg.hpp"
 #include "scara/common/nearest_rank.hpp"
 #include "scara/dds/clock.hpp"
 #include "scara/dds/signals.hpp"
@@ -209,6 +210,8 @@ LiveFigures PlantNode::live() const {
   figures.deadline_misses = live_misses_.load(std::memory_order_relaxed);
   figures.active_id = live_active_.load(std::memory_order_relaxed);
   figures.served_by_standby = live_served_by_standby_.load(std::memory_order_relaxed);
+  figures.promotion_requests = live_promotion_requests_.load(std::memory_order_relaxed);
+  figures.slew_limited_periods = live_slew_limited_.load(std::memory_order_relaxed);
   const int n = event_count_.load(std::memory_order_acquire);
   for (int i = 0; i < n; ++i) figures.events.push_back(events_[static_cast<std::size_t>(i)]);
   const std::uint32_t mask = registered_mask_.load(std::memory_order_relaxed);
@@ -299,6 +302,8 @@ void PlantNode::publish_live() noexcept {
   copy_new_events();
   live_misses_.store(arbiter.misses(), std::memory_order_relaxed);
   live_served_by_standby_.store(arbiter.served_by_standby(), std::memory_order_relaxed);
+  live_promotion_requests_.store(arbiter.promotion_requests(), std::memory_order_relaxed);
+  live_slew_limited_.store(arbiter.slew_limited_periods(), std::memory_order_relaxed);
   const auto& ids = arbiter.parameters().controller_ids;
   for (std::size_t i = 0; i < ids.size(); ++i) {
     live_answers_[i].store(arbiter.answers(ids[i]), std::memory_order_relaxed);
@@ -322,7 +327,7 @@ bool PlantNode::await_release(std::int64_t k, loop::RealtimeSchedule& schedule, 
 
 RunFigures PlantNode::run() {
   RunFigures figures;
-  figures.clock = options_.clock;
+  figures.clock = realtime_ ? loop::RunClock::kRealtime : loop::RunClock::kLockstep;
   const double period_s = scenario_.control_period_s;
   const auto period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
   const auto watchdog_ns = static_cast<std::int64_t>(options_.lockstep_timeout_s * 1e9);
@@ -403,7 +408,7 @@ void PlantNode::finish(RunFigures& figures) {
       if (latency_ns_[k] >= 0) ++figures.answered_after_longest_gap;
     }
   }
-  to_msg(figures, dds::monotonic_ns(), metrics_msg_);
+  dds::to_msg(figures, dds::monotonic_ns(), metrics_msg_);
   metrics_writer_->write(&metrics_msg_);
   // Let the monitor have every state, decision and the final figures before the participant goes away.
   state_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));

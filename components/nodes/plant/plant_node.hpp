@@ -39,6 +39,7 @@
 #include "scara/loop/miss_cause.hpp"
 #include "scara/loop/period_core.hpp"
 #include "scara/loop/release_schedule.hpp"
+#include "scara/loop/run_figures.hpp"
 #include "scara/loop/swap_schedule.hpp"
 #include "scara/plant/plant.hpp"
 #include "scara/scenario/scenario.hpp"
@@ -71,31 +72,8 @@ struct Options {
 using loop::ArbitrationEvent;
 using loop::EventKind;
 
-struct LatencySummary {
-  std::uint64_t samples = 0;
-  std::int64_t p50_ns = 0, p90_ns = 0, p99_ns = 0, p999_ns = 0, max_ns = 0;
-};
-
-struct RunFigures {
-  bool final_report = true;
-  ClockMode clock = ClockMode::kLockstep;
-  std::uint64_t periods = 0;
-  double sim_time_s = 0.0;
-  loop::DecisionRecord decisions;             // the arbiter's and the command-loss policy's figures
-  std::uint64_t answered_after_longest_gap = 0;
-  bool diverged = false;
-  double diverged_at_s = 0.0;
-  bool safe_stop = false;
-  std::uint64_t plant_solver_fallbacks = 0;
-  std::uint64_t torque_rate_limited_periods = 0;  // ScaraPlant::rate_limited_periods()
-  std::uint64_t release_slips = 0;     // realtime re-anchorings of the schedule
-  std::uint64_t slipped_periods = 0;   // wall-clock periods they skipped
-  loop::MissCauseCounts miss_causes;   // decisions.misses by cause: the host or the loop
-  bool interrupted = false;      // stopped by a signal before the last period
-  bool controller_silent = false;  // lockstep watchdog fired
-  std::uint64_t watchdog_expiries = 0;
-  LatencySummary latency;
-};
+using loop::LatencySummary;
+using loop::RunFigures;
 
 // What the status thread of scara_plant reads while the loop runs (atomics, no lock).
 struct LiveFigures {
@@ -104,6 +82,8 @@ struct LiveFigures {
   std::uint64_t deadline_misses = 0;
   std::int32_t active_id = -1;
   std::uint64_t served_by_standby = 0;
+  std::uint64_t promotion_requests = 0;
+  std::uint64_t slew_limited_periods = 0;
   std::vector<ArbitrationEvent> events;
   std::vector<std::int32_t> controllers;  // ids that have answered, in registration order
   struct ControllerState {
@@ -184,7 +164,8 @@ class PlantNode {
   std::atomic<std::uint32_t> registered_mask_{0};
   // Live figures for the status thread.
   std::atomic<std::int64_t> live_periods_{0};
-  std::atomic<std::uint64_t> live_misses_{0}, live_served_by_standby_{0};
+  std::atomic<std::uint64_t> live_misses_{0}, live_served_by_standby_{0}, live_promotion_requests_{0},
+      live_slew_limited_{0};
   // Per accepted id (arbiter slot order), for deploy/swap --list: answers, and eligible | demoted << 1.
   std::array<std::atomic<std::uint64_t>, loop::kMaxControllers> live_answers_{};
   std::array<std::atomic<std::uint32_t>, loop::kMaxControllers> live_flags_{};

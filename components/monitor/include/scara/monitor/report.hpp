@@ -7,6 +7,7 @@
 #include <sys/types.h>
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "scara/common/atomic_file.hpp"  // write_file_atomically, for the report and its files
 #include "scara/common/types.hpp"
 #include "scara/loop/decision_record.hpp"
+#include "scara/loop/run_figures.hpp"
 #include "scara/monitor/latency_histogram.hpp"
 #include "scara/monitor/provenance.hpp"
 #include "scara/monitor/timing_monitor.hpp"
@@ -35,10 +37,21 @@ struct RunDescription {
 nlohmann::json make_report(const RunDescription& run, const TrackingMetrics& metrics,
                            const ControlEffort& effort, std::int64_t periods);
 
-/// report.json "arbitration": {"final_active_id", "served_by_standby", "promotion_requests",
-/// "events": [{"kind", "period", "t_s", "from", "to", "torque_step", "last_from_period",
-/// "first_served_period", "missed_periods", "takeover_ms"}]} (takeover_ms null in-process).
-nlohmann::json arbitration_json(const loop::DecisionRecord& record, double period_s, bool wall_clock);
+/// Controller id → law kind ("fadsc", "dsc", ...): in-process from the command line, over DDS from
+/// the launcher's record (launch.json "processes"."controllers"). An id not in it has kind null.
+using ControllerKinds = std::map<std::int32_t, std::string>;
+
+/// report.json "arbitration": {"final_active_id", "active_controller_final", "active_kind_final",
+/// "served_by_standby", "promotion_requests", "slew_limited_periods", "source",
+/// "events": [{"kind", "period", "t_s", "from", "to", "from_kind", "to_kind", "torque_step",
+/// "last_from_period", "first_served_period", "missed_periods", "takeover_ms", "smoothness"}],
+/// "swaps": [the swap events], "failovers": [the failover events]} (takeover_ms null without a
+/// wall clock). `source` says where the record came from.
+nlohmann::json arbitration_json(const loop::DecisionRecord& record, double period_s, bool wall_clock,
+                                const ControllerKinds& kinds = {}, const std::string& source = "");
+/// One event of "arbitration"."events" (also the plant's live status file's events).
+nlohmann::json event_json(const loop::ArbitrationEvent& event, double period_s, bool wall_clock,
+                          const ControllerKinds& kinds = {});
 /// A swap's or failover's bumpless figures: the laws' own level, the largest |Δτ| after the switch
 /// and their ratio, per joint (loop::Arbiter; docs/deployment.md "Bumpless under real timing").
 nlohmann::json bumpless_json(const loop::ArbitrationEvent& event);
@@ -48,6 +61,31 @@ nlohmann::json rejected_commands_json(const loop::RejectionCounts& rejected);
 /// report.json "command_loss": {"hold_periods", "ramp_periods", "held_periods", "ramped_periods",
 /// "stopped_periods", "safe_stop", "safe_stop_period", "safe_stop_t_s", "reason"} (null when no stop).
 nlohmann::json command_loss_json(const loop::DecisionRecord& record, double period_s);
+
+/// The plant's run figures in report.json, one writer for every mode: "deadline_misses",
+/// "deadline_miss_detail", "deadline_miss_causes", "rejected_commands", "arbitration",
+/// "command_loss", "diverged" (+ "diverged_at_s"), "safe_stop", "plant_solver_fallbacks",
+/// "torque_rate_limited_periods"; and, when a clock drove the run (figures->clock is not
+/// kInProcess), "release_slips", "lockstep_watchdog_expiries", "loop_latency_us"
+/// (docs/report-schema.md "Keys only a clock has"). `figures` null (the plant's final Metrics never
+/// came): every one of these keys is null, never a 0 that reads as "no miss, no rejection".
+void add_run_figures(nlohmann::json& report, const loop::RunFigures* figures, double period_s,
+                     const ControllerKinds& kinds, const std::string& source);
+
+/// The launcher's record of a run (OUT/launch.json, written by deploy/launch once every process but
+/// the monitor has stopped; docs/report-schema.md): {"processes": {"controllers": [{"id", "kind",
+/// "pid", "exit", "stopped_by_launcher"}], "failed", "interrupted_by_signal"}, "launcher_swaps",
+/// "plant_status_final", "plant_status": live_plant.json as the launcher read it at the end}. The
+/// controllers' kinds by id (empty for null or no record).
+ControllerKinds kinds_of(const nlohmann::json& launch_record);
+/// Adds the launcher's record to a report: "processes", and "arbitration"."launcher_swaps" and
+/// "plant_status_final". When "arbitration" is null (the plant's final Metrics never came), it
+/// comes from the plant's status file the record carries ("plant_status"), and "source" says so.
+/// Does nothing for a null record.
+void add_launch_record(nlohmann::json& report, const nlohmann::json& launch_record);
+/// "arbitration" from the plant's status file (live_plant.json): its whole record when the status
+/// is final, else what the live status has (the events so far); "source" says so. Null for null.
+nlohmann::json arbitration_from_status(const nlohmann::json& plant_status, const ControllerKinds& kinds);
 
 // Writes `report` to `path` atomically (temporary file, then rename). Throws std::runtime_error
 // naming the path when it cannot be written.
@@ -77,6 +115,14 @@ struct TraceRow {
 // Reads the complete rows of a trace.csv (a trailing partial row, as a killed writer may leave,
 // is ignored). Returns no rows when the file is missing or has no header.
 std::vector<TraceRow> read_trace(const std::string& path);
+
+/// report.json when the monitor wrote none (it died): the tracking figures of the complete rows of
+/// its trace.csv (`trace`), the plant's figures from its status file (`plant_status`,
+/// live_plant.json: "periods", "deadline_misses", arbitration_from_status), the
+/// launcher's record; "complete" false and a "note" that says so. Validates against
+/// docs/report.schema.json like every other report.
+nlohmann::json stand_in_report(const RunDescription& run, const std::vector<TraceRow>& trace, double period_s,
+                               const nlohmann::json& plant_status, const nlohmann::json& launch_record);
 
 // trace.csv: one row per control period, flushed as it goes so a killed writer leaves every
 // complete row readable. Columns: t, q1..q4, qd1..qd4, tau1..tau4. Rows are collected in a
