@@ -197,8 +197,9 @@ def check(parser, args, kinds):
     # no check of its own here.
     if args.controller_vendor == "cyclone":
         if args.secure:
-            raise InputError("--controller-vendor cyclone: scara_cyclone_controller takes no --secure yet "
-                             "(DDS Security between Cyclone and Fast DDS is not built; docs/interop.md)")
+            raise InputError("--controller-vendor cyclone: no --secure: Cyclone DDS 0.10.2 and Fast DDS 2.9.1 "
+                             "fail the DDS Security handshake with each other (docs/interop.md \"DDS Security "
+                             "across vendors\")")
     if args.settle is not None and args.settle < 1:
         raise InputError(f"--settle: must be >= 1, got {args.settle}")
     if args.domain is not None and not 0 <= args.domain <= 232:

@@ -113,7 +113,7 @@ def protection_of(security_dir):
             text = handle.read()
     except OSError:
         return None
-    match = re.search(r"<!-- ([a-z-]+) variant \(deploy/security/setup --protection", text)
+    match = re.search(r"<!-- ([a-z-]+) variant \(deploy/security/setup", text)
     return match.group(1) if match else "encrypt"
 
 

@@ -14,7 +14,7 @@
     both hides state and torques and authenticates them - a forged or altered command payload
     fails its tag and is dropped before it reaches the plant's reader.
   - metadata NONE (issue 13): HEARTBEAT, ACKNACK and GAP travel without receiver-specific MACs.
-    With SIGN (deploy/security/setup --protection full) every DATA, HEARTBEAT and ACKNACK got one
+    With SIGN (deploy/security/setup, protection full) every DATA, HEARTBEAT and ACKNACK got one
     MAC per reader, and on this 2-core machine that overloaded the loop's CPU: 9 s realtime runs
     lost thousands of monitor samples in 2 of 4 runs, against none in 8 with NONE
     (docs/security.md "Why the payload and not the submessage"). What NONE gives up: a local
