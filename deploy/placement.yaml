@@ -1,4 +1,4 @@
-# Where deploy/launch runs each process and with which scheduling (deploy/lib/placement.py reads
+# Where deploy/launch runs each process and with which scheduling (deploy/placement reads
 # it; deploy/launch --placement FILE|none). Applied in the child before exec, so every thread a
 # process creates (Fast DDS's receive threads included) inherits it.
 #

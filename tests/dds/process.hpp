@@ -164,7 +164,7 @@ inline double max_metric_difference(const nlohmann::json& a, const nlohmann::jso
   return worst;
 }
 
-// The Fast DDS data-sharing segments in /dev/shm (deploy/lib/shm_segments.py), by name.
+// The Fast DDS data-sharing segments in /dev/shm (deploy/scara_deploy/shm_segments.py), by name.
 inline std::set<std::string> shm_segments() {
   std::set<std::string> names;
   std::error_code error;

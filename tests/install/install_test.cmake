@@ -80,7 +80,7 @@ if(SCARA_STEP STREQUAL "prefix")
       ${SCARA_INSTALL_LIBDIR}/cmake/scara_fadsc/scara_fadscConfigVersion.cmake
       ${SCARA_INSTALL_LIBDIR}/cmake/scara_fadsc/scara_fadscTargets.cmake
       ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/launch ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/swap
-      ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/lib/multiprocess_launch.py
+      ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/scara_deploy/multiprocess_launch.py
       ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/dds/fastdds_profiles.xml
       ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/dds/topics.yaml
       ${SCARA_INSTALL_DATADIR}/scara_fadsc/deploy/scenarios/default.yaml

@@ -40,11 +40,11 @@ inline const std::string kCycloneConfig = kSource + "/deploy/dds/cyclonedds.xml"
 inline const std::string kScenario = kSource + "/deploy/scenarios/default.yaml";
 
 // The deployment's placement of `role` under `clock` (deploy/placement.yaml, read by
-// deploy/lib/placement.py, as deploy/launch applies it) as a command prefix: taskset for the CPUs,
+// deploy/placement, as deploy/launch applies it) as a command prefix: taskset for the CPUs,
 // chrt for SCHED_FIFO. Empty when the placement does not apply on this machine. The realtime
 // interop runs are placed like a deployment: unplaced, a CPU hog (stress-ng) starved their loop.
 inline std::vector<std::string> placement_prefix(const std::string& clock, const std::string& role) {
-  const std::string command = "python3 " + kSource + "/deploy/lib/placement.py --clock " + clock + " --role " + role;
+  const std::string command = "python3 " + kSource + "/deploy/placement --clock " + clock + " --role " + role;
   std::FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return {};
   char line[128] = {};

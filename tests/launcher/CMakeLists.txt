@@ -1,4 +1,4 @@
-# deploy/launch and its library (deploy/lib), label launcher. Python's stdlib unittest, run with the
+# deploy/launch and its library (deploy/scara_deploy), label launcher. Python's stdlib unittest, run with the
 # Debian python3 (it has python3-yaml). The unit tests (test_*.py) need neither a build nor DDS;
 # the acceptance tests (acceptance_*.py) run the real launcher and scara_inproc of this build. No
 # test here starts a DDS node (a refused run starts nothing; domain 189 if one ever did).

@@ -6,7 +6,7 @@ import sys
 import unittest
 
 import launcher_env
-import launch_options
+from scara_deploy import launch_options
 from test_launch_options import EVERY_OPTION
 
 REPO = launcher_env.REPO
@@ -21,7 +21,7 @@ def run(command, env_build=None, timeout=60):
 
 def scripts():
     """Every executable script in deploy/ and bench/ (deploy/install-deps has its own owner and
-    installs packages: not run here), and deploy/lib/placement.py, which is one too."""
+    installs packages: not run here)."""
     found = []
     for top in ("deploy", "bench"):
         for folder, _, names in os.walk(os.path.join(REPO, top)):
@@ -30,11 +30,11 @@ def scripts():
                 if os.access(path, os.X_OK) and not name.endswith((".py", ".xml", ".yaml")):
                     found.append(path)
     found = [p for p in found if os.path.relpath(p, REPO) != "deploy/install-deps"]
-    return sorted(found) + [os.path.join(REPO, "deploy", "lib", "placement.py")]
+    return sorted(found)
 
 
 def as_run(path):
-    """How a user runs it: an executable by its shebang, deploy/lib/placement.py with python3."""
+    """How a user runs it: by its shebang, or with python3 when it is not executable."""
     return [path] if os.access(path, os.X_OK) else [sys.executable, path]
 
 

@@ -1,5 +1,5 @@
 """The multi-process job ends with the same tracking table as --inproc: scara_inproc prints it in
-C++ (print_summary), the launcher renders it from report.json (deploy/lib/results.py). Both are
+C++ (print_summary), the launcher renders it from report.json (deploy/scara_deploy/run_summary.py). Both are
 compared here, line by line, for a real in-process run."""
 import json
 import os
@@ -7,7 +7,7 @@ import subprocess
 import unittest
 
 import launcher_env
-import results
+from scara_deploy import run_summary as results
 
 
 class SameTableInBothModes(unittest.TestCase):

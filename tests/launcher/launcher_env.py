@@ -6,7 +6,7 @@ import sys
 import tempfile
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-LIB = os.path.join(REPO, "deploy", "lib")
+LIB = os.path.join(REPO, "deploy")
 if LIB not in sys.path:
     sys.path.insert(0, LIB)
 BUILD = os.environ.get("SCARA_BUILD_DIR", os.path.join(REPO, "build"))

@@ -1,12 +1,12 @@
-"""The launcher's YAML readers (deploy/lib/placement.py, deploy/lib/dds_config.py) parse YAML with
+"""The launcher's YAML readers (deploy/placement, deploy/scara_deploy/dds_config.py) parse YAML with
 PyYAML: any layout yaml-cpp accepts is accepted; the keys and values stay strict, and a refusal
 names file, line, key and rule."""
 import os
 import unittest
 
 import launcher_env
-import dds_config
-import placement
+from scara_deploy import dds_config
+from scara_deploy import placement
 
 ROLES = ("plant", "controller", "standby", "trajgen", "monitor")
 

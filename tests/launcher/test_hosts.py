@@ -1,4 +1,4 @@
-"""deploy/lib/hosts.py: the hosts file's rules, the host profiles made from the loopback ones, and
+"""deploy/scara_deploy/hosts.py: the hosts file's rules, the host profiles made from the loopback ones, and
 the namespace commands (pure: no namespace is made here; tests/multihost makes them)."""
 import os
 import textwrap
@@ -6,7 +6,7 @@ import unittest
 import xml.etree.ElementTree as ET
 
 import launcher_env
-import hosts
+from scara_deploy import hosts
 
 FASTDDS = os.path.join(launcher_env.REPO, "deploy", "dds", "fastdds_profiles.xml")
 CYCLONE = os.path.join(launcher_env.REPO, "deploy", "dds", "cyclonedds.xml")
@@ -159,13 +159,13 @@ class OwnedSecurityMaterial(unittest.TestCase):
     across hosts, each in its own folder (docs/security.md, "Which protection, and why")."""
 
     def test_the_protection_follows_the_deployment(self):
-        import multiprocess_launch
+        from scara_deploy import multiprocess_launch
         self.assertEqual(multiprocess_launch.OWNED_PROTECTION, {False: "access-only", True: "encrypt"})
         self.assertEqual(multiprocess_launch.owned_security_dir("/b", False), "/b/security")
         self.assertEqual(multiprocess_launch.owned_security_dir("/b", True), "/b/security-hosts")
 
     def test_the_protection_is_read_from_the_governance_setup_wrote(self):
-        import multiprocess_launch
+        from scara_deploy import multiprocess_launch
         folder = launcher_env.scratch(self)
         self.assertIsNone(multiprocess_launch.protection_of(folder))
         template = read(os.path.join(launcher_env.REPO, "deploy", "security", "governance.xml"))

@@ -1,11 +1,11 @@
-"""deploy/launch's commands (deploy/lib/launch_commands.py): pure functions from the options to
+"""deploy/launch's commands (deploy/scara_deploy/launch_commands.py): pure functions from the options to
 argv lists, checked without starting anything."""
 import os
 import unittest
 
 import launcher_env
-import launch_commands
-import launch_options
+from scara_deploy import launch_commands
+from scara_deploy import launch_options
 
 KINDS = ["dsc", "fadsc", "ctc"]
 REPO = launcher_env.REPO

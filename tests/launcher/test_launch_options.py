@@ -1,4 +1,4 @@
-"""deploy/launch's one parser (deploy/lib/launch_options.py): every option of both modes, each
+"""deploy/launch's one parser (deploy/scara_deploy/launch_options.py): every option of both modes, each
 with its default and its mode; the checks argparse cannot make; no build, no DDS."""
 import argparse
 import contextlib
@@ -6,7 +6,7 @@ import io
 import unittest
 
 import launcher_env
-import launch_options
+from scara_deploy import launch_options
 
 KINDS = ["dsc", "fadsc", "ctc"]
 

@@ -1,11 +1,11 @@
-"""The end-of-run summary (deploy/lib/results.py): the tracking table in scara_inproc's format,
+"""The end-of-run summary (deploy/scara_deploy/run_summary.py): the tracking table in scara_inproc's format,
 the DDS figures, only files that exist, the line of a log that says why a process failed."""
 import json
 import os
 import unittest
 
 import launcher_env
-import results
+from scara_deploy import run_summary as results
 
 REPORT = {"scenario": "default", "controller": "fadsc", "trajectory": 1, "disturbance": True, "clock": "lockstep",
           "periods": 2000, "deadline_misses": 0, "lost_samples": 0,

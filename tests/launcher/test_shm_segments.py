@@ -1,4 +1,4 @@
-"""deploy/lib/shm_segments.py and deploy/shm-clean: a segment is removed only when no live process
+"""deploy/scara_deploy/shm_segments.py and deploy/shm-clean: a segment is removed only when no live process
 maps it (checked through /proc/*/maps). Real files and a real process that maps one, in a scratch
 folder standing for /dev/shm; no DDS."""
 import os
@@ -9,7 +9,7 @@ import time
 import unittest
 
 import launcher_env
-import shm_segments
+from scara_deploy import shm_segments
 
 SHM_CLEAN = os.path.join(launcher_env.REPO, "deploy", "shm-clean")
 

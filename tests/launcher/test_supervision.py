@@ -1,5 +1,5 @@
-"""Supervising the processes (deploy/lib/supervision.py) and tearing them down
-(deploy/lib/teardown.py), with real child processes that stand in for the nodes (plain Python,
+"""Supervising the processes (deploy/scara_deploy/supervision.py) and tearing them down
+(deploy/scara_deploy/teardown.py), with real child processes that stand in for the nodes (plain Python,
 no DDS): the plant writes its live status and ends, the monitor writes report.json, controllers
 and trajgen run until SIGTERM, as the nodes do."""
 import argparse
@@ -15,9 +15,9 @@ import time
 import unittest
 
 import launcher_env
-import launch_commands
-import supervision
-import teardown
+from scara_deploy import launch_commands
+from scara_deploy import supervision
+from scara_deploy import teardown
 
 UNTIL_SIGTERM = ("import signal, sys, time\nsignal.signal(signal.SIGTERM, lambda *_: sys.exit(0))\n"
                  "print('ready', flush=True)\ntime.sleep(60)\n")
@@ -166,7 +166,7 @@ class TheSupervisionLoop(unittest.TestCase):
         teardown.stop_everything(sup.procs, sup.codes, sup.plant_lost, monitor_grace_s=1.0)
         self.assertEqual(sup.codes["trajgen"], 2)
         self.assertEqual(teardown.exit_status(sup.codes, sup.failures, []), 1)
-        from results import last_error_line
+        from scara_deploy.run_summary import last_error_line
         self.assertEqual(last_error_line(sup.procs["trajgen"].log_path), "scara_trajgen: bad")
 
     def test_the_wall_deadline_ends_the_supervision(self):

@@ -1,10 +1,10 @@
-"""The launcher's hot-swap state machine (deploy/lib/swap_machine.py): requests and the plant's
+"""The launcher's hot-swap state machine (deploy/scara_deploy/swap_machine.py): requests and the plant's
 live status in, actions out; every transition without a process."""
 import json
 import unittest
 
-import launcher_env  # noqa: F401  (deploy/lib on the path)
-import swap_machine as sm
+import launcher_env  # noqa: F401  (deploy/scara_deploy on the path)
+from scara_deploy import swap_machine as sm
 
 KINDS = ["dsc", "fadsc", "ctc"]
 IDS = [1, 2, 3, 4]

@@ -1,11 +1,11 @@
-"""The end of a multi-process run (deploy/lib/teardown.py): stop order, the codes that count, the
+"""The end of a multi-process run (deploy/scara_deploy/teardown.py): stop order, the codes that count, the
 launcher's exit status, the launcher's record (launch.json) and the stand-in report."""
 import json
 import os
 import unittest
 
 import launcher_env
-import teardown
+from scara_deploy import teardown
 
 
 class StopOrderAndCodes(unittest.TestCase):

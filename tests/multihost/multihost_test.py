@@ -24,10 +24,10 @@ import time
 import unittest
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(REPO, "deploy", "lib"))
+sys.path.insert(0, os.path.join(REPO, "deploy"))
 
-import hosts as hosts_file  # noqa: E402
-import netns  # noqa: E402
+from scara_deploy import hosts as hosts_file  # noqa: E402
+from scara_deploy import netns  # noqa: E402
 
 BUILD = os.path.abspath(os.environ.get("SCARA_BUILD_DIR", os.path.join(REPO, "build")))
 LAUNCH = os.path.join(REPO, "deploy", "launch")

@@ -6,8 +6,7 @@ registered in the controller core is accepted everywhere without editing a list.
 import os
 import subprocess
 
-import exit_codes
-
+from . import exit_codes
 _CACHE = {}
 
 

@@ -12,8 +12,8 @@ import os
 import subprocess
 import sys
 
-from exit_codes import FAILED, OK, SAFE_STOP
-from files import read_json, try_write_json
+from .exit_codes import FAILED, OK, SAFE_STOP
+from .json_files import read_json, try_write_json
 
 LAUNCH_RECORD = "launch.json"
 

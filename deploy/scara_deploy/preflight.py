@@ -3,10 +3,8 @@ deploy/node). A refusal names file, key and rule; the caller exits 2 (docs/exit-
 import json
 import subprocess
 
-import exit_codes
-import launch_commands
-
-
+from . import exit_codes
+from . import launch_commands
 def check(args, exe, scenario_path, repo, prog="deploy/launch"):
     """scara_inproc --check with the run's options: the resolved run (JSON), or refuse with its
     message (exit 2). Nothing has been started yet."""

@@ -1,4 +1,4 @@
-"""Making and removing the network namespaces of a hosts file (deploy/lib/hosts.py builds the
+"""Making and removing the network namespaces of a hosts file (deploy/scara_deploy/hosts.py builds the
 commands; this runs them). Used by deploy/netns and by deploy/launch --hosts.
 
 Nothing is created in the machine's own network namespace: the bridge lives in the file's switch
@@ -8,9 +8,7 @@ namespace. Removing the namespaces removes every link with them.
 import os
 import subprocess
 
-import hosts as hosts_file
-
-
+from . import hosts as hosts_file
 class NetnsError(Exception):
     """`refused`: bad input or a state that must be fixed first (no root, an unknown host,
     namespaces that exist already): exit 2; otherwise an `ip` command failed: exit 1."""

@@ -1,5 +1,5 @@
 """The multi-process deployment over Fast DDS (docs/dds.md, docs/deployment.md), called by
-deploy/launch without --inproc, once the options are parsed (deploy/lib/launch_options.py) and
+deploy/launch without --inproc, once the options are parsed (deploy/scara_deploy/launch_options.py) and
 scara_inproc --check has accepted the scenario and every override.
 
 Starts scara_monitor, scara_trajgen, one or more scara_controller processes and scara_plant, each
@@ -32,17 +32,17 @@ import sys
 import time
 import types
 
-import dds_config
-import exit_codes
-import hosts as hosts_file
-import launch_commands
-import netns
-import placement
-import results
-import shm_segments
-import supervision
-import teardown
-from files import read_json
+from . import dds_config
+from . import exit_codes
+from . import hosts as hosts_file
+from . import launch_commands
+from . import netns
+from . import placement
+from . import run_summary
+from . import shm_segments
+from . import supervision
+from . import teardown
+from .json_files import read_json
 
 
 def failed_before_start(message):
@@ -200,7 +200,7 @@ def make_namespaces(hosts):
 
 def host_environments(env, hosts, out, repo, secure_profiles=None):
     """--hosts: the environment of each role: its host's Fast DDS profiles and Cyclone
-    configuration (deploy/lib/hosts.py), written to <out>/hosts/; with --secure, the role's node's
+    configuration (deploy/scara_deploy/hosts.py), written to <out>/hosts/; with --secure, the role's node's
     secure profile rebased on its host's profiles. `secure_profiles`: node -> its secure profiles file."""
     folder = os.path.join(out, "hosts")
     os.makedirs(folder, exist_ok=True)
@@ -389,13 +389,13 @@ def run(args, repo, checked, deployment, kinds):
         for s, handler in previous.items():
             signal.signal(s, handler)
 
-    for line in results.multiprocess_summary(report, deployment.out, deployment.domain):
+    for line in run_summary.multiprocess_summary(report, deployment.out, deployment.domain):
         print(line, flush=True)
     for name, code in sup.codes.items():
         if code == 0:
             continue
         proc = sup.procs[name]
-        why = results.last_error_line(proc.log_path)
+        why = run_summary.last_error_line(proc.log_path)
         # A plant or monitor still running when the run ended counts as failed even if it then
         # exited 0 on our SIGTERM (teardown.code_after_stop): say that, not a made-up signal.
         fate = (supervision.describe_exit(code) if code == proc.code

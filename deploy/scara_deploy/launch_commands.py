@@ -130,7 +130,7 @@ class Deployment:
     plant_status: str      # the plant's live status file
     roles: dict = None     # the placement for the clock (placement.resolve), or None
     scripted: list = field(default_factory=list)
-    hosts: object = None   # --hosts: the hosts file (deploy/lib/hosts.py), or None: everything here
+    hosts: object = None   # --hosts: the hosts file (deploy/scara_deploy/hosts.py), or None: everything here
 
 
 def initial_controllers(args):

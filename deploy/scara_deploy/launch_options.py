@@ -51,7 +51,7 @@ def build_dir_of(argv, repo):
 
 def topics_domain(repo):
     """For the help text: the default domain as deploy/dds/topics.yaml has it now."""
-    import dds_config
+    from . import dds_config
     path = os.path.join(repo, "deploy", "dds", "topics.yaml")
     try:
         return f"{dds_config.load(path)['domain_id']} in deploy/dds/topics.yaml"

@@ -11,11 +11,11 @@ import subprocess
 import sys
 import time
 
-import hosts
-import placement
-import swap_machine
-from launch_commands import StartSpec
-from files import read_json, read_text, try_write_json, write_json
+from . import hosts
+from . import placement
+from . import swap_machine
+from .launch_commands import StartSpec
+from .json_files import read_json, read_text, try_write_json, write_json
 
 
 def describe_exit(code):

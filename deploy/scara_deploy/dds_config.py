@@ -3,9 +3,7 @@ the accepted controller ids. Every node reads and checks the whole file with the
 (scara::dds::load_dds_config); this reader parses it as YAML too (PyYAML), so any layout the C++
 loader accepts is accepted here, and it checks the same rules for these two keys.
 """
-import yaml_files
-
-
+from . import yaml_files
 class DdsConfigError(Exception):
     pass
 

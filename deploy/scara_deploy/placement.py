@@ -6,7 +6,7 @@ included, inherits both. A running controller is re-placed only when the plant c
 (move()). Run as a program it prints one role's placement, for tools that start processes
 themselves (deploy/watch, the interop tests):
 
-    python3 deploy/lib/placement.py [--file F] --clock realtime --role plant    ->  "1 50" (CPUs, FIFO priority)
+    deploy/placement [--file F] --clock realtime --role plant    ->  "1 50" (CPUs, FIFO priority)
 
 or "none" when the placement does not apply here (no such CPU, or SCHED_FIFO not permitted).
 
@@ -34,9 +34,8 @@ import os
 import signal
 import sys
 
-import exit_codes
-import yaml_files
-
+from . import exit_codes
+from . import yaml_files
 ROLES = ("plant", "controller", "standby", "trajgen", "monitor")
 CLOCKS = ("lockstep", "realtime")
 
@@ -236,13 +235,13 @@ def apply_to_self(roles, role):
 
 def main():
     import argparse
-    parser = argparse.ArgumentParser(prog="deploy/lib/placement.py", description="Print one role's placement.")
+    parser = argparse.ArgumentParser(prog="deploy/placement", description="Print one role's placement.")
     parser.add_argument("--file", default=os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                                                        "placement.yaml"))
     parser.add_argument("--clock", required=True, choices=["realtime", "lockstep"])
     parser.add_argument("--role", required=True, choices=list(ROLES))
     args = parser.parse_args()
-    roles = resolve(args.file, args.clock, prog="deploy/lib/placement.py")
+    roles = resolve(args.file, args.clock, prog="deploy/placement")
     if roles is None:
         print("none")
     else:
@@ -250,5 +249,3 @@ def main():
         print(f"{','.join(map(str, cpus))} {priority}")
 
 
-if __name__ == "__main__":
-    main()
