@@ -7,7 +7,10 @@ include(GoogleTest)
 # test would turn the loop's misses into a measure of it). DEPENDS: the binaries it runs.
 function(scara_add_test name)
   cmake_parse_arguments(ARG "SERIAL" "TIMEOUT" "SOURCES;LIBS;LABELS;DEPENDS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
+  # tests/support/shm_segments.cpp: every test binary removes at its end the data-sharing segments
+  # its processes left in /dev/shm (issue 27).
+  add_executable(${name} ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/tests/support/shm_segments.cpp)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE SCARA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              SCARA_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -131,6 +131,7 @@ class Deployment:
     roles: dict = None     # the placement for the clock (placement.resolve), or None
     scripted: list = field(default_factory=list)
     hosts: object = None   # --hosts: the hosts file (deploy/scara_deploy/hosts.py), or None: everything here
+    launch_record: str = None  # launch.json, when a launcher writes one the monitor waits for (deploy/launch)
 
 
 def initial_controllers(args):
@@ -198,7 +199,7 @@ class NodeCommands:
         a = self.args
         command = [self.binary("monitor"), *self.common, "--out", self.d.out, "--controller", a.controller,
                    "--trajectory", str(a.trajectory), "--clock", a.clock, "--disturbance", a.disturbance,
-                   "--launch-record", os.path.join(self.d.out, "launch.json"), *self.overrides]
+                   *(["--launch-record", self.d.launch_record] if self.d.launch_record else []), *self.overrides]
         if a.duration is not None:
             command += ["--duration", repr(a.duration)]  # its live view's period count
         return command

@@ -308,6 +308,8 @@ def main(args, repo, kinds, checked, scenario_path):
     `scenario_path`: the scenario file it checked, which every node loads."""
     hosts = load_hosts(args.hosts) if args.hosts else None
     deployment = resolve_deployment(args, repo, scenario_path, hosts)
+    # This launcher writes launch.json at its teardown; the monitor waits for it (deploy/node has none).
+    deployment.launch_record = os.path.join(deployment.out, teardown.LAUNCH_RECORD)
     made = make_namespaces(hosts)
     try:
         return run(args, repo, checked, deployment, kinds)
@@ -320,13 +322,13 @@ def main(args, repo, kinds, checked, scenario_path):
                 print(f"deploy/launch: --hosts: {error}", file=sys.stderr, flush=True)
 
 
-def remove_left_segments(before):
+def remove_left_segments(before, prog="deploy/launch"):
     """The data-sharing segments created during the run that no live process maps any more: the
     run's processes that died left them (a clean exit removes its own)."""
     left = [name for name in shm_segments.present() if name not in before]
     removed, _, _ = shm_segments.clean(candidates=left)
     if removed:
-        print(f"deploy/launch: removed {len(removed)} data-sharing segment(s) its processes left in "
+        print(f"{prog}: removed {len(removed)} data-sharing segment(s) its processes left in "
               f"{shm_segments.SHM}", flush=True)
 
 

@@ -11,6 +11,7 @@ add_dependencies(figures_test scara_inproc)
 scara_add_test(latency_histogram_test SOURCES latency_histogram_test.cpp LIBS scara::monitor_core)
 scara_add_test(timing_monitor_test SOURCES timing_monitor_test.cpp LIBS scara::monitor_core)
 scara_add_test(trace_test SOURCES trace_test.cpp LIBS scara::monitor_report)
+scara_add_test(shm_segments_test SOURCES shm_segments_test.cpp LABELS core)
 scara_add_test(inproc_faults_test SOURCES inproc_faults_test.cpp LIBS scara::inproc_loop scara::scenario)
 scara_add_test(state_reference_pairing_test SOURCES state_reference_pairing_test.cpp LIBS scara::controller_core)
 # Tracking mode of every law (docs/controllers.md "Tracking mode").

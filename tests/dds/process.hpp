@@ -20,6 +20,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "shm_segments.hpp"  // tests/support: shm_segments, segments_left_since
+
 namespace scara::test {
 
 inline const std::string kSource = SCARA_SOURCE_DIR;
@@ -162,36 +164,6 @@ inline double max_metric_difference(const nlohmann::json& a, const nlohmann::jso
     }
   }
   return worst;
-}
-
-// The Fast DDS data-sharing segments in /dev/shm (deploy/scara_deploy/shm_segments.py), by name.
-inline std::set<std::string> shm_segments() {
-  std::set<std::string> names;
-  std::error_code error;
-  for (const auto& entry : std::filesystem::directory_iterator("/dev/shm", error)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("fast_datasharing_", 0) == 0) names.insert(name);
-  }
-  return names;
-}
-
-// The segments present now that were not in `before` and that no live process maps (/proc/*/maps):
-// what a run left behind.
-inline std::vector<std::string> segments_left_since(const std::set<std::string>& before) {
-  std::set<std::string> mapped;
-  std::error_code error;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc", error)) {
-    std::ifstream maps(entry.path() / "maps");
-    for (std::string line; std::getline(maps, line);) {
-      const auto at = line.find("/dev/shm/fast_datasharing_");
-      if (at != std::string::npos) mapped.insert(line.substr(at + 9, line.find(' ', at) - at - 9));
-    }
-  }
-  std::vector<std::string> left;
-  for (const std::string& name : shm_segments()) {
-    if (before.count(name) == 0 && mapped.count(name) == 0) left.push_back(name);
-  }
-  return left;
 }
 
 }  // namespace scara::test

@@ -20,6 +20,10 @@ if(TARGET scara_plant)
            COMMAND ${report_test} --domain 199 --fastdds-version ${fastrtps_VERSION} LockstepReport
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(ReportSchema.Lockstep PROPERTIES LABELS "report;dds" TIMEOUT 180 RUN_SERIAL TRUE)
+  # The realtime clock's report (domain 226).
+  add_test(NAME ReportSchema.Realtime COMMAND ${report_test} --domain 226 RealtimeReport
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(ReportSchema.Realtime PROPERTIES LABELS "report;dds" TIMEOUT 180 RUN_SERIAL TRUE)
 endif()
 
 # One run record: Metrics <-> loop::RunFigures through a real serialization, one report writer.

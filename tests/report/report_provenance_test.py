@@ -12,7 +12,7 @@ Run by ctest (tests/report/CMakeLists.txt, label report) with /usr/bin/python3, 
 interpreter that has python3-jsonschema; any python3 with jsonschema runs it too:
 
   /usr/bin/python3 tests/report/report_provenance_test.py --build-dir build --eigen-version 3.4.0 \
-      --compiler-version 12.2.0 [--domain 199 --fastdds-version 2.9.1] [InprocReport|LockstepReport|BuildCommitScript]
+      --compiler-version 12.2.0 [--domain 199 --fastdds-version 2.9.1] [InprocReport|LockstepReport|RealtimeReport|BuildCommitScript]
 """
 import argparse
 import copy
@@ -278,6 +278,29 @@ class LockstepReport(ProvenanceChecks, unittest.TestCase):
         self.assertEqual(stand_in["joints"], report["joints"])
         self.assertEqual([e["to_kind"] for e in stand_in["arbitration"]["swaps"]],
                          [e["to_kind"] for e in report["arbitration"]["swaps"]])
+
+
+class RealtimeReport(unittest.TestCase):
+    """deploy/launch --clock realtime --duration 1 with a standby: the report of the clock a user
+    runs validates too (its keys only a clock has: takeover_ms, loop_latency_us, release_slips)."""
+
+    def test_a_realtime_report_matches_the_schema(self):
+        folder = tempfile.mkdtemp(prefix="scara-report-realtime-")
+        self.addCleanup(shutil.rmtree, folder, True)
+        out = os.path.join(folder, "run")
+        argv = [LAUNCH, "--clock", "realtime", "--duration", "1", "--domain", str(OPTIONS.domain),
+                "--build-dir", OPTIONS.build_dir, "--standby", "dsc", "--out", out]
+        result = run_command(argv, 150, environment_without_command_line())
+        # 3: a host stall long enough for the command-loss policy's safe stop; never a failed process
+        self.assertIn(result.returncode, (0, 3), result.stdout)
+        with open(os.path.join(out, "report.json")) as handle:
+            report = json.load(handle)
+        self.assertEqual(report["clock"], "realtime")
+        self.assertEqual(schema_errors(report), [])
+        self.assertIn("processes", report)
+        self.assertEqual(report["arbitration"]["source"], "the plant's final Metrics (DDS)")
+        for key in ("loop_latency_us", "release_slips", "lockstep_watchdog_expiries"):
+            self.assertIn(key, report)
 
 
 class BuildCommitScript(unittest.TestCase):

@@ -13,9 +13,7 @@ namespace scara::controller_node {
 using namespace eprosima::fastdds::dds;
 
 ControllerNode::ControllerNode(const Scenario& scenario, const dds::DdsConfig& config, Options options)
-    : scenario_(scenario),
-      config_(config),
-      options_(std::move(options)),
+    : NodeBase(scenario, config, std::move(options)),
       controller_(make_controller(options_.kind, scenario_)),
       wire_kind_(control_law(options_.kind).wire_kind),
       period_s_(scenario_.control_period_s),

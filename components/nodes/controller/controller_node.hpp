@@ -24,6 +24,7 @@
 #include "scara/controller/controller_runner.hpp"
 #include "scara/controller/tracking_controller.hpp"
 #include "scara/dds/config.hpp"
+#include "scara/dds/node_base.hpp"
 #include "scara/dds/participant.hpp"
 #include "scara/dds/take_listener.hpp"
 #include "scara/loop/fault_schedule.hpp"
@@ -36,12 +37,10 @@ struct Options : ControllerProcessOptions {
   bool realtime = false;  // the loop runs on the realtime clock: the state reader uses its realtime profile
 };
 
-class ControllerNode {
+class ControllerNode : public dds::NodeBase<Options> {
  public:
   ControllerNode(const Scenario& scenario, const dds::DdsConfig& config, Options options);  // throws
   ~ControllerNode();
-  ControllerNode(const ControllerNode&) = delete;
-  ControllerNode& operator=(const ControllerNode&) = delete;
 
   // Waits until the plant and the monitor read our commands, then subscribes to the state (so
   // the plant, which waits for its state readers, starts only once we are ready).
@@ -60,9 +59,6 @@ class ControllerNode {
   void write_locked(const ControllerRunner::Output& out);  // the runner's answers and status; mutex_ held
   void write_status_locked();  // fills and writes ControllerStatus; mutex_ held
 
-  Scenario scenario_;
-  dds::DdsConfig config_;
-  Options options_;
   std::unique_ptr<TrackingController> controller_;
   std::int32_t wire_kind_ = 0;  // ControllerStatus.kind (the registry's code for options_.kind)
   double period_s_;

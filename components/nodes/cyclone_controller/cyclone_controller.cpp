@@ -14,9 +14,7 @@ namespace scara::cyclone_controller {
 
 CycloneControllerNode::CycloneControllerNode(const Scenario& scenario, const dds::DdsConfig& config,
                                              const cyclone::QosProfiles& profiles, Options options)
-    : scenario_(scenario),
-      config_(config),
-      options_(std::move(options)),
+    : NodeBase(scenario, config, std::move(options)),
       command_qos_(profiles.writer(config_.command.writer_profile)),
       controller_(make_controller(options_.kind, scenario_)),
       wire_kind_(control_law(options_.kind).wire_kind),

@@ -37,6 +37,7 @@
 #include "scara/controller/controller_runner.hpp"
 #include "scara/controller/tracking_controller.hpp"
 #include "scara/dds/config.hpp"
+#include "scara/dds/node_base.hpp"
 #include "scara/loop/fault_schedule.hpp"
 #include "scara/scenario/scenario.hpp"
 #include "scara_msgs.h"
@@ -54,13 +55,11 @@ struct Options : ControllerProcessOptions {
 // Whether this build can ask the plant for promotion (issue 4's arbitration topics in the IDL).
 bool promotion_requests_supported() noexcept;
 
-class CycloneControllerNode {
+class CycloneControllerNode : public dds::NodeBase<Options> {
  public:
   CycloneControllerNode(const Scenario& scenario, const dds::DdsConfig& config, const cyclone::QosProfiles& profiles,
                         Options options);  // throws
   ~CycloneControllerNode();
-  CycloneControllerNode(const CycloneControllerNode&) = delete;
-  CycloneControllerNode& operator=(const CycloneControllerNode&) = delete;
 
   // Waits until the plant and the monitor read our commands, then subscribes to the state.
   bool start();
@@ -87,9 +86,6 @@ class CycloneControllerNode {
   void write_command_locked(const ControllerAnswer& answer);
   void write_status_locked();
 
-  Scenario scenario_;
-  dds::DdsConfig config_;
-  Options options_;
   cyclone::EndpointQos command_qos_;
   cyclone::EndpointQos state_qos_;
   std::unique_ptr<TrackingController> controller_;

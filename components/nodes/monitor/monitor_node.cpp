@@ -42,10 +42,8 @@ nlohmann::json joints_json(const JointVector& v) {
 }  // namespace
 
 MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config, Options options)
-    : scenario_(scenario),
-      config_(config),
+    : NodeBase(scenario, config, std::move(options)),
       screen_(make_arbiter_parameters(scenario, config.accepted_controller_ids, -1)),
-      options_(std::move(options)),
       period_s_(scenario.control_period_s),
       timing_(timing_config(scenario_, config_, options_)) {
   rows_.resize(kRowWindow);

@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scara/dds/config.hpp"
+#include "scara/dds/node_base.hpp"
 #include "scara/dds/participant.hpp"
 #include "scara/dds/take_listener.hpp"
 #include "scara/loop/arbiter.hpp"
@@ -53,12 +54,10 @@ struct Options {
   double launch_record_timeout_s = 30.0;
 };
 
-class MonitorNode {
+class MonitorNode : public dds::NodeBase<Options> {
  public:
   MonitorNode(const Scenario& scenario, const dds::DdsConfig& config, Options options);  // throws
   ~MonitorNode();
-  MonitorNode(const MonitorNode&) = delete;
-  MonitorNode& operator=(const MonitorNode&) = delete;
 
   // Runs until the plant's final Metrics (or a stop request); writes trace.csv and report.json.
   // Returns the report. A trace that could not be written (disk full, ...) does not stop the
@@ -111,10 +110,7 @@ class MonitorNode {
   nlohmann::json status_locked(const char* state) const;
   void write_status_locked(const char* state, bool log);
 
-  Scenario scenario_;
-  dds::DdsConfig config_;
   loop::ArbiterParameters screen_;  // the plant's acceptance rules, for loop::screen
-  Options options_;
   double period_s_;
 
   std::mutex mutex_;

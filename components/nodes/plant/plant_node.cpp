@@ -64,9 +64,7 @@ loop::PeriodParameters period_parameters(const Options& options, const Scenario&
 }  // namespace
 
 PlantNode::PlantNode(const Scenario& scenario, const dds::DdsConfig& config, Options options)
-    : scenario_(scenario),
-      config_(config),
-      options_(resolved(std::move(options), config, scenario)),
+    : NodeBase(scenario, config, resolved(std::move(options), config, scenario)),
       plant_(scenario.plant),
       core_(plant_, period_parameters(options_, scenario_)),
       lockstep_wait_(core_.arbiter().parameters(), options_.launched_controller_ids),

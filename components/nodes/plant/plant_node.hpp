@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "scara/dds/config.hpp"
+#include "scara/dds/node_base.hpp"
 #include "scara/dds/participant.hpp"
 #include "scara/dds/take_listener.hpp"
 #include "scara/loop/arbiter.hpp"
@@ -98,12 +99,10 @@ struct LiveFigures {
 // Nearest-rank percentiles of `samples` (sorted in place). Exposed for tests.
 LatencySummary summarize_latency(std::vector<std::int64_t>& samples);
 
-class PlantNode {
+class PlantNode : public dds::NodeBase<Options> {
  public:
   PlantNode(const Scenario& scenario, const dds::DdsConfig& config, Options options);  // throws
   ~PlantNode();
-  PlantNode(const PlantNode&) = delete;
-  PlantNode& operator=(const PlantNode&) = delete;
 
   // Waits for the other nodes; false if they did not all appear within the timeout.
   bool wait_for_peers();
@@ -134,9 +133,6 @@ class PlantNode {
   void copy_new_events() noexcept;
   void finish(RunFigures& figures);
 
-  Scenario scenario_;
-  dds::DdsConfig config_;
-  Options options_;
   ScaraPlant plant_;        // stepped only by core_
   loop::PeriodCore core_;   // the period, as in-process (loop/period_core.hpp); this node moves its data
   loop::LockstepWait lockstep_wait_;

@@ -10,9 +10,7 @@ namespace scara::trajgen_node {
 using namespace eprosima::fastdds::dds;
 
 TrajgenNode::TrajgenNode(const Scenario& scenario, const dds::DdsConfig& config, Options options)
-    : scenario_(scenario),
-      config_(config),
-      options_(std::move(options)),
+    : NodeBase(scenario, config, std::move(options)),
       generator_(make_trajectory(options_.trajectory, scenario_)),
       lookahead_(static_cast<std::uint64_t>(config_.reference_lookahead)) {
   listener_ = std::make_unique<dds::TakeListener<msg::JointState, TrajgenNode>>(*this);

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "scara/dds/config.hpp"
+#include "scara/dds/node_base.hpp"
 #include "scara/dds/participant.hpp"
 #include "scara/dds/take_listener.hpp"
 #include "scara/scenario/scenario.hpp"
@@ -28,12 +29,10 @@ struct Options {
   bool realtime = false;  // realtime clock: the state reader (only a clock here) uses its realtime profile
 };
 
-class TrajgenNode {
+class TrajgenNode : public dds::NodeBase<Options> {
  public:
   TrajgenNode(const Scenario& scenario, const dds::DdsConfig& config, Options options);  // throws
   ~TrajgenNode();
-  TrajgenNode(const TrajgenNode&) = delete;
-  TrajgenNode& operator=(const TrajgenNode&) = delete;
 
   // Waits for the controller and monitor, publishes the first L references, then subscribes to
   // the state (the plant waits for that subscription before period 0).
@@ -46,9 +45,6 @@ class TrajgenNode {
   void publish_through(std::uint64_t last);  // publishes next_ … last
   void on_sample(const msg::JointState& state);
 
-  Scenario scenario_;
-  dds::DdsConfig config_;
-  Options options_;
   TrajectoryGenerator generator_;
   std::uint64_t lookahead_;
   std::uint64_t next_ = 0;  // only the state listener touches it once started
