@@ -109,12 +109,12 @@ class StatusThread {
  public:
   StatusThread(const scara::plant_node::PlantNode& node, std::string path, double period_s, bool realtime)
       : node_(node), path_(std::move(path)), period_s_(period_s), realtime_(realtime), thread_([this] { loop(); }) {}
-  ~StatusThread() {
-    done_.store(true);
-    thread_.join();
-  }
-  // The final status, from the run's figures.
-  void write_final(const scara::plant_node::RunFigures& f) const {
+  ~StatusThread() { stop(); }
+  // The final status, from the run's figures. The periodic writer is stopped first: a live write
+  // it had under way would otherwise land after this one and leave a status that is not final
+  // (the launcher then takes the plant for lost; seen in Bumpless.FailoverOntoFadsc… in lockstep).
+  void write_final(const scara::plant_node::RunFigures& f) {
+    stop();
     scara::plant_node::LiveFigures last = node_.live();
     last.periods = static_cast<std::int64_t>(f.periods);
     last.sim_time_s = f.sim_time_s;
@@ -130,6 +130,10 @@ class StatusThread {
   }
 
  private:
+  void stop() {
+    done_.store(true);
+    if (thread_.joinable()) thread_.join();
+  }
   void loop() {
     while (!done_.load()) {
       write_status(path_, node_.live(), period_s_, realtime_, false, "");
