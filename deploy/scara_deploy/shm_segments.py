@@ -46,6 +46,15 @@ def orphans(candidates, mapped_names):
     return sorted(set(candidates) - set(mapped_names))
 
 
+def _owned_by_me(path):
+    """True for a segment this user owns; False for another's, and for one that is gone meanwhile
+    (its owner's clean shutdown: two deployments at once remove their own while we look)."""
+    try:
+        return os.stat(path).st_uid == os.getuid()
+    except FileNotFoundError:
+        return False
+
+
 def clean(candidates=None, dry_run=False, shm_dir=SHM, proc="/proc", settle_s=0.05):
     """Removes (or with dry_run only lists) the segments among `candidates` (default: all present)
     that no live process maps. Where some process's maps cannot be read, only segments owned by
@@ -57,7 +66,7 @@ def clean(candidates=None, dry_run=False, shm_dir=SHM, proc="/proc", settle_s=0.
     unreadable = max(unreadable, more)
     gone = orphans(names, first | second)
     if unreadable:
-        gone = [n for n in gone if os.stat(os.path.join(shm_dir, n)).st_uid == os.getuid()]
+        gone = [n for n in gone if _owned_by_me(os.path.join(shm_dir, n))]
     kept = sorted(set(names) - set(gone))
     if not dry_run:
         removed = []

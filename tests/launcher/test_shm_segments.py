@@ -59,6 +59,26 @@ class ShmSegments(unittest.TestCase):
         self.assertEqual(gone, [self.names[2]])
         self.assertTrue(os.path.exists(os.path.join(self.dir, self.names[1])), "not a candidate: kept")
 
+    def test_a_segment_that_goes_while_we_look_is_no_error(self):
+        """Two deployments at once: the other one's clean shutdown removes its segment between our
+        listing and our owner check (seen: bench/two_deployments' launcher failed its teardown with
+        FileNotFoundError)."""
+        real = shm_segments.mapped
+        calls = []
+
+        def mapped_while_the_other_deployment_cleans_up(shm_dir, proc):
+            calls.append(1)
+            if len(calls) == 2:
+                os.unlink(os.path.join(self.dir, self.names[2]))
+            names, _ = real(shm_dir, proc)
+            return names, 1  # one process's maps unreadable: the owner check runs
+        shm_segments.mapped = mapped_while_the_other_deployment_cleans_up
+        try:
+            gone, _, _ = shm_segments.clean(candidates=self.names[1:], shm_dir=self.dir)
+        finally:
+            shm_segments.mapped = real
+        self.assertEqual(gone, [self.names[1]])
+
     def test_the_script_dry_run_then_clean(self):
         run = lambda *a: subprocess.run([sys.executable, SHM_CLEAN, "--shm-dir", self.dir, *a],  # noqa: E731
                                         capture_output=True, text=True, timeout=60)
