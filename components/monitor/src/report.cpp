@@ -117,7 +117,8 @@ void add_run_figures(nlohmann::json& report, const loop::RunFigures* figures, do
                      const ControllerKinds& kinds, const std::string& source) {
   const bool clock = figures == nullptr || figures->clock != loop::RunClock::kInProcess;
   const auto figure = [&](auto&& value) { return figures ? nlohmann::json(value) : nlohmann::json(nullptr); };
-  const loop::RunFigures f = figures ? *figures : loop::RunFigures{};
+  static const loop::RunFigures kNone;  // the shape of the keys when there are no figures (all null)
+  const loop::RunFigures& f = figures ? *figures : kNone;
   const loop::DecisionRecord& d = f.decisions;
   report["diverged"] = figure(f.diverged);
   if (f.diverged) report["diverged_at_s"] = f.diverged_at_s;
@@ -291,6 +292,13 @@ nlohmann::json make_report(const RunDescription& run, const TrackingMetrics& met
           {"periods", periods},          {"joints", joints}};
 }
 
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  nlohmann::json value = nlohmann::json::parse(in, nullptr, false);
+  return value.is_discarded() ? nlohmann::json(nullptr) : value;
+}
 
 void write_report(const std::string& path, const nlohmann::json& report) {
   // 17 significant digits so that a report read back reproduces every double exactly.

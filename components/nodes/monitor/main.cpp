@@ -1,7 +1,6 @@
 // scara_monitor: records the distributed loop; writes report.json and trace.csv.
 // Built on the node skeleton (scara/dds/node_main.hpp): configure → activate → run → stop.
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -27,11 +26,6 @@ struct MonitorCli {
   double duration_s = 0.0;
   std::string stand_in_from;  // the plant's status file: write the stand-in report, start no DDS entity
 };
-
-nlohmann::json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  return in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json(nullptr);
-}
 
 void add_monitor_options(CLI::App& app, MonitorCli& o) {
   scara::dds::add_common_options(app, o.common, {true, true, false});
@@ -76,10 +70,14 @@ int run_monitor(MonitorCli& o) {
   options.run.provenance.fastdds = FASTRTPS_VERSION_STR;  // the headers it was built against; no Cyclone here
   if (options.watch && !o.out_given) options.out_dir = "runs/watch-" + std::to_string(options.domain);
   if (!o.stand_in_from.empty()) {
+    const nlohmann::json plant_status = scara::read_json_file(o.stand_in_from);
+    if (plant_status.is_null()) {
+      spdlog::warn("scara_monitor: --stand-in {}: missing or not JSON; the stand-in has no plant figures "
+                   "(periods 0, arbitration null)", o.stand_in_from);
+    }
     const nlohmann::json report = scara::stand_in_report(
-        options.run, scara::read_trace(options.out_dir + "/trace.csv"), c.scenario.control_period_s,
-        read_json_file(o.stand_in_from), options.launch_record.empty() ? nlohmann::json(nullptr)
-                                                                       : read_json_file(options.launch_record));
+        options.run, scara::read_trace(options.out_dir + "/trace.csv"), c.scenario.control_period_s, plant_status,
+        options.launch_record.empty() ? nlohmann::json(nullptr) : scara::read_json_file(options.launch_record));
     scara::write_report(options.out_dir + "/report.json", report);  // throws naming the path
     spdlog::info("scara_monitor: wrote the stand-in {}/report.json ({})", options.out_dir, report["note"].get<std::string>());
     return scara::dds::kExitOk;

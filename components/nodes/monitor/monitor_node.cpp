@@ -432,11 +432,8 @@ nlohmann::json MonitorNode::wait_for_launch_record() const {
   if (options_.launch_record.empty()) return nullptr;
   const std::int64_t give_up_ns = dds::monotonic_ns() + static_cast<std::int64_t>(options_.launch_record_timeout_s * 1e9);
   for (;;) {
-    std::ifstream in(options_.launch_record);
-    if (in) {
-      const nlohmann::json record = nlohmann::json::parse(in, nullptr, false);
-      if (!record.is_discarded()) return record;  // written atomically: whole or not there
-    }
+    nlohmann::json record = read_json_file(options_.launch_record);  // written atomically: whole or not there
+    if (!record.is_null()) return record;
     if (dds::stop_requested() || dds::monotonic_ns() > give_up_ns) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -449,7 +446,6 @@ nlohmann::json MonitorNode::run() {
   const Recording recording = record();
   const nlohmann::json launch = wait_for_launch_record();
   std::lock_guard<std::mutex> lock(mutex_);
-  kinds_ = kinds_of(launch);
   if (!trace_->failed()) {
     try {
       trace_->flush();
@@ -464,7 +460,7 @@ nlohmann::json MonitorNode::run() {
                   "rejected_commands, loop_latency_us, ...) are missing and null in the report", next_row_);
   }
 
-  nlohmann::json report = report_locked(recording);
+  nlohmann::json report = report_locked(recording, kinds_of(launch));
   add_launch_record(report, launch);
   write_outputs_locked(report);
   write_status_locked("done", false);
@@ -472,8 +468,8 @@ nlohmann::json MonitorNode::run() {
 }
 
 // The plant's figures, from its final Metrics (null without them), and what this monitor lost.
-void MonitorNode::add_plant_figures(nlohmann::json& report) const {
-  add_run_figures(report, final_ ? &*final_ : nullptr, period_s_, kinds_, "the plant's final Metrics (DDS)");
+void MonitorNode::add_plant_figures(nlohmann::json& report, const ControllerKinds& kinds) const {
+  add_run_figures(report, final_ ? &*final_ : nullptr, period_s_, kinds, "the plant's final Metrics (DDS)");
   report["adaptive_weight_norm"] = last_weight_norm_;
   report["lost_samples"] = missing_state_ + missing_reference_ + missing_decision_;
   report["lost_samples_detail"] = {{"state", missing_state_}, {"reference", missing_reference_},
@@ -505,7 +501,7 @@ void MonitorNode::add_coverage_locked(std::uint64_t periods, nlohmann::json& rep
                             {"reference_gaps", timing_.references().missing()}};
 }
 
-nlohmann::json MonitorNode::report_locked(const Recording& recording) {
+nlohmann::json MonitorNode::report_locked(const Recording& recording, const ControllerKinds& kinds) {
   const std::uint64_t periods = recording.periods;
   const bool complete = recording.complete;
   nlohmann::json report = make_report(options_.run, metrics_, effort_, static_cast<std::int64_t>(periods));
@@ -514,7 +510,7 @@ nlohmann::json MonitorNode::report_locked(const Recording& recording) {
   report["complete"] = complete && recording_from_ == resume_next_ && !trace_->failed() &&
                        missing_state_ + missing_reference_ + missing_decision_ == 0;
   report["plant_final_report"] = final_.has_value();
-  add_plant_figures(report);
+  add_plant_figures(report, kinds);
   if (status_) {
     report["controller_status"] = {{"id", status_->controller_id()},
                                    {"states_received", status_->states_received()},

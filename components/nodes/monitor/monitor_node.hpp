@@ -76,9 +76,9 @@ class MonitorNode : public dds::NodeBase<Options> {
     bool complete = false;  // the run's end was seen (every period recorded or counted lost)
   };
   Recording record();
-  nlohmann::json report_locked(const Recording& recording);
-  void add_plant_figures(nlohmann::json& report) const;
-  nlohmann::json wait_for_launch_record() const;  // null: none asked for, or none came  // report_locked's parts
+  nlohmann::json report_locked(const Recording& recording, const ControllerKinds& kinds);
+  void add_plant_figures(nlohmann::json& report, const ControllerKinds& kinds) const;  // report_locked's parts
+  nlohmann::json wait_for_launch_record() const;  // null: none asked for, or none came
   void add_coverage_locked(std::uint64_t periods, nlohmann::json& report) const;
   void write_outputs_locked(const nlohmann::json& report);
 
@@ -134,7 +134,6 @@ class MonitorNode : public dds::NodeBase<Options> {
   std::int32_t recorded_active_ = -1;  // the plant's active after the newest recorded row
   std::int64_t first_missing_state_ = -1;
   std::optional<loop::RunFigures> final_;
-  ControllerKinds kinds_;  // from the launcher's record (Options::launch_record), when there is one
   std::optional<msg::ControllerStatus> status_;
   std::unique_ptr<TraceWriter> trace_;
   TimingMonitor timing_;

@@ -107,4 +107,14 @@ loop::RunFigures from_msg(const msg::Metrics& m) {
   return f;
 }
 
+#undef SCARA_METRICS_SCALARS
+#undef SCARA_METRICS_TO_WIRE
+#undef SCARA_METRICS_FROM_WIRE
+#undef SCARA_EVENT_SCALARS
+#undef SCARA_EVENT_JOINTS
+#undef SCARA_TO_WIRE
+#undef SCARA_FROM_WIRE
+#undef SCARA_JOINTS_TO_WIRE
+#undef SCARA_JOINTS_FROM_WIRE
+
 }  // namespace scara::dds

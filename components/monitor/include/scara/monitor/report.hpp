@@ -87,6 +87,10 @@ void add_launch_record(nlohmann::json& report, const nlohmann::json& launch_reco
 /// is final, else what the live status has (the events so far); "source" says so. Null for null.
 nlohmann::json arbitration_from_status(const nlohmann::json& plant_status, const ControllerKinds& kinds);
 
+/// The JSON value of the file at `path`; null when it is missing, unreadable or not JSON (a file
+/// written atomically is whole or not there: launch.json, live_plant.json).
+nlohmann::json read_json_file(const std::string& path);
+
 // Writes `report` to `path` atomically (temporary file, then rename). Throws std::runtime_error
 // naming the path when it cannot be written.
 void write_report(const std::string& path, const nlohmann::json& report);
