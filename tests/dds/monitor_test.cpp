@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -72,17 +73,33 @@ double ms(std::int64_t ns) { return static_cast<double>(ns) / 1e6; }
 
 int field_count(const std::string& line) { return static_cast<int>(std::count(line.begin(), line.end(), ',')) + 1; }
 
+// When a SIGSTOPped process was stopped and continued (CLOCK_MONOTONIC).
+struct Stall {
+  std::int64_t stop_ns = 0, cont_ns = 0;
+};
+
+// Once the loop runs and the monitor is at period 500, SIGSTOPs `process` (its pids.json key)
+// for `stop_ms` and SIGCONTs it.
+::testing::AssertionResult stall_once_running(const std::string& dir, const char* process, int stop_ms, Stall& stall) {
+  if (!wait_for_text(dir + "/plant.log", "starting the loop", 60)) {
+    return ::testing::AssertionFailure() << "the loop never started\n" << read_file(dir + "/launch.log");
+  }
+  if (!wait_for_period(dir, 500, 30)) return ::testing::AssertionFailure() << read_file(dir + "/monitor.log");
+  const pid_t pid = read_json(dir + "/pids.json")[process].get<pid_t>();
+  stall.stop_ns = monotonic_ns();
+  if (::kill(pid, SIGSTOP) != 0) return ::testing::AssertionFailure() << "SIGSTOP " << process << " failed";
+  std::this_thread::sleep_for(std::chrono::milliseconds(stop_ms));
+  stall.cont_ns = monotonic_ns();
+  if (::kill(pid, SIGCONT) != 0) return ::testing::AssertionFailure() << "SIGCONT " << process << " failed";
+  return ::testing::AssertionSuccess();
+}
+
 TEST(DdsMonitor, StalledControllerPlantCountAndMonitorTimelineAgree) {
   const std::string dir = fresh_dir("monitor_stalled_controller");
   Child dds(launch(dir, 140, "realtime", "3"), dir + "/launch.log");
-  ASSERT_TRUE(wait_for_text(dir + "/plant.log", "starting the loop", 60)) << read_file(dir + "/launch.log");
-  ASSERT_TRUE(wait_for_period(dir, 500, 30)) << read_file(dir + "/monitor.log");
-  const pid_t controller = read_json(dir + "/pids.json")["controller"].get<pid_t>();
-  const std::int64_t stop_ns = monotonic_ns();
-  ASSERT_EQ(::kill(controller, SIGSTOP), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(60));
-  const std::int64_t cont_ns = monotonic_ns();
-  ASSERT_EQ(::kill(controller, SIGCONT), 0);
+  Stall stall;
+  ASSERT_TRUE(stall_once_running(dir, "controller", 60, stall));
+  const std::int64_t stop_ns = stall.stop_ns, cont_ns = stall.cont_ns;
   ASSERT_TRUE(ran(dds.wait(120), dir));
 
   const auto r = read_json(dir + "/report.json");
@@ -129,17 +146,72 @@ TEST(DdsMonitor, StalledControllerPlantCountAndMonitorTimelineAgree) {
   EXPECT_EQ(r["complete"], true);
 }
 
+// Overload, stated (issue 27 item 3): a monitor that falls further behind than the state
+// writer's history (SIGSTOP for 2 s, 2000 periods against 256) loses samples for good. The
+// report says `overloaded`, and its figures match the trace: the periods absent from trace.csv
+// are exactly trace_rows_missing (count, first, last); the lag reached the writer's history.
+TEST(DdsMonitor, AMonitorThatFallsBehindTheHistorySaysOverloadedAndTheTraceAgrees) {
+  const std::string dir = fresh_dir("monitor_overloaded");
+  Child dds(launch(dir, 229, "realtime", "5"), dir + "/launch.log");
+  Stall stall;
+  ASSERT_TRUE(stall_once_running(dir, "monitor", 2000, stall));
+  const int code = dds.wait(120);
+  EXPECT_EQ(code, 1) << "the monitor lost samples: its run record is not complete, the launcher says so";
+  EXPECT_NE(read_file(dir + "/launch.log").find("overloaded: lost samples of"), std::string::npos)
+      << read_file(dir + "/launch.log");
+
+  const auto r = read_json(dir + "/report.json");
+  const auto& o = r["overload"];
+  ASSERT_EQ(o["verdict"], "overloaded") << o.dump();
+  EXPECT_EQ(r["complete"], false);
+  const auto periods = r["periods"].get<std::int64_t>();
+  // The trace's rows, by period; the periods without a row.
+  std::vector<bool> has_row(static_cast<std::size_t>(periods), false);
+  for (const std::string& line : csv_rows(dir + "/trace.csv")) {
+    const auto k = static_cast<std::int64_t>(std::llround(std::stod(line.substr(0, line.find(','))) / 1e-3));
+    ASSERT_GE(k, 0);
+    ASSERT_LT(k, periods);
+    has_row[static_cast<std::size_t>(k)] = true;
+  }
+  std::int64_t missing = 0, first = -1, last = -1;
+  for (std::int64_t k = 0; k < periods; ++k) {
+    if (has_row[static_cast<std::size_t>(k)]) continue;
+    ++missing;
+    if (first < 0) first = k;
+    last = k;
+  }
+  EXPECT_GT(missing, 0);
+  EXPECT_EQ(o["trace_rows_missing"]["count"].get<std::int64_t>(), missing);
+  EXPECT_EQ(o["trace_rows_missing"]["first"].get<std::int64_t>(), first);
+  EXPECT_EQ(o["trace_rows_missing"]["last"].get<std::int64_t>(), last);
+  EXPECT_EQ(r["coverage"]["not_in_trace"].get<std::int64_t>(), missing);
+  // Every missing row is a lost period; the lost periods lie in the stop (after period 500).
+  EXPECT_GE(o["lost_periods"]["count"].get<std::int64_t>(), missing);
+  EXPECT_LE(o["lost_periods"]["first"].get<std::int64_t>(), first);
+  EXPECT_GE(o["lost_periods"]["last"].get<std::int64_t>(), last);
+  EXPECT_GE(o["lost_periods"]["first"].get<std::int64_t>(), 500);
+  EXPECT_EQ(r["lost_samples"].get<std::int64_t>(),
+            o["by_stream"]["state"]["count"].get<std::int64_t>() + o["by_stream"]["reference"]["count"].get<std::int64_t>() +
+                o["by_stream"]["decision"]["count"].get<std::int64_t>());
+  // It fell behind by the writer's history, no less: what it still got was that old.
+  const auto writer_depth = o["writer_history_depth"].get<std::int64_t>();
+  EXPECT_EQ(writer_depth, 256);  // deploy/dds/fastdds_profiles.xml state_writer
+  EXPECT_GE(o["max_lag_periods"].get<double>(), 0.5 * static_cast<double>(writer_depth)) << o.dump();
+  std::printf("[ overloaded monitor ] %lld trace rows missing (%lld..%lld), lost periods %lld (%lld..%lld), lag %.0f "
+              "periods, writer history %lld, reader history %lld\n",
+              static_cast<long long>(missing), static_cast<long long>(first), static_cast<long long>(last),
+              static_cast<long long>(o["lost_periods"]["count"].get<std::int64_t>()),
+              static_cast<long long>(o["lost_periods"]["first"].get<std::int64_t>()),
+              static_cast<long long>(o["lost_periods"]["last"].get<std::int64_t>()), o["max_lag_periods"].get<double>(),
+              static_cast<long long>(writer_depth), static_cast<long long>(o["reader_history_depth"].get<std::int64_t>()));
+}
+
 TEST(DdsMonitor, StalledPlantShowsAsLateStateArrivals) {
   const std::string dir = fresh_dir("monitor_stalled_plant");
   Child dds(launch(dir, 141, "realtime", "3"), dir + "/launch.log");
-  ASSERT_TRUE(wait_for_text(dir + "/plant.log", "starting the loop", 60)) << read_file(dir + "/launch.log");
-  ASSERT_TRUE(wait_for_period(dir, 500, 30)) << read_file(dir + "/monitor.log");
-  const pid_t plant = read_json(dir + "/pids.json")["plant"].get<pid_t>();
-  const std::int64_t stop_ns = monotonic_ns();
-  ASSERT_EQ(::kill(plant, SIGSTOP), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  const std::int64_t cont_ns = monotonic_ns();
-  ASSERT_EQ(::kill(plant, SIGCONT), 0);
+  Stall stall;
+  ASSERT_TRUE(stall_once_running(dir, "plant", 100, stall));
+  const std::int64_t stop_ns = stall.stop_ns, cont_ns = stall.cont_ns;
   ASSERT_TRUE(ran(dds.wait(120), dir));
 
   const auto r = read_json(dir + "/report.json");

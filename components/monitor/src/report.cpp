@@ -199,6 +199,32 @@ void add_launch_record(nlohmann::json& report, const nlohmann::json& launch) {
   arbitration["plant_status_final"] = launch.value("plant_status_final", false);
 }
 
+namespace {
+nlohmann::json span_json(const PeriodSpan& span) {
+  return {{"count", span.count}, {"first", span.first}, {"last", span.last}};
+}
+}  // namespace
+
+void add_losses(nlohmann::json& report, const LossLedger& ledger, std::int64_t reader_history_depth,
+                std::int64_t writer_history_depth) {
+  const auto depth = [](std::int64_t d) { return d >= 0 ? nlohmann::json(d) : nlohmann::json(nullptr); };
+  report["lost_samples"] = ledger.lost_samples();
+  report["lost_samples_detail"] = {{"state", ledger.state().count},
+                                   {"reference", ledger.reference().count},
+                                   {"decision", ledger.decision().count},
+                                   {"first_missing_state", ledger.state().first}};
+  report["overload"] = {
+      {"verdict", ledger.overloaded() ? "overloaded" : "kept_up"},
+      {"lost_periods", span_json(ledger.any())},
+      {"trace_rows_missing", span_json(ledger.rows_missing())},
+      {"by_stream", {{"state", span_json(ledger.state())},
+                     {"reference", span_json(ledger.reference())},
+                     {"decision", span_json(ledger.decision())}}},
+      {"max_lag_periods", ledger.max_lag_periods()},
+      {"reader_history_depth", depth(reader_history_depth)},
+      {"writer_history_depth", depth(writer_history_depth)}};
+}
+
 nlohmann::json stand_in_report(const RunDescription& run, const std::vector<TraceRow>& trace, double period_s,
                                const nlohmann::json& plant_status, const nlohmann::json& launch) {
   TrackingMetrics metrics;
@@ -220,9 +246,11 @@ nlohmann::json stand_in_report(const RunDescription& run, const std::vector<Trac
   const auto rows = static_cast<std::int64_t>(trace.size());
   const std::int64_t periods = report["periods"].get<std::int64_t>();
   // The periods past the last complete row are the ones the monitor lost by dying.
-  report["lost_samples"] = periods > rows ? periods - rows : 0;
-  report["lost_samples_detail"] = {{"state", report["lost_samples"]}, {"reference", 0}, {"decision", 0},
-                                   {"first_missing_state", rows < periods ? rows : -1}};
+  LossLedger lost;  // the periods past the last complete row: their states went with the monitor
+  for (std::int64_t k = rows; k < periods; ++k) lost.settle(static_cast<std::uint64_t>(k), false, true, true);
+  add_losses(report, lost, -1, -1);
+  report["overload"]["verdict"] = "not_recorded";  // a dead monitor's losses say nothing about load
+  report["overload"]["max_lag_periods"] = nullptr;
   const TimingMonitor no_timing(TimingMonitor::Config{.event_capacity = 0});
   const nlohmann::json timing = timing_report(no_timing);  // the monitor's timing went with it: empty
   for (const auto& [key, value] : timing.items()) report[key] = value;

@@ -79,6 +79,8 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
                reference_listener_.get()),
       p.reader(p.topic(config_.decision, TypeSupport(new msg::LoopDecisionPubSubType())), deep,
                decision_listener_.get())};
+  reader_history_depth_ = loop_readers_[0]->get_qos().history().depth;
+  writer_history_depth_ = p.writer_history_depth(config_.state.writer_profile);  // the plant's, from the same XML
   p.reader(p.topic(config_.command, TypeSupport(new msg::TorqueCommandPubSubType())), deep, command_listener_.get());
   p.reader(p.topic(config_.controller_status, TypeSupport(new msg::ControllerStatusPubSubType())),
            config_.controller_status.reader_profile, status_listener_.get());
@@ -146,7 +148,14 @@ void MonitorNode::on_sample(const msg::JointState& sample) {
   std::lock_guard<std::mutex> lock(mutex_);
   timing_.on_state(sample.seq(), arrival_ns, sample.send_time_ns(), sample.previous_latency_ns(),
                    sample.deadline_misses(), sample.wake_late_ns());
-  if (first_state_seq_ < 0) first_state_seq_ = static_cast<std::int64_t>(sample.seq());
+  if (first_state_seq_ < 0) {
+    first_state_seq_ = static_cast<std::int64_t>(sample.seq());
+    listening_since_ns_ = arrival_ns;
+  }
+  // The monitor's lag: how old this state is as it takes it, for states sent while it listened.
+  if (sample.send_time_ns() >= listening_since_ns_) {
+    ledger_.on_state_taken(static_cast<double>(arrival_ns - sample.send_time_ns()) / (period_s_ * 1e9));
+  }
   last_state_arrival_ns_ = arrival_ns;
   newest_state_seq_ = std::max(newest_state_seq_, static_cast<std::int64_t>(sample.seq()));
   if (sample.seq() < next_row_) return;
@@ -239,11 +248,8 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
       held_torque_ = row.applied;  // the plant's word for what it applied in this period
       recorded_active_ = row.active_id;
       if (row.applied_id >= 0) last_weight_norm_ = row.adaptive_weight_norm;  // the applied answer's
-    } else {
-      ++missing_decision_;  // lost: the trace repeats the previous torque for it
-    }
-    if (!row.has_state && missing_state_++ == 0) first_missing_state_ = static_cast<std::int64_t>(next_row_);
-    if (!row.has_reference) ++missing_reference_;
+    }  // a lost decision: the trace repeats the previous torque for it
+    ledger_.settle(next_row_, row.has_state, row.has_reference, row.has_decision);
     if (row.has_state && row.has_reference) {
       metrics_.add(row.position - row.desired, period_s_);
       effort_.add(held_torque_, period_s_);  // the trace row's torque
@@ -255,11 +261,7 @@ void MonitorNode::drain_locked(bool force, std::uint64_t limit) {
     ++next_row_;
   }
   if (force) {
-    for (; next_row_ < limit; ++next_row_) {
-      if (missing_state_++ == 0) first_missing_state_ = static_cast<std::int64_t>(next_row_);
-      ++missing_reference_;
-      ++missing_decision_;  // a period never seen lost its decision too
-    }
+    for (; next_row_ < limit; ++next_row_) ledger_.settle(next_row_, false, false, false);  // never seen
   }
 }
 
@@ -471,10 +473,7 @@ nlohmann::json MonitorNode::run() {
 void MonitorNode::add_plant_figures(nlohmann::json& report, const ControllerKinds& kinds) const {
   add_run_figures(report, final_ ? &*final_ : nullptr, period_s_, kinds, "the plant's final Metrics (DDS)");
   report["adaptive_weight_norm"] = last_weight_norm_;
-  report["lost_samples"] = missing_state_ + missing_reference_ + missing_decision_;
-  report["lost_samples_detail"] = {{"state", missing_state_}, {"reference", missing_reference_},
-                                   {"decision", missing_decision_},
-                                   {"first_missing_state", first_missing_state_}};
+  add_losses(report, ledger_, reader_history_depth_, writer_history_depth_);
 }
 
 // What this monitor recorded of the run: the trace, the periods it covered and what it lost.
@@ -508,7 +507,7 @@ nlohmann::json MonitorNode::report_locked(const Recording& recording, const Cont
   // Complete: this monitor (with the rows it resumed) saw every period from 0 on.
   // ... and none of them was lost (a gap the straggler timeout gave up on is not "complete").
   report["complete"] = complete && recording_from_ == resume_next_ && !trace_->failed() &&
-                       missing_state_ + missing_reference_ + missing_decision_ == 0;
+                       !ledger_.overloaded();
   report["plant_final_report"] = final_.has_value();
   add_plant_figures(report, kinds);
   if (status_) {

@@ -30,6 +30,7 @@
 #include "scara/dds/participant.hpp"
 #include "scara/dds/take_listener.hpp"
 #include "scara/loop/arbiter.hpp"
+#include "scara/monitor/loss_ledger.hpp"
 #include "scara/monitor/report.hpp"
 #include "scara/monitor/timing_monitor.hpp"
 #include "scara/monitor/tracking_metrics.hpp"
@@ -130,9 +131,11 @@ class MonitorNode : public dds::NodeBase<Options> {
   double last_weight_norm_ = 0.0;
   TrackingMetrics metrics_;
   ControlEffort effort_;  ///< of the trace rows' torques, as the in-process loop computes it
-  std::uint64_t missing_state_ = 0, missing_reference_ = 0, missing_decision_ = 0;
+  LossLedger ledger_;  // what was lost after joining, and the lag: report.json "overload"
+  std::int64_t listening_since_ns_ = 0;     // the first state's arrival: older states are history, not lag
+  std::int64_t reader_history_depth_ = -1;  // the state reader's KEEP_LAST depth (its QoS)
+  std::int64_t writer_history_depth_ = -1;  // the state writer profile's (the deployment's XML)
   std::int32_t recorded_active_ = -1;  // the plant's active after the newest recorded row
-  std::int64_t first_missing_state_ = -1;
   std::optional<loop::RunFigures> final_;
   std::optional<msg::ControllerStatus> status_;
   std::unique_ptr<TraceWriter> trace_;

@@ -138,6 +138,12 @@ DataWriter* Participant::writer(Topic* topic, const std::string& profile, DataWr
   return result;
 }
 
+int Participant::writer_history_depth(const std::string& profile) const {
+  DataWriterQos qos;
+  if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) return -1;
+  return qos.history().kind == KEEP_LAST_HISTORY_QOS ? qos.history().depth : -1;
+}
+
 DataReader* Participant::reader(Topic* topic, const std::string& profile, DataReaderListener* listener) {
   DataReader* result = subscriber_->create_datareader_with_profile(topic, profile, listener);
   if (result == nullptr) {

@@ -17,6 +17,7 @@
 #include "scara/common/types.hpp"
 #include "scara/loop/decision_record.hpp"
 #include "scara/loop/run_figures.hpp"
+#include "scara/monitor/loss_ledger.hpp"
 #include "scara/monitor/latency_histogram.hpp"
 #include "scara/monitor/provenance.hpp"
 #include "scara/monitor/timing_monitor.hpp"
@@ -94,6 +95,12 @@ nlohmann::json read_json_file(const std::string& path);
 // Writes `report` to `path` atomically (temporary file, then rename). Throws std::runtime_error
 // naming the path when it cannot be written.
 void write_report(const std::string& path, const nlohmann::json& report);
+
+/// What the monitor lost, from its ledger: "lost_samples", "lost_samples_detail" and "overload"
+/// {verdict, lost_periods, trace_rows_missing, by_stream, max_lag_periods, reader_history_depth,
+/// writer_history_depth} (docs/report-schema.md "Overload"). A depth < 0: not known (null).
+void add_losses(nlohmann::json& report, const LossLedger& ledger, std::int64_t reader_history_depth,
+                std::int64_t writer_history_depth);
 
 // The timing part of report.json (docs/report-schema.md): "deadline_miss_sources", "miss_timeline"
 // (at most `list_cap` events per source), "monitor_latency_us", "plant_wake_jitter_us",

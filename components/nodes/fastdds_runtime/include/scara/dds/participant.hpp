@@ -51,6 +51,9 @@ class Participant {
   eprosima::fastdds::dds::DataReader* reader(eprosima::fastdds::dds::Topic* topic, const std::string& profile,
                                              eprosima::fastdds::dds::DataReaderListener* listener);
 
+  // The KEEP_LAST depth of a writer profile in the loaded XML, or -1 when it has none.
+  int writer_history_depth(const std::string& profile) const;
+
   eprosima::fastdds::dds::DomainParticipant* get() const noexcept { return participant_; }
   int domain() const noexcept { return domain_; }
 
