@@ -61,7 +61,8 @@ def run_inproc(argv):
 
 
 class StudyExecutor:
-    """submit(fn, *args) -> future; as_completed(futures) yields them as they finish; close()."""
+    """submit(fn, *args) -> future; map(fn, items) -> futures; as_completed(futures) yields them as
+    they finish; close()."""
 
     def __init__(self, kind, jobs, scheduler, prog):
         if scheduler and kind != "dask":
@@ -96,6 +97,12 @@ class StudyExecutor:
         if self.pool is not None:
             return self.pool.submit(fn, *args)
         return self.client.submit(fn, *args, pure=False)
+
+    def map(self, fn, items):
+        """One job per item, submitted in one batch (one scheduler message, not one per job)."""
+        if self.pool is not None:
+            return [self.pool.submit(fn, item) for item in items]
+        return self.client.map(fn, items, pure=False)
 
     def as_completed(self, futures):
         if self.pool is not None:
