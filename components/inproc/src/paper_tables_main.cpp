@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "scara/controller/control_laws.hpp"
@@ -126,6 +127,19 @@ void print_table(const scara::Scenario& scenario, int trajectory, bool disturban
   print_every_law(scenario, trajectory, {{"dsc", &dsc}, {"fadsc", &fadsc}});
 }
 
+// The paper's numbers alone, as JSON (deploy/studies reads them from here, the one place they live):
+// {"1": {"dsc": {"mape": [...], "iae": [...]}, "fadsc": {...}}, "2": {...}}.
+void print_paper_json() {
+  const auto joints = [](const std::array<double, 4>& v) {
+    return fmt::format("[{}, {}, {}, {}]", v[0], v[1], v[2], v[3]);
+  };
+  const auto table = [&](const PaperColumns& t) {
+    return fmt::format(R"({{"dsc": {{"mape": {}, "iae": {}}}, "fadsc": {{"mape": {}, "iae": {}}}}})", joints(t.dsc_mape),
+                       joints(t.dsc_iae), joints(t.fadsc_mape), joints(t.fadsc_iae));
+  };
+  std::printf("{\"1\": %s, \"2\": %s}\n", table(kPaperTable2).c_str(), table(kPaperTable3).c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -134,11 +148,17 @@ int main(int argc, char** argv) {
   std::string scenario_dir = "deploy/scenarios";
   app.add_option("--scenario", scenarios, "scenario names or paths (repeatable)");
   app.add_option("--scenario-dir", scenario_dir, "folder of scenario files");
+  bool paper_json = false;
+  app.add_flag("--paper-json", paper_json, "print the paper's Tables 2 and 3 (keyed by trajectory) as JSON and exit");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
     // --help prints its text and is 0; any refused command line is bad input, 2 (docs/exit-codes.md).
     return app.exit(error) == 0 ? 0 : 2;
+  }
+  if (paper_json) {
+    print_paper_json();
+    return 0;
   }
   try {
     std::printf("# The paper's Tables 2 and 3, reproduced\n\n");
