@@ -1,4 +1,4 @@
-"""Where a study's runs execute (deploy/sweep, deploy/tune; docs/studies.md "On a cluster").
+"""Where a study's runs execute (deploy/sweep, deploy/tune; docs/sweep.md "On a cluster: Dask").
 
 Three executors, one interface (`StudyExecutor`: submit, as_completed, close):
   dask (default)   a Dask LocalCluster on this machine: `jobs` single-threaded workers in this
@@ -46,7 +46,7 @@ def run_inproc(argv):
     import subprocess
     import tempfile
     if not os.access(argv[0], os.X_OK):
-        return 127, None, f"{argv[0]}: not found on worker {socket.gethostname()} (docs/studies.md: same paths everywhere)"
+        return 127, None, f"{argv[0]}: not found on worker {socket.gethostname()} (docs/sweep.md: same paths everywhere)"
     folder = tempfile.mkdtemp(prefix="scara-study-run-")
     try:
         result = subprocess.run(list(argv) + ["--out", folder], capture_output=True, text=True)

@@ -67,7 +67,7 @@ class SweepOnDask(unittest.TestCase):
         scheduler_file = os.path.join(self.dir, "scheduler.json")
         scheduler = self.start(["dask", "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
                                 # without it the HTTP server (health, metrics) still binds :8787 on every
-                                # interface, --no-dashboard or not (distributed 2022.12; docs/studies.md)
+                                # interface, --no-dashboard or not (distributed 2022.12; docs/sweep.md)
                                 "--dashboard-address", "127.0.0.1:0",
                                 "--scheduler-file", scheduler_file], "scheduler")
         deadline = time.monotonic() + 60
