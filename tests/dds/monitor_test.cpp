@@ -157,7 +157,9 @@ TEST(DdsMonitor, AMonitorThatFallsBehindTheHistorySaysOverloadedAndTheTraceAgree
   ASSERT_TRUE(stall_once_running(dir, "monitor", 2000, stall));
   const int code = dds.wait(120);
   EXPECT_EQ(code, 1) << "the monitor lost samples: its run record is not complete, the launcher says so";
-  EXPECT_NE(read_file(dir + "/launch.log").find("overloaded: lost samples of"), std::string::npos)
+  EXPECT_NE(read_file(dir + "/monitor.log").find("overloaded: lost samples of"), std::string::npos)
+      << read_file(dir + "/monitor.log");
+  EXPECT_NE(read_file(dir + "/launch.log").find("lost samples, "), std::string::npos)  // the summary it quotes
       << read_file(dir + "/launch.log");
 
   const auto r = read_json(dir + "/report.json");

@@ -87,18 +87,20 @@ int run_monitor(MonitorCli& o) {
   scara::dds::ShutdownGuard shutdown;  // bounds the teardown below (docs/deployment.md)
   spdlog::info("scara_monitor: domain {}, writing to {}", options.domain, options.out_dir);
   const nlohmann::json report = node.run();
-  spdlog::info("scara_monitor: {} periods, {} lost samples, {} deadline misses, complete {}",
-               report["periods"].get<long long>(), report["lost_samples"].get<long long>(),
-               report["deadline_misses"].dump(), report["complete"].get<bool>());
+  // Said before the summary: deploy/launch quotes the monitor's last line, the summary.
   const nlohmann::json& overload = report["overload"];
   if (overload["verdict"] == "overloaded") {
     spdlog::warn("scara_monitor: overloaded: lost samples of {} periods, {} to {} ({} trace rows missing); it fell up "
-                 "to {:.0f} periods behind; the state writer keeps {}, this reader {} (docs/fault-campaign.md)",
+                 "to {:.0f} periods behind (too slow, or cut off for longer than the history); the state writer "
+                 "keeps {}, this reader {} (docs/fault-campaign.md)",
                  overload["lost_periods"]["count"].get<long long>(), overload["lost_periods"]["first"].get<long long>(),
                  overload["lost_periods"]["last"].get<long long>(),
                  overload["trace_rows_missing"]["count"].get<long long>(), overload["max_lag_periods"].get<double>(),
                  overload["writer_history_depth"].dump(), overload["reader_history_depth"].dump());
   }
+  spdlog::info("scara_monitor: {} periods, {} lost samples, {} deadline misses, complete {}",
+               report["periods"].get<long long>(), report["lost_samples"].get<long long>(),
+               report["deadline_misses"].dump(), report["complete"].get<bool>());
   // An output file that could not be written is logged and in the report.
   if (node.output_failed()) return shutdown.done(scara::dds::kExitOutputFailed);
   if (options.watch) return shutdown.done(scara::dds::kExitOk);  // a watcher's view is partial by design
