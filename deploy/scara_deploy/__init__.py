@@ -1,5 +1,5 @@
-"""scara_deploy: the Python side of the deployment (deploy/launch, node, swap, sweep, watch, netns,
-shm-clean). Every decision is a pure function tested in tests/launcher; the I/O is in few places.
+"""scara_deploy: the Python side of the deployment (deploy/launch, node, swap, sweep, tune, studies,
+watch, netns, shm-clean). Every decision is a pure function tested in tests/launcher; the I/O is in few places.
 
 Modules:
   launch_options       deploy/launch's command line, checked before anything starts
@@ -19,6 +19,8 @@ Modules:
   preflight            checks before a run (binaries, domains)
   shm_segments         Fast DDS data-sharing segments left in /dev/shm (deploy/shm-clean)
   control_laws         the law registry as the binaries print it
+  study_runs           one in-process run of a study: its scenario, argv and check (sweep, tune)
+  study_cluster        where a study's runs execute: Dask LocalCluster, --scheduler, or threads
 
 Scripts in deploy/ import it as `from scara_deploy import ...` (their own folder is on sys.path);
 tests and bench put deploy/ on sys.path once.
