@@ -20,6 +20,21 @@ DEBIAN_PYTHON = "/usr/bin/python3"
 EXECUTORS = ("dask", "threads")
 
 
+def check_options(prog, executor, scheduler, jobs):
+    """Refuses (exit 2, naming the option and the rule) what the executor cannot take; with
+    --executor dask, imports Dask (import_dask: may re-execute under Debian's python3). Called
+    before any run starts."""
+    from scara_deploy import exit_codes
+    if jobs < 1:
+        exit_codes.refuse(prog, f"--jobs must be >= 1, got {jobs}")
+    if scheduler and executor != "dask":
+        exit_codes.refuse(prog, f"--scheduler {scheduler}: needs --executor dask, got --executor {executor}")
+    if scheduler and not scheduler.startswith(("tcp://", "tls://")):
+        exit_codes.refuse(prog, f"--scheduler {scheduler!r}: must be an address like tcp://HOST:PORT")
+    if executor == "dask":
+        import_dask(prog)
+
+
 def import_dask(prog):
     """distributed, re-executing the running script under Debian's python3 when the python running
     it has no Dask: python3-distributed is a Debian package, and the python3 first on PATH need not
@@ -65,8 +80,7 @@ class StudyExecutor:
     they finish; close()."""
 
     def __init__(self, kind, jobs, scheduler, prog):
-        if scheduler and kind != "dask":
-            raise ValueError(f"--scheduler {scheduler}: needs --executor dask, got --executor {kind}")
+        """The options are check_options()'s, already checked."""
         self.kind, self.cluster, self.client, self.pool = kind, None, None, None
         if kind == "threads":
             self.pool = concurrent.futures.ThreadPoolExecutor(max_workers=jobs)

@@ -16,6 +16,17 @@ def scenario_arguments(name, repo, prog):
     return ["--scenario", path]
 
 
+def scenario_value(path, key):
+    """The value of a dotted key (`controllers.fadsc.c1`) in the scenario file at `path`, as written
+    there, or None when the file has no such key. Needs PyYAML (python3-yaml)."""
+    import yaml
+    with open(path) as handle:
+        node = yaml.safe_load(handle)
+    for part in key.split("."):
+        node = node.get(part) if isinstance(node, dict) else None
+    return node
+
+
 def inproc_argv(exe, scenario_args, run):
     """scara_inproc's argv for `run` {controller, trajectory, duration, set [KEY=VALUE]}, without --out."""
     argv = [exe] + scenario_args + ["--controller", run["controller"], "--trajectory", str(run["trajectory"]),

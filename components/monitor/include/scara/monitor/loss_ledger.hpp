@@ -20,7 +20,8 @@
 
 namespace scara {
 
-/// A set of periods, told by its size and its first and last member (-1: empty).
+/// A set of periods, told by its size and its first and last member (-1: empty). Periods are
+/// added in increasing order (the ledger settles them so).
 struct PeriodSpan {
   std::uint64_t count = 0;
   std::int64_t first = -1, last = -1;
@@ -28,8 +29,7 @@ struct PeriodSpan {
   void add(std::uint64_t period) noexcept {
     const auto k = static_cast<std::int64_t>(period);
     if (count++ == 0) first = k;
-    first = std::min(first, k);
-    last = std::max(last, k);
+    last = k;
   }
 };
 
