@@ -146,10 +146,14 @@
       a reliable reader adds ~35 us to every state -> command round trip on this machine, a third
       of the loop latency. Nothing is lost that the realtime loop could use: a state or command
       that arrives late or not at all is a deadline miss either way, counted by the plant and
-      placed in time by the monitor. VOLATILE: a best-effort reader gets no history. Lockstep keeps
-      the reliable reader_profile, where a lost sample would stall the loop.
+      placed in time by the monitor. VOLATILE: a best-effort reader gets no history.
+      Lockstep (topics.yaml lockstep_reader_profile) uses state_reader_best_effort too, for the
+      controller's and trajgen's state readers: no per-sample data-sharing ACKNACK into the plant.
+      A state that a reader misses (its side of the match completed after the write) is re-sent
+      by the plant until every expected answer is in (loop/lockstep_resend.hpp). The plant's
+      command reader stays reliable in lockstep (command_reader).
     -->
-    <data_reader profile_name="state_reader_realtime">
+    <data_reader profile_name="state_reader_best_effort">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
       </topic>

@@ -12,7 +12,8 @@ topics:
     name: scara/joint_state
     writer_profile: state_writer
     reader_profile: state_reader
-    realtime_reader_profile: state_reader_realtime     # realtime clock: BEST_EFFORT on the critical path
+    realtime_reader_profile: state_reader_best_effort  # realtime clock: BEST_EFFORT on the critical path
+    lockstep_reader_profile: state_reader_best_effort  # lockstep: BEST_EFFORT too; the plant re-sends a state until answered
   command:                         # controller -> scara_plant, monitor
     name: scara/torque_command
     writer_profile: command_writer

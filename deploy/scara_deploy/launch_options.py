@@ -105,7 +105,7 @@ def build_parser(kinds, repo, description=None):
                       help=f"periods a swapped-in controller answers before its promotion; default: {SETTLE_DEFAULT}")
     both.add_argument("--fault", action="append", default=[], metavar="SPEC",
                       help="inject a fault by period (repeatable): silent:ID@P+N, nan:ID@P+N, late:ID@P+N, drop-state@P+N, "
-                           "drop-reference@P+N (docs/loop-decisions.md); default: none")
+                           "drop-reference@P+N, lose-state:ID@P+N (DDS only; docs/loop-decisions.md); default: none")
     both.add_argument("--build-dir", default=default_build_dir(repo), metavar="DIR",
                       help="where the binaries are; default: $SCARA_BUILD_DIR, else <repo>/build")
 

@@ -97,6 +97,87 @@ TEST(ControllerRunner, FaultsDropSamplesSilenceCorruptAndHoldAnswers) {
   EXPECT_EQ(runner.answers(), 16U - 3U) << "dropped state, dropped reference, silent: no update(); late ones count";
 }
 
+ControllerRunnerOptions lockstep_options(std::vector<std::string> faults = {}, std::int64_t join = 0) {
+  ControllerRunnerOptions o = options(std::move(faults), join);
+  o.every_state_arrives = true;
+  return o;
+}
+
+TEST(ControllerRunner, AReSentStateIsNeitherAnsweredTwiceNorASecondReferenceWait) {
+  const Scenario scenario = test::shipped_scenario("default");
+  const Recorded r = inproc_run(scenario, 4);
+  auto law = make_controller("fadsc", scenario);
+  ControllerRunner runner(*law, lockstep_options(), scenario.control_period_s, &fake_now);
+  runner.on_reference(0, r.references[0]);
+  ASSERT_NE(runner.on_state(r.states[0]).answer, nullptr);
+  EXPECT_EQ(runner.on_state(r.states[0]).answer, nullptr) << "the plant's re-send of an answered state";
+  EXPECT_EQ(runner.on_state(r.states[1]).answer, nullptr) << "parked: reference 1 is not in";
+  EXPECT_EQ(runner.on_state(r.states[1]).answer, nullptr) << "re-sent while parked";
+  const ControllerRunner::Output out = runner.on_reference(1, r.references[1]);
+  ASSERT_NE(out.answer, nullptr);
+  EXPECT_EQ(out.answer->torque, r.torques[1]) << "bit for bit, re-sends or not";
+  EXPECT_EQ(out.lost.count, 0);
+  EXPECT_EQ(runner.answers(), 2U);
+  EXPECT_EQ(runner.reference_waits(), 1U);
+  EXPECT_EQ(runner.duplicate_states(), 2U);
+  EXPECT_EQ(runner.states_received(), 4U) << "every arrival, re-sends included";
+}
+
+TEST(ControllerRunner, InLockstepAGapInTheStatesIsNamedAndNothingMoreIsAnswered) {
+  const Scenario scenario = test::shipped_scenario("default");
+  const Recorded r = inproc_run(scenario, 10);
+  auto law = make_controller("fadsc", scenario);
+  // lose-state: controller 1's reader loses states 3 and 4 (every copy); nobody else knows.
+  ControllerRunner runner(*law, lockstep_options({"lose-state:1@3+2"}), scenario.control_period_s, &fake_now);
+  for (std::int64_t k = 0; k < 10; ++k) runner.on_reference(k, r.references[static_cast<std::size_t>(k)]);
+  for (std::int64_t k = 0; k < 3; ++k) {
+    const ControllerRunner::Output out = runner.on_state(r.states[static_cast<std::size_t>(k)]);
+    ASSERT_NE(out.answer, nullptr) << "period " << k;
+    EXPECT_EQ(out.lost.count, 0);
+  }
+  for (const std::int64_t k : {3, 4, 3, 4}) {  // lost, and so is every re-send of them
+    const ControllerRunner::Output out = runner.on_state(r.states[static_cast<std::size_t>(k)]);
+    EXPECT_EQ(out.answer, nullptr) << "period " << k;
+    EXPECT_EQ(out.lost.count, 0) << "no gap is seen until a later state arrives";
+  }
+  const ControllerRunner::Output gap = runner.on_state(r.states[5]);
+  EXPECT_EQ(gap.answer, nullptr);
+  EXPECT_EQ(gap.lost.first, 3);
+  EXPECT_EQ(gap.lost.count, 2);
+  EXPECT_EQ(runner.lost_states().first, 3);
+  EXPECT_EQ(runner.lost_states().count, 2);
+  EXPECT_EQ(runner.on_state(r.states[6]).answer, nullptr) << "once a state is lost, nothing more is answered";
+  EXPECT_EQ(runner.on_reference(9, r.references[9]).answer, nullptr);
+  EXPECT_EQ(runner.answers(), 3U);
+}
+
+TEST(ControllerRunner, OnTheRealtimeClockAGapIsAMissNotAStop) {
+  const Scenario scenario = test::shipped_scenario("default");
+  const Recorded r = inproc_run(scenario, 6);
+  auto law = make_controller("fadsc", scenario);
+  ControllerRunner runner(*law, options({"lose-state:1@2+2"}), scenario.control_period_s, &fake_now);
+  for (std::int64_t k = 0; k < 6; ++k) {
+    runner.on_reference(k, r.references[static_cast<std::size_t>(k)]);
+    const ControllerRunner::Output out = runner.on_state(r.states[static_cast<std::size_t>(k)]);
+    EXPECT_EQ(out.answer != nullptr, k < 2 || k > 3) << "period " << k;
+    EXPECT_EQ(out.lost.count, 0);
+  }
+  EXPECT_EQ(runner.answers(), 4U);
+}
+
+TEST(ControllerRunner, AScriptedSwapsFirstStateIsNoGapInLockstep) {
+  const Scenario scenario = test::shipped_scenario("default");
+  const Recorded r = inproc_run(scenario, 10);
+  auto law = make_controller("dsc", scenario);
+  ControllerRunner runner(*law, lockstep_options({}, 5), scenario.control_period_s, &fake_now);
+  for (std::int64_t k = 7; k < 10; ++k) {  // it subscribed while the loop ran: its first state is 7
+    runner.on_reference(k, r.references[static_cast<std::size_t>(k)]);
+    const ControllerRunner::Output out = runner.on_state(r.states[static_cast<std::size_t>(k)]);
+    EXPECT_NE(out.answer, nullptr) << "period " << k;
+    EXPECT_EQ(out.lost.count, 0);
+  }
+}
+
 TEST(ControllerRunner, AScriptedSwapsControllerAnswersFromItsJoinPeriodOn) {
   const Scenario scenario = test::shipped_scenario("default");
   const Recorded r = inproc_run(scenario, 10);

@@ -21,6 +21,9 @@ scara_add_test(deployment_test SOURCES deployment_test.cpp LIBS ${SCARA_DDS_TEST
 # Faults injected by period: lockstep over DDS equals in-process to the last bit (domains 90..94).
 scara_add_test(lockstep_faults_test SOURCES lockstep_faults_test.cpp LIBS ${SCARA_DDS_TEST_LIBS} scara::monitor_report LABELS dds
                TIMEOUT 300 SERIAL DEPENDS ${SCARA_NODES} scara_inproc)
+# Best-effort state readers in lockstep: re-sent states, a lost state named (domains 171..173).
+scara_add_test(lockstep_loss_test SOURCES lockstep_loss_test.cpp LIBS ${SCARA_DDS_TEST_LIBS} scara::monitor_report LABELS dds
+               TIMEOUT 400 SERIAL DEPENDS ${SCARA_NODES} scara_inproc)
 # Fast DDS's sender threads start below a real-time creator (docs/dds.md); domain 220.
 scara_add_test(sender_threads_test SOURCES sender_threads_test.cpp LIBS scara::dds_common LABELS dds TIMEOUT 60)
 # The shutdown watchdog of every node (docs/deployment.md "Bounded shutdown"); no DDS traffic.

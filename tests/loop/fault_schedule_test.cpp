@@ -73,5 +73,23 @@ TEST(FaultSchedule, AnswersWhoRunsAndWhoDeliversAValidAnswer) {
   EXPECT_TRUE(FaultSchedule().empty());
 }
 
+TEST(FaultSchedule, ALostStateIsTheControllersAloneAndThePlantDoesNotKnowOfIt) {
+  EXPECT_EQ(to_string(parse_fault("lose-state:2@100+3")), "lose-state:2@100+3");
+  const FaultSchedule schedule = FaultSchedule::parse({"lose-state:2@100+3"});
+  EXPECT_TRUE(schedule.state_lost(2, 100));
+  EXPECT_TRUE(schedule.state_lost(2, 102));
+  EXPECT_FALSE(schedule.state_lost(2, 103));
+  EXPECT_FALSE(schedule.state_lost(1, 100)) << "another controller's reader gets it";
+  // The plant's view: controller 2 runs and sends its answer, so lockstep waits for it.
+  EXPECT_TRUE(schedule.runs(2, 100));
+  EXPECT_TRUE(schedule.delivers_valid_answer(2, 100));
+  EXPECT_FALSE(schedule.state_dropped(100));
+  ASSERT_NE(schedule.link_fault(), nullptr);
+  EXPECT_EQ(to_string(*schedule.link_fault()), "lose-state:2@100+3");
+  EXPECT_EQ(FaultSchedule::parse({"drop-state@1+1"}).link_fault(), nullptr);
+  EXPECT_THROW(schedule.check_controllers({1}), std::invalid_argument) << "no controller 2 in the run";
+  EXPECT_THROW(parse_fault("lose-state@1+1"), std::invalid_argument) << "it needs the id";
+}
+
 }  // namespace
 }  // namespace scara::loop

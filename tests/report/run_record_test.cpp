@@ -80,6 +80,7 @@ RunFigures distinct_figures() {
   f.miss_causes.host = 5;
   f.miss_causes.loop = 6;
   f.watchdog_expiries = 17;
+  f.lockstep_state_resends = 18;
   f.latency = {5990, 80000, 90000, 99000, 99900, 123456};
   return f;
 }
@@ -117,7 +118,8 @@ TEST(RunRecord, InProcessHasTheDistributedKeysButThoseOnlyAClockHas) {
   in_process.clock = scara::loop::RunClock::kInProcess;
   const nlohmann::json inproc = report_of(in_process);
   const nlohmann::json lockstep = report_of(distinct_figures());
-  const std::set<std::string> clock_only = {"release_slips", "lockstep_watchdog_expiries", "loop_latency_us"};
+  const std::set<std::string> clock_only = {"release_slips", "lockstep_watchdog_expiries", "lockstep_state_resends",
+                                             "loop_latency_us"};
   for (const auto& [key, value] : lockstep.items()) {
     EXPECT_EQ(inproc.contains(key), clock_only.count(key) == 0) << key;
   }

@@ -9,8 +9,8 @@
 
 namespace scara {
 
-ControllerRunnerOptions ControllerProcessOptions::runner(double period_s) const {
-  return {controller_id, faults, loop::join_period(join_at_s, period_s), status_every};
+ControllerRunnerOptions ControllerProcessOptions::runner(double period_s, bool every_state_arrives) const {
+  return {controller_id, faults, loop::join_period(join_at_s, period_s), status_every, every_state_arrives};
 }
 
 ControllerRunner::ControllerRunner(TrackingController& law, ControllerRunnerOptions options, double period_s,
@@ -29,6 +29,14 @@ double ControllerRunner::last_answered_time_s() const noexcept {
 
 ControllerRunner::Output ControllerRunner::on_state(const StateSample& state) noexcept {
   Output out;
+  if (options_.faults.state_lost(options_.controller_id, state.period)) return out;  // injected: lost on the link
+  if (lost_.count > 0) return out;  // lockstep lost a state: this run answers nothing more
+  if (options_.every_state_arrives && newest_received_ >= 0 && state.period > newest_received_ + 1) {
+    lost_ = {newest_received_ + 1, state.period - newest_received_ - 1};
+    out.lost = lost_;
+    return out;
+  }
+  if (state.period > newest_received_) newest_received_ = state.period;
   if (holding_ && state.period > held_.period) {
     released_ = held_;  // a newer state shows the held answer's period closed: it goes out now, late
     holding_ = false;
@@ -44,6 +52,7 @@ ControllerRunner::Output ControllerRunner::on_state(const StateSample& state) no
 }
 
 ControllerRunner::Output ControllerRunner::on_reference(std::int64_t period, const JointReference& reference) noexcept {
+  if (lost_.count > 0) return {};
   if (options_.faults.reference_dropped(period)) return {};  // injected: this reference never arrived
   // The parked state stays where it is while it is answered (answered() only clears the flag).
   if (const StateSample* parked = pairing_.on_reference(period, reference)) return answer(*parked, pairing_.reference(period));

@@ -201,6 +201,12 @@ int check(const Options& o) {
 
 int run(const Options& o, const scara::provenance::ProcessStart& start) {
   PreparedRun p = prepare(o);
+  // --check accepts it: the launcher checks a multi-process run's faults with --check.
+  if (const scara::loop::Fault* link = p.decisions.faults.link_fault()) {
+    throw std::invalid_argument("--fault '" + scara::loop::to_string(*link) +
+                                "': a sample lost on the DDS link, which the in-process loop does not have "
+                                "(run it with --clock lockstep or realtime; drop-state@P+N is its in-process kin)");
+  }
   // Hashed now, as loaded (not after a run the file may have been edited during); no middleware linked.
   const scara::Provenance provenance = scara::provenance::gather(start, p.scenario.source_path, o.overrides);
   const scara::Scenario& scenario = p.scenario;
@@ -247,7 +253,8 @@ int main(int argc, char** argv) {
                                        "(repeatable)");
   app.add_option("--settle", o.settle, "periods a swapped-in controller answers before it asks for promotion")
       ->check(CLI::PositiveNumber);
-  app.add_option("--fault", o.faults, "silent:ID@P+N, nan:ID@P+N, late:ID@P+N, drop-state@P+N, drop-reference@P+N (repeatable)");
+  app.add_option("--fault", o.faults, "silent:ID@P+N, nan:ID@P+N, late:ID@P+N, drop-state@P+N, drop-reference@P+N, lose-state:ID@P+N (DDS only; "
+                 "repeatable)");
   app.add_option("--trajectory", o.trajectory, "1 = mixed sine, 2 = triangle")->check(CLI::IsMember({1, 2}));
   app.add_option("--duration", o.duration_s, "simulated seconds (default: the scenario's)")->check(CLI::PositiveNumber);
   app.add_option("--out", o.out, "output folder for report.json and trace.csv");

@@ -10,7 +10,8 @@ namespace {
 
 [[noreturn]] void bad(const std::string& spec, const std::string& rule) {
   throw std::invalid_argument("--fault '" + spec + "': " + rule +
-                              " (forms: silent:ID@P+N, nan:ID@P+N, late:ID@P+N, drop-state@P+N, drop-reference@P+N)");
+                              " (forms: silent:ID@P+N, nan:ID@P+N, late:ID@P+N, drop-state@P+N, drop-reference@P+N, "
+                              "lose-state:ID@P+N)");
 }
 
 std::int64_t whole_number(const std::string& spec, const std::string& text, const char* what, std::int64_t minimum) {
@@ -48,9 +49,12 @@ Fault parse_fault(const std::string& spec) {
   fault.periods = whole_number(spec, window.substr(plus + 1), "N", 1);
   const auto colon = head.find(':');
   const std::string kind = head.substr(0, colon);
-  if (kind == "silent" || kind == "nan" || kind == "late") {
+  if (kind == "silent" || kind == "nan" || kind == "late" || kind == "lose-state") {
     if (colon == std::string::npos) bad(spec, "'" + kind + "' needs a controller id, as " + kind + ":ID@P+N");
-    fault.kind = kind == "silent" ? FaultKind::kSilent : kind == "nan" ? FaultKind::kNonFinite : FaultKind::kLate;
+    fault.kind = kind == "silent"       ? FaultKind::kSilent
+                 : kind == "nan"        ? FaultKind::kNonFinite
+                 : kind == "late"       ? FaultKind::kLate
+                                        : FaultKind::kLoseState;
     fault.controller_id = static_cast<std::int32_t>(whole_number(spec, head.substr(colon + 1), "ID", 0));
   } else if (kind == "drop-state" || kind == "drop-reference") {
     if (colon != std::string::npos) bad(spec, "'" + kind + "' takes no controller id");
@@ -69,6 +73,7 @@ std::string to_string(const Fault& fault) {
     case FaultKind::kLate: return "late:" + std::to_string(fault.controller_id) + window;
     case FaultKind::kDropState: return "drop-state" + window;
     case FaultKind::kDropReference: return "drop-reference" + window;
+    case FaultKind::kLoseState: return "lose-state:" + std::to_string(fault.controller_id) + window;
   }
   return "?";
 }
@@ -108,6 +113,15 @@ bool FaultSchedule::state_dropped(std::int64_t period) const noexcept {
 }
 bool FaultSchedule::reference_dropped(std::int64_t period) const noexcept {
   return any(FaultKind::kDropReference, -1, period);
+}
+bool FaultSchedule::state_lost(std::int32_t id, std::int64_t period) const noexcept {
+  return any(FaultKind::kLoseState, id, period);
+}
+const Fault* FaultSchedule::link_fault() const noexcept {
+  for (const Fault& fault : faults_) {
+    if (fault.kind == FaultKind::kLoseState) return &fault;
+  }
+  return nullptr;
 }
 bool FaultSchedule::runs(std::int32_t id, std::int64_t period) const noexcept {
   return !silent(id, period) && !state_dropped(period) && !reference_dropped(period);

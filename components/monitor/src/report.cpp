@@ -138,6 +138,7 @@ void add_run_figures(nlohmann::json& report, const loop::RunFigures* figures, do
   if (!clock) return;
   report["release_slips"] = figure(nlohmann::json{{"count", f.release_slips}, {"slipped_periods", f.slipped_periods}});
   report["lockstep_watchdog_expiries"] = figure(f.watchdog_expiries);
+  report["lockstep_state_resends"] = figure(f.lockstep_state_resends);
   const auto us = [](std::int64_t ns) { return static_cast<double>(ns) / 1e3; };
   report["loop_latency_us"] = figure(nlohmann::json{{"p50", us(f.latency.p50_ns)}, {"p90", us(f.latency.p90_ns)},
                                                     {"p99", us(f.latency.p99_ns)}, {"p999", us(f.latency.p999_ns)},

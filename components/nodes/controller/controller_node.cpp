@@ -4,6 +4,7 @@
 
 #include "conversions.hpp"
 #include "scara/dds/clock.hpp"
+#include "scara/dds/signals.hpp"
 #include "scara/controller/control_laws.hpp"
 #include "scara/scenario/factory.hpp"
 #include "scara_msgsPubSubTypes.h"
@@ -17,7 +18,7 @@ ControllerNode::ControllerNode(const Scenario& scenario, const dds::DdsConfig& c
       controller_(make_controller(options_.kind, scenario_)),
       wire_kind_(control_law(options_.kind).wire_kind),
       period_s_(scenario_.control_period_s),
-      runner_(*controller_, options_.runner(period_s_), period_s_, &dds::monotonic_ns) {
+      runner_(*controller_, options_.runner(period_s_, !options_.realtime), period_s_, &dds::monotonic_ns) {
   state_listener_ = std::make_unique<dds::TakeListener<msg::JointState, ControllerNode>>(*this);
   reference_listener_ = std::make_unique<dds::TakeListener<msg::JointReference, ControllerNode>>(*this);
   participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_controller");
@@ -89,7 +90,13 @@ void ControllerNode::on_sample(const msg::JointReference& reference) {
   write_locked(runner_.on_reference(static_cast<std::int64_t>(reference.seq()), from_msg(reference)));
 }
 
+ControllerRunner::LostStates ControllerNode::lost_states() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return runner_.lost_states();
+}
+
 void ControllerNode::write_locked(const ControllerRunner::Output& out) {
+  if (out.lost.count > 0) dds::request_stop();  // main names the lost periods (no logging here)
   for (const ControllerAnswer* a : {out.release, out.answer}) {
     if (a == nullptr) continue;
     to_msg(*a, written_++, options_.controller_id, command_msg_);

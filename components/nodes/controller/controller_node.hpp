@@ -49,6 +49,10 @@ class ControllerNode : public dds::NodeBase<Options> {
   std::uint64_t commands_sent() const;
   // Publishes a PromotionRequest naming this controller (off the hot path).
   void request_promotion();
+  // Lockstep: the states that never arrived (count 0: none). When some are lost the node has asked
+  // for a stop; main names them and exits kExitLostSample.
+  ControllerRunner::LostStates lost_states() const;
+  const std::string& state_topic_name() const { return config_.state.name; }
 
  private:
   template <typename, typename>

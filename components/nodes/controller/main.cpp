@@ -70,6 +70,16 @@ int run_controller(ControllerCli& o) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  if (const auto lost = node.lost_states(); lost.count > 0) {
+    const std::string periods = lost.count == 1 ? "period " + std::to_string(lost.first)
+                                                : "periods " + std::to_string(lost.first) + " … " +
+                                                      std::to_string(lost.first + lost.count - 1);
+    spdlog::error("scara_controller {}: lockstep: the state of {} never arrived on {} (the plant re-sends a state "
+                  "until every expected answer is in, and had given up on this controller); a lockstep run cannot "
+                  "go on without it, stopping after {} commands",
+                  options.controller_id, periods, node.state_topic_name(), node.commands_sent());
+    return shutdown.done(scara::dds::kExitLostSample);
+  }
   spdlog::info("scara_controller: stopping after {} commands", node.commands_sent());
   return shutdown.done(scara::dds::kExitOk);
 }

@@ -153,7 +153,9 @@ void MonitorNode::on_sample(const msg::JointState& sample) {
     listening_since_ns_ = arrival_ns;
   }
   // The monitor's lag: how old this state is as it takes it, for states sent while it listened.
-  if (sample.send_time_ns() >= listening_since_ns_) {
+  // A lockstep re-send of a state already here (loop/lockstep_resend.hpp) carries the first
+  // write's stamp: it says nothing of the lag.
+  if (sample.send_time_ns() >= listening_since_ns_ && static_cast<std::int64_t>(sample.seq()) > newest_state_seq_) {
     ledger_.on_state_taken(static_cast<double>(arrival_ns - sample.send_time_ns()) / (period_s_ * 1e9));
   }
   last_state_arrival_ns_ = arrival_ns;

@@ -267,6 +267,8 @@ void PlantNode::wait_for_answers(std::int64_t deadline_ns, RunFigures& figures) 
       done = arbiter.answered(arbiter.active()) || now >= deadline_ns;
     } else {
       done = lockstep_wait_.complete(arbiter, options_.faults);
+      // A best-effort reader that matched after the write never got state k: write it again.
+      if (!done && lockstep_resend_.due(now)) state_writer_->write(&state_msg_);
       if (!done && now >= deadline_ns) {
         lockstep_wait_.expire(arbiter, options_.faults);
         ++figures.watchdog_expiries;
@@ -276,8 +278,9 @@ void PlantNode::wait_for_answers(std::int64_t deadline_ns, RunFigures& figures) 
       done = done || dds::stop_requested();
     }
     if (done) return;
-    // Lockstep wakes every 100 ms to notice a stop request.
-    dds::futex_wait_until(wake_, seen, realtime_ ? deadline_ns : std::min(deadline_ns, now + 100'000'000));
+    // Lockstep wakes for the next re-send, and every 100 ms to notice a stop request.
+    dds::futex_wait_until(wake_, seen, realtime_ ? deadline_ns
+                                                 : std::min({deadline_ns, lockstep_resend_.next_due_ns(), now + 100'000'000}));
   }
 }
 
@@ -287,6 +290,7 @@ void PlantNode::publish_state(std::int64_t period, std::int64_t send_ns, std::in
              wake_late_ns, state_msg_);
   set_applied_torque(core_.last_applied(), state_msg_);
   state_writer_->write(&state_msg_);
+  if (!realtime_) lockstep_resend_.written(period, send_ns);
 }
 
 void PlantNode::publish_decision(const loop::PeriodOutcome& o) noexcept {
@@ -394,6 +398,7 @@ void PlantNode::finish(RunFigures& figures) {
   rejected.stale += ring_overflows_.load();
   figures.plant_solver_fallbacks = static_cast<std::uint64_t>(plant_.fallback_steps());
   figures.torque_rate_limited_periods = static_cast<std::uint64_t>(plant_.rate_limited_periods());
+  figures.lockstep_state_resends = lockstep_resend_.total();
   if (core_.command_loss().stopped()) figures.safe_stop = true;
   std::vector<std::int64_t> latencies;
   latencies.reserve(static_cast<std::size_t>(figures.periods));

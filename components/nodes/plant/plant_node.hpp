@@ -36,6 +36,7 @@
 #include "scara/loop/command_loss.hpp"
 #include "scara/loop/decision_record.hpp"
 #include "scara/loop/fault_schedule.hpp"
+#include "scara/loop/lockstep_resend.hpp"
 #include "scara/loop/lockstep_wait.hpp"
 #include "scara/loop/miss_cause.hpp"
 #include "scara/loop/period_core.hpp"
@@ -136,6 +137,7 @@ class PlantNode : public dds::NodeBase<Options> {
   ScaraPlant plant_;        // stepped only by core_
   loop::PeriodCore core_;   // the period, as in-process (loop/period_core.hpp); this node moves its data
   loop::LockstepWait lockstep_wait_;
+  loop::LockstepResend lockstep_resend_;  // lockstep: state k again while an expected answer is missing
   std::int64_t periods_ = 0;
   bool realtime_ = false;
 

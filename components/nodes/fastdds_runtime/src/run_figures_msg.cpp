@@ -48,6 +48,7 @@ namespace {
   X(waiting_periods, decisions.waiting_periods)                           \
   X(command_loss_stop_period, decisions.stop_period)                      \
   X(lockstep_watchdog_expiries, watchdog_expiries)                        \
+  X(lockstep_state_resends, lockstep_state_resends)                       \
   X(slew_limited_periods, decisions.slew_limited_periods)                 \
   X(torque_rate_limited_periods, torque_rate_limited_periods)
 

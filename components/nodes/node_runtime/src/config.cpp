@@ -73,7 +73,7 @@ int integer(const YAML::Node& node, const std::string& key, const std::string& p
 
 TopicConfig topic(const YAML::Node& topics, const std::string& key, const std::string& path) {
   const YAML::Node node = child(topics, key, path, "topics." + key);
-  expect_keys(node, "topics." + key, {"name", "writer_profile", "reader_profile", "realtime_reader_profile"}, path);
+  expect_keys(node, "topics." + key, {"name", "writer_profile", "reader_profile", "realtime_reader_profile", "lockstep_reader_profile"}, path);
   TopicConfig result;
   result.name = text(node, "name", path, "topics." + key + ".name");
   result.writer_profile = text(node, "writer_profile", path, "topics." + key + ".writer_profile");
@@ -82,6 +82,11 @@ TopicConfig topic(const YAML::Node& topics, const std::string& key, const std::s
   result.realtime_reader_profile = node["realtime_reader_profile"]
                                        ? text(node, "realtime_reader_profile", path,
                                               "topics." + key + ".realtime_reader_profile")
+                                       : result.reader_profile;
+  // Optional: the reader profile of the loop's own readers on the lockstep clock (docs/dds.md).
+  result.lockstep_reader_profile = node["lockstep_reader_profile"]
+                                       ? text(node, "lockstep_reader_profile", path,
+                                              "topics." + key + ".lockstep_reader_profile")
                                        : result.reader_profile;
   return result;
 }

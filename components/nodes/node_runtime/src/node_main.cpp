@@ -23,8 +23,8 @@ void add_common_options(CLI::App& app, CommonOptions& o, CommonOptionSet which) 
   }
   if (which.faults) {
     app.add_option("--fault", o.faults,
-                   "injected faults (silent:ID@P+N, nan:ID@P+N, late:ID@P+N, drop-state@P+N, drop-reference@P+N; "
-                   "docs/loop-decisions.md)");
+                   "injected faults (silent:ID@P+N, nan:ID@P+N, late:ID@P+N, drop-state@P+N, drop-reference@P+N, "
+                   "lose-state:ID@P+N; docs/loop-decisions.md)");
   }
   app.add_option("--set", o.overrides, "override a scenario value: dotted.key=value (repeatable)");
 }

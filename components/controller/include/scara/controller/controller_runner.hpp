@@ -7,7 +7,13 @@
 ///
 ///   reference k arrives:  kept for state k (StateReferencePairing); dropped if the fault schedule
 ///                         drops reference k
-///   state k arrives:      an answer held back by a late fault is released first (a newer state
+///   state k arrives:      ignored if the schedule loses it on the link (lose-state, every copy);
+///                         lockstep (every_state_arrives): if states were missed since the newest
+///                         one, Output.lost names them and the runner answers nothing more, since a
+///                         lockstep run can no longer equal the in-process run (the transport stops
+///                         the process, naming the topic and the periods); a duplicate of the newest
+///                         (the plant's re-send) is ignored and counted apart;
+///                         an answer held back by a late fault is released first (a newer state
 ///                         shows its period closed); dropped if the schedule drops state k; paired
 ///                         with reference k (or parked until it arrives)
 ///   answering k:          none before the join period J (a scripted swap's controller), none while
@@ -55,6 +61,9 @@ struct ControllerRunnerOptions {
   loop::FaultSchedule faults;   ///< the faults that concern this id and the samples it receives
   std::int64_t join_period = 0; ///< J: no state before it is answered (loop/swap_schedule.hpp)
   int status_every = 500;       ///< answers between ControllerStatus samples (0: never)
+  /// Lockstep: every state reaches this controller (the plant re-sends until answered), so a gap in
+  /// the periods received is a lost sample, and the run stops naming it.
+  bool every_state_arrives = false;
 };
 
 /// What every controller process is told, whatever its transport (scara_controller,
@@ -69,8 +78,9 @@ struct ControllerProcessOptions {
   loop::FaultSchedule faults;         ///< injected faults (the ones that concern this controller are applied)
   double join_at_s = 0.0;             ///< a scripted swap's controller: answers states from period round(T / T_s) on
 
-  /// The runner's options, J = round(join_at_s / period_s) (loop/swap_schedule.hpp).
-  ControllerRunnerOptions runner(double period_s) const;
+  /// The runner's options, J = round(join_at_s / period_s) (loop/swap_schedule.hpp);
+  /// `every_state_arrives`: the loop runs in lockstep (a transport that knows its clock says so).
+  ControllerRunnerOptions runner(double period_s, bool every_state_arrives = false) const;
 };
 
 class ControllerRunner {
@@ -78,12 +88,20 @@ class ControllerRunner {
   /// CLOCK_MONOTONIC ns in a node; anything monotonic in a test.
   using Clock = std::int64_t (*)() noexcept;
 
+  /// States that never arrived: periods first … first + count − 1 (count 0: none).
+  struct LostStates {
+    std::int64_t first = -1;
+    std::int64_t count = 0;
+  };
+
   /// What the transport writes after a call, in this order: `release`, then `answer`; then a
-  /// ControllerStatus if `status_due`. Pointers stay valid until the next call.
+  /// ControllerStatus if `status_due`. Pointers stay valid until the next call. `lost.count` > 0:
+  /// lockstep lost states; the transport stops the process with an error naming them.
   struct Output {
     const ControllerAnswer* release = nullptr;
     const ControllerAnswer* answer = nullptr;
     bool status_due = false;
+    LostStates lost;
   };
 
   /// `law` is reset here and must outlive the runner.
@@ -97,6 +115,10 @@ class ControllerRunner {
   std::uint64_t answers() const noexcept { return answers_; }
   std::uint64_t states_received() const noexcept { return pairing_.states_received(); }
   std::uint64_t reference_waits() const noexcept { return pairing_.reference_waits(); }
+  /// Duplicates of the newest state (lockstep re-sends); states_received() counts them too.
+  std::uint64_t duplicate_states() const noexcept { return pairing_.duplicates(); }
+  /// The states lockstep lost (count 0: none): once lost, nothing more is answered.
+  LostStates lost_states() const noexcept { return lost_; }
   std::int64_t last_answered() const noexcept { return pairing_.last_answered(); }
   /// t of the newest state answered (0 before any): the stamp of a status or a promotion request.
   double last_answered_time_s() const noexcept;
@@ -113,6 +135,8 @@ class ControllerRunner {
   TrackingMemory tracking_;
   ControllerAnswer answer_, held_, released_;
   bool holding_ = false;
+  std::int64_t newest_received_ = -1;
+  LostStates lost_;
   std::uint64_t answers_ = 0;
 };
 

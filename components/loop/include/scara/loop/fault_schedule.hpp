@@ -10,6 +10,12 @@
 ///                         counted late (or stale, from a standby), never applied
 ///   drop-state@P+N        the states of P … P+N−1 never reach the controllers
 ///   drop-reference@P+N    the references of P … P+N−1 never reach the controllers
+///   lose-state:ID@P+N     over DDS only: controller ID's state reader loses the states of
+///                         P … P+N−1 and every re-send of them, and nobody else knows: a sample
+///                         lost on the link. The plant waits for the answer as usual (lockstep
+///                         re-sends, then the watchdog); the controller sees the gap when state
+///                         P+N arrives, and in lockstep stops naming it (ControllerRunner). The
+///                         in-process loop has no link and refuses it (use drop-state there)
 ///
 /// A controller that lacks the state or the reference of a period does not run for it. The plant
 /// and the monitor still see every state and reference (the samples are lost on the way to the
@@ -25,11 +31,11 @@
 
 namespace scara::loop {
 
-enum class FaultKind { kSilent, kNonFinite, kDropState, kDropReference, kLate };
+enum class FaultKind { kSilent, kNonFinite, kDropState, kDropReference, kLate, kLoseState };
 
 struct Fault {
   FaultKind kind = FaultKind::kSilent;
-  std::int32_t controller_id = -1;  ///< silent, nan and late only
+  std::int32_t controller_id = -1;  ///< silent, nan, late and lose-state only
   std::int64_t first_period = 0;    ///< P
   std::int64_t periods = 0;         ///< N ≥ 1
   bool covers(std::int64_t period) const noexcept { return period >= first_period && period < first_period + periods; }
@@ -60,6 +66,11 @@ class FaultSchedule {
   bool late(std::int32_t controller_id, std::int64_t period) const noexcept;
   bool state_dropped(std::int64_t period) const noexcept;
   bool reference_dropped(std::int64_t period) const noexcept;
+  /// Does controller ID's reader lose state `period` on the link (lose-state)? The plant's
+  /// queries below ignore it: the plant does not know of a sample lost on the link.
+  bool state_lost(std::int32_t controller_id, std::int64_t period) const noexcept;
+  /// The first lose-state fault (nullptr: none): the in-process loop refuses it.
+  const Fault* link_fault() const noexcept;
   /// Does controller ID run for `period` (not silent, and it has the state and the reference)?
   bool runs(std::int32_t controller_id, std::int64_t period) const noexcept;
   /// Will controller ID deliver an answer the plant can accept (it runs, its torque is finite and

@@ -38,6 +38,7 @@ struct RunFigures {
   std::uint64_t slipped_periods = 0;   ///< wall-clock periods they skipped
   MissCauseCounts miss_causes;         ///< decisions.misses by cause: the host or the loop
   std::uint64_t watchdog_expiries = 0; ///< lockstep: periods a launched controller left unanswered for the watchdog
+  std::uint64_t lockstep_state_resends = 0; ///< lockstep: states written again while an answer was missing (loop/lockstep_resend.hpp)
   LatencySummary latency;
   // The plant process's own ending (not on the wire).
   bool interrupted = false;       ///< stopped by a signal before the last period

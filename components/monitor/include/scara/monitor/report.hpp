@@ -67,7 +67,7 @@ nlohmann::json command_loss_json(const loop::DecisionRecord& record, double peri
 /// "deadline_miss_detail", "deadline_miss_causes", "rejected_commands", "arbitration",
 /// "command_loss", "diverged" (+ "diverged_at_s"), "safe_stop", "plant_solver_fallbacks",
 /// "torque_rate_limited_periods"; and, when a clock drove the run (figures->clock is not
-/// kInProcess), "release_slips", "lockstep_watchdog_expiries", "loop_latency_us"
+/// kInProcess), "release_slips", "lockstep_watchdog_expiries", "lockstep_state_resends", "loop_latency_us"
 /// (docs/report-schema.md "Keys only a clock has"). `figures` null (the plant's final Metrics never
 /// came): every one of these keys is null, never a 0 that reads as "no miss, no rejection".
 void add_run_figures(nlohmann::json& report, const loop::RunFigures* figures, double period_s,

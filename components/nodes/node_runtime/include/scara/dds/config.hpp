@@ -21,9 +21,18 @@ struct TopicConfig {
   // The reader profile on the realtime clock; reader_profile unless the config names another.
   // The loop's critical path (state -> controller, command -> plant) reads BEST_EFFORT there:
   // a lost sample is a counted deadline miss anyway, and a reliable reader costs ~35 us per
-  // round trip (docs/benchmarks.md). Lockstep keeps reader_profile: a lost sample would stall it.
+  // round trip (docs/benchmarks.md).
   std::string realtime_reader_profile;
-  const std::string& reader_profile_for(bool realtime) const { return realtime ? realtime_reader_profile : reader_profile; }
+  // The reader profile of the loop's own readers on the lockstep clock; reader_profile unless the
+  // config names another. The state readers (controller, trajgen) read BEST_EFFORT there too: the
+  // plant re-sends state k until every expected answer to k is in (loop/lockstep_resend.hpp), so
+  // no per-sample acknowledgement is needed, and a state that never arrives stops the controller
+  // by name (ControllerRunner). The command reader stays reliable: a re-sent answer would count
+  // as a duplicate in the plant's figures, which must equal the in-process run's.
+  std::string lockstep_reader_profile;
+  const std::string& reader_profile_for(bool realtime) const {
+    return realtime ? realtime_reader_profile : lockstep_reader_profile;
+  }
 };
 
 struct DdsConfig {

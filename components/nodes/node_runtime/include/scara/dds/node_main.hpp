@@ -34,6 +34,7 @@ enum ExitCode : int {
   kExitNoPeers = 4,        ///< discovery timeout
   kExitWatchdog = 5,       ///< lockstep: a launched controller left a period unanswered
   kExitOutputFailed = 6,   ///< monitor: its output could not be written
+  kExitLostSample = 7,     ///< lockstep: a state never reached this controller (it names the periods)
   kExitShutdownHung = kShutdownWatchdogExit,  ///< the shutdown guard ended a teardown that hung
 };
 
