@@ -277,6 +277,7 @@ const std::set<std::string> kAcceptedTopics = {
     // optional: without it the topic's reader_profile is used on the realtime clock too
     "topics.command.realtime_reader_profile removed",
     "topics.state.realtime_reader_profile removed",
+    "topics.state.lockstep_reader_profile removed",
 };
 
 TEST(FaultConfigFuzz, TopicsEveryKeyVariantIsRefusedNamingFileAndKey) {

@@ -68,5 +68,31 @@ TEST(LockstepResend, TheNextPeriodStartsItsOwnScheduleAndTheTotalKeepsCounting) 
   EXPECT_EQ(resend.total(), 3U);
 }
 
+TEST(LockstepResend, ResentFromCountsTheResendsTheMonitorHasNotPassed) {
+  LockstepResend resend({kMs, 8});
+  for (std::int64_t k = 0; k < 10; ++k) {
+    resend.written(k, 100 * k * kMs);
+    if (k == 3 || k == 7) {  // period 3 re-sent twice, period 7 once
+      EXPECT_TRUE(resend.due(100 * k * kMs + kMs));
+      if (k == 3) EXPECT_TRUE(resend.due(100 * k * kMs + 3 * kMs));
+    }
+  }
+  EXPECT_EQ(resend.total(), 3U);
+  EXPECT_EQ(resend.resent_from(0), 3U) << "before the monitor's first row: all of them";
+  EXPECT_EQ(resend.resent_from(3), 3U);
+  EXPECT_EQ(resend.resent_from(4), 1U) << "the monitor has taken period 3 and its copies";
+  EXPECT_EQ(resend.resent_from(8), 0U);
+  EXPECT_EQ(resend.resent_from(10), 0U);
+}
+
+TEST(LockstepResend, AMonitorOlderThanTheRingIsChargedEveryResend) {
+  LockstepResend resend({kMs, 8});
+  resend.written(0, 0);
+  EXPECT_TRUE(resend.due(kMs));
+  for (std::int64_t k = 1; k < 3000; ++k) resend.written(k, k * kMs);
+  EXPECT_EQ(resend.resent_from(1), 1U) << "period 0's re-send is older than the ring: counted, never forgotten";
+  EXPECT_EQ(resend.resent_from(2500), 0U);
+}
+
 }  // namespace
 }  // namespace scara::loop

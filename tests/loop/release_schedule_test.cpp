@@ -69,6 +69,12 @@ TEST(LockstepGate, OpensWithinTheWindowOfTheMonitorsRows) {
   EXPECT_FALSE(lockstep_may_open(1000, 871, 128));
   EXPECT_TRUE(lockstep_may_open(1000, 872, 128));
   EXPECT_TRUE(lockstep_may_open(1000000, 0, 0)) << "window 0: no monitor to wait for";
+  // Re-sent states take history slots too: 5 re-sends ahead of the monitor shrink the window by 5.
+  EXPECT_TRUE(lockstep_may_open(1000, 872, 128, 0));
+  EXPECT_FALSE(lockstep_may_open(1000, 872, 128, 5));
+  EXPECT_TRUE(lockstep_may_open(1000, 877, 128, 5));
+  EXPECT_FALSE(lockstep_may_open(124, 0, 128, 5)) << "before the monitor's first row as well";
+  EXPECT_TRUE(lockstep_may_open(123, 0, 128, 5));
 }
 
 }  // namespace

@@ -242,10 +242,14 @@ bool PlantNode::wait_for_peers() {
 bool PlantNode::wait_for_monitor(std::uint64_t period) noexcept {
   const auto window = options_.expect_metrics_readers > 0 ? static_cast<std::uint64_t>(config_.lockstep_monitor_window) : 0;
   const std::int64_t give_up = dds::monotonic_ns() + static_cast<std::int64_t>(options_.lockstep_timeout_s * 1e9);
-  while (!loop::lockstep_may_open(period, monitor_rows_.load(std::memory_order_acquire), window)) {
+  const auto may_open = [&] {
+    const std::uint64_t rows = monitor_rows_.load(std::memory_order_acquire);
+    return loop::lockstep_may_open(period, rows, window, lockstep_resend_.resent_from(rows));
+  };
+  while (!may_open()) {
     if (dds::stop_requested()) return false;
     const std::uint32_t seen = monitor_wake_.load(std::memory_order_acquire);
-    if (loop::lockstep_may_open(period, monitor_rows_.load(std::memory_order_acquire), window)) break;
+    if (may_open()) break;
     const std::int64_t now = dds::monotonic_ns();
     if (now > give_up) break;  // a silent monitor does not stall the loop forever (it then loses rows)
     dds::futex_wait_until(monitor_wake_, seen, std::min(give_up, now + 100'000'000));

@@ -40,7 +40,10 @@ int run_trajgen(TrajgenCli& o) {
   }
   spdlog::info("scara_trajgen: ready");
   scara::dds::wait_for_stop();
-  spdlog::info("scara_trajgen: stopping after {} references", node.published());
+  // Within the launcher's grace (5 s) and before the shutdown guard's budget starts.
+  const bool flushed = node.flush(1.0);
+  spdlog::info("scara_trajgen: stopping after {} references{}", node.published(),
+               flushed ? "" : " (not every reader acknowledged them within 1 s)");
   return shutdown.done(scara::dds::kExitOk);
 }
 

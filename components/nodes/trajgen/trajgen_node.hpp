@@ -38,6 +38,11 @@ class TrajgenNode : public dds::NodeBase<Options> {
   // the state (the plant waits for that subscription before period 0).
   bool start();
   std::uint64_t published() const noexcept { return next_; }
+  // At a stop: waits up to `timeout_s` until every reader (the monitor above all) has acknowledged
+  // the references, as the plant does for its states. A monitor that lags behind the loop (it may,
+  // by the window) still has the last references to receive when trajgen is told to stop; without
+  // this they were lost with trajgen's participant. True: all acknowledged.
+  bool flush(double timeout_s);
 
  private:
   template <typename, typename>

@@ -19,13 +19,19 @@
 /// once (StateReferencePairing ignores old and duplicate states), trajgen only needs the newest
 /// state, the monitor ignores duplicates: so a re-send changes no figure of the run but its own
 /// count, and lockstep still equals in-process to the last bit. Each re-send takes a slot of the
-/// writer's history (depth 256), while the plant runs at most the monitor window (128) ahead of
-/// the monitor; N = 8 keeps 128 + 8 below 256, so the monitor's reliable readers lose nothing.
-/// With D = 10 ms the 8th re-send falls 2.55 s after the first write, before the lockstep
-/// watchdog (5 s by default) declares the missing controller dead.
+/// writer's history (depth 256), so the monitor's window counts samples, not periods: the plant
+/// opens k only while (k − r) + resent_from(r) ≤ W, r the monitor's recorded rows, W its window
+/// (128, loop::lockstep_may_open), resent_from(r) the re-sends of periods ≥ r. So at most W + 1 + N
+/// < 256 samples are ever ahead of the monitor, re-sends or not, and its reliable readers lose
+/// nothing. (Without that, a slow machine that re-sends in every period overran the history: a
+/// lockstep run under strace lost 123 monitor samples.) With D = 10 ms the 8th re-send falls
+/// 2.55 s after the first write, before the lockstep watchdog (5 s by default) declares the
+/// missing controller dead.
 ///
 /// Pure: the time is the caller's; no allocation.
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -41,11 +47,14 @@ class LockstepResend {
   LockstepResend() = default;
   explicit LockstepResend(Parameters parameters) : parameters_(parameters) {}
 
-  /// State `period` was written for the first time at `now_ns`.
+  static constexpr std::size_t kRing = 1024;  ///< periods whose re-send counts are kept (> the window)
+
+  /// State `period` was written for the first time at `now_ns` (periods come in order).
   void written(std::int64_t period, std::int64_t now_ns) noexcept {
     period_ = period;
     resends_ = 0;
     next_ns_ = now_ns + parameters_.first_after_ns;
+    resends_through_[slot(period)] = total_;
   }
 
   /// Is a re-send of the open period due at `now_ns`? If so it is counted and the caller writes it.
@@ -54,7 +63,19 @@ class LockstepResend {
     ++resends_;
     ++total_;
     next_ns_ += parameters_.first_after_ns << resends_;
+    resends_through_[slot(period_)] = total_;
     return true;
+  }
+
+  /// Re-sends of periods ≥ `rows` (the monitor has taken the states of the periods before it): the
+  /// samples beyond one per period that the monitor still has to take. All of them when `rows` is
+  /// 0 or older than the ring (a silent monitor): never fewer than there are.
+  std::uint64_t resent_from(std::uint64_t rows) const noexcept {
+    if (rows == 0 || period_ < 0) return total_;
+    const auto newest = static_cast<std::uint64_t>(period_);
+    if (rows > newest) return 0;
+    if (newest - rows >= kRing - 1) return total_;
+    return total_ - resends_through_[slot(static_cast<std::int64_t>(rows) - 1)];
   }
 
   /// When the next re-send of the open period falls due (INT64_MAX: none is left).
@@ -74,6 +95,8 @@ class LockstepResend {
   int resends_ = 0;
   std::int64_t next_ns_ = 0;
   std::uint64_t total_ = 0;
+  std::array<std::uint64_t, kRing> resends_through_{};  ///< total_ once period p (slot p) was last written
+  static std::size_t slot(std::int64_t period) noexcept { return static_cast<std::size_t>(period) % kRing; }
 };
 
 }  // namespace scara::loop

@@ -53,9 +53,12 @@ class RealtimeSchedule {
 };
 
 /// Lockstep flow control: may period `period` open, with `monitor_rows` rows recorded and window W?
+/// The window counts the state samples ahead of the monitor: one per period, plus `resent`, the
+/// re-sends of periods ≥ monitor_rows (loop/lockstep_resend.hpp), which take history slots too.
 /// Always true when there is no monitor to wait for (window 0 means "no gate").
-constexpr bool lockstep_may_open(std::uint64_t period, std::uint64_t monitor_rows, std::uint64_t window) noexcept {
-  return window == 0 || period <= window || monitor_rows + window >= period;
+constexpr bool lockstep_may_open(std::uint64_t period, std::uint64_t monitor_rows, std::uint64_t window,
+                                 std::uint64_t resent = 0) noexcept {
+  return window == 0 || period + resent <= window || monitor_rows + window >= period + resent;
 }
 
 }  // namespace scara::loop
