@@ -6,7 +6,7 @@
 //            → command loss → publish the decision → step
 //
 //   schedule   realtime: loop::RealtimeSchedule (absolute releases, wake early and spin,
-//              re-anchor on a slip); lockstep: loop::lockstep_may_open (the monitor's window);
+//              re-anchor on a slip); lockstep: loop::lockstep_may_open (the monitor's window, in samples);
 //   answers    the command listener screens each TorqueCommand with loop::screen (unknown id,
 //              non-finite, out of range: counted, dropped) and hands the rest to the loop through
 //              a single-producer ring and a futex; the loop offers them to the loop::Arbiter,
@@ -15,6 +15,8 @@
 //              lockstep: until every controller expected to answer k has answered (launched or
 //              registered ones, minus those the --fault schedule silences and those the watchdog
 //              found dead), so a lockstep run makes exactly the in-process run's decisions;
+//              meanwhile it re-sends state k (loop::LockstepResend: the state readers are
+//              best-effort in lockstep), and the monitor window counts the re-sends;
 //   loss       loop::CommandLossPolicy: hold, ramp to zero, latch a stop (brakes close);
 //   decision   LoopDecision k (whose answer, applied/held/ramped/stopped, the torque) for the
 //              monitor; the final Metrics carries the arbitration events and command-loss figures.
