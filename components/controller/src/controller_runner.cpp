@@ -31,6 +31,10 @@ ControllerRunner::Output ControllerRunner::on_state(const StateSample& state) no
   Output out;
   if (options_.faults.state_lost(options_.controller_id, state.period)) return out;  // injected: lost on the link
   if (lost_.count > 0) return out;  // lockstep lost a state: this run answers nothing more
+  if (state.period == newest_received_) {  // the lockstep plant's re-send of a state already here
+    ++duplicate_states_;
+    return out;
+  }
   if (options_.every_state_arrives && newest_received_ >= 0 && state.period > newest_received_ + 1) {
     lost_ = {newest_received_ + 1, state.period - newest_received_ - 1};
     out.lost = lost_;

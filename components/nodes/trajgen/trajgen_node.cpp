@@ -23,9 +23,7 @@ TrajgenNode::TrajgenNode(const Scenario& scenario, const dds::DdsConfig& config,
 TrajgenNode::~TrajgenNode() { participant_.reset(); }
 
 bool TrajgenNode::flush(double timeout_s) {
-  const auto seconds = static_cast<std::int32_t>(timeout_s);
-  const auto nanoseconds = static_cast<std::uint32_t>((timeout_s - seconds) * 1e9);
-  return reference_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(seconds, nanoseconds)) ==
+  return reference_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(timeout_s)) ==
          eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
 }
 

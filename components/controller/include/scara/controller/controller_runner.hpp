@@ -113,10 +113,11 @@ class ControllerRunner {
   std::int32_t controller_id() const noexcept { return options_.controller_id; }
   /// Answers computed (sent or held back): ControllerStatus.commands_sent, the promotion's count.
   std::uint64_t answers() const noexcept { return answers_; }
-  std::uint64_t states_received() const noexcept { return pairing_.states_received(); }
+  /// Every state that arrived, re-sends included.
+  std::uint64_t states_received() const noexcept { return pairing_.states_received() + duplicate_states_; }
   std::uint64_t reference_waits() const noexcept { return pairing_.reference_waits(); }
   /// Duplicates of the newest state (lockstep re-sends); states_received() counts them too.
-  std::uint64_t duplicate_states() const noexcept { return pairing_.duplicates(); }
+  std::uint64_t duplicate_states() const noexcept { return duplicate_states_; }
   /// The states lockstep lost (count 0: none): once lost, nothing more is answered.
   LostStates lost_states() const noexcept { return lost_; }
   std::int64_t last_answered() const noexcept { return pairing_.last_answered(); }
@@ -135,8 +136,9 @@ class ControllerRunner {
   TrackingMemory tracking_;
   ControllerAnswer answer_, held_, released_;
   bool holding_ = false;
-  std::int64_t newest_received_ = -1;
+  std::int64_t newest_received_ = -1;  ///< the newest state that arrived: a gap or a re-send is seen against it
   LostStates lost_;
+  std::uint64_t duplicate_states_ = 0;
   std::uint64_t answers_ = 0;
 };
 

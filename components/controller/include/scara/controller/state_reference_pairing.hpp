@@ -3,9 +3,7 @@
 /// References arrive ahead (trajgen keeps a lookahead) into a ring indexed by k; a state that
 /// arrives before its reference is parked and answered when reference k lands (a newer state
 /// replaces an older parked one: the older can no longer be answered in time). Old and duplicate
-/// states are ignored; a duplicate of the newest (the lockstep plant's re-send,
-/// loop/lockstep_resend.hpp) is counted in states_received() and in duplicates(), never as a
-/// second reference wait. Shared by the Fast DDS and the Cyclone DDS controller nodes; `State` is
+/// states are ignored. Shared by the Fast DDS and the Cyclone DDS controller nodes; `State` is
 /// whatever the node keeps of a state sample (it echoes its stamps in the command). Pure,
 /// allocation-free, not thread-safe: the node serialises the calls.
 
@@ -25,11 +23,6 @@ class StateReferencePairing {
   /// State k arrived: the reference to answer it with now, or nullptr (old, duplicate, or parked).
   const JointReference* on_state(std::int64_t k, const State& state) noexcept {
     ++states_received_;
-    if (k == newest_) {  // answered, or parked already: a re-send must not count a second wait
-      ++duplicates_;
-      return nullptr;
-    }
-    if (k > newest_) newest_ = k;
     if (k <= last_answered_) return nullptr;
     const Slot& slot = ring_[static_cast<std::size_t>(k) % kRing];
     if (slot.period == k) return &slot.reference;
@@ -64,8 +57,6 @@ class StateReferencePairing {
   std::int64_t last_answered() const noexcept { return last_answered_; }
   std::uint64_t states_received() const noexcept { return states_received_; }
   std::uint64_t reference_waits() const noexcept { return reference_waits_; }
-  /// States that arrived again (the same period as the newest); states_received() counts them too.
-  std::uint64_t duplicates() const noexcept { return duplicates_; }
 
  private:
   struct Slot {
@@ -77,8 +68,7 @@ class StateReferencePairing {
   std::int64_t parked_period_ = -1;
   State parked_state_{};
   std::int64_t last_answered_ = -1;
-  std::int64_t newest_ = -1;
-  std::uint64_t states_received_ = 0, reference_waits_ = 0, duplicates_ = 0;
+  std::uint64_t states_received_ = 0, reference_waits_ = 0;
 };
 
 }  // namespace scara

@@ -16,7 +16,7 @@
 ///                          at most N = max_per_period times for one period
 ///
 /// A re-sent state is the same sample (same period, same stamps). A controller answers a period
-/// once (StateReferencePairing ignores old and duplicate states), trajgen only needs the newest
+/// once (ControllerRunner ignores a duplicate of the newest state), trajgen only needs the newest
 /// state, the monitor ignores duplicates: so a re-send changes no figure of the run but its own
 /// count, and lockstep still equals in-process to the last bit. Each re-send takes a slot of the
 /// writer's history (depth 256), so the monitor's window counts samples, not periods: the plant
