@@ -6,6 +6,9 @@ project(scara_fadsc VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# The cores' static libraries are linked into control-law plugins (MODULE libraries) too, in the
+# tree and from the installed package (docs/control-laws.md): they must be position independent.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -18,6 +21,7 @@ option(SCARA_BUILD_BENCH "Build the benchmarks in bench/ (needs Google Benchmark
 option(SCARA_BUILD_CYCLONE "Build the Cyclone DDS interop executables where Cyclone DDS is found" ON)
 
 include(cmake/warnings.cmake)
+include(cmake/scara_control_law.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

@@ -68,6 +68,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/cmake/scara_fadscConfigVe
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/cmake/scara_fadscConfig.cmake
               ${PROJECT_BINARY_DIR}/cmake/scara_fadscConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/scara_control_law.cmake
         DESTINATION ${SCARA_PACKAGE_CMAKE_DIR})
 
 # Executables: those this configuration builds (the DDS and Cyclone ones are optional).

@@ -8,6 +8,8 @@ the help text quotes.
 import argparse
 import os
 
+from . import control_laws
+
 BUILD_FIRST = "run cmake --build first to list the registered laws"
 
 # Multi-process defaults, applied after parsing (help texts quote them from here).
@@ -82,6 +84,7 @@ def build_parser(kinds, repo, description=None):
     both = parser.add_argument_group(MODE_BOTH)
     both.add_argument("--scenario", default="default", metavar="NAME|FILE.yaml",
                       help="scenario name in deploy/scenarios, or a .yaml path; default: default")
+    control_laws.add_plugin_argument(both)
     both.add_argument("--controller", default="fadsc", choices=kinds, metavar="KIND",
                       help=f"the active controller (id 1): {laws}; default: fadsc")
     both.add_argument("--trajectory", type=int, default=1, choices=[1, 2],

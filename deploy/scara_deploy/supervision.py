@@ -132,6 +132,8 @@ class Supervisor:
     def write_pids(self):
         try_write_json(os.path.join(self.d.out, "pids.json"), {
             "launcher": os.getpid(), "domain": self.d.domain, "clock": self.args.clock,
+            # deploy/swap --to KIND loads the same plugin laws as this deployment.
+            "law_plugins": [f for f in os.environ.get("SCARA_LAW_PLUGINS", "").split(":") if f],
             **{name: p.pid for name, p in self.procs.items() if p.id is None},
             "controller": self.controllers[0].pid if self.controllers else None,
             "controllers": [{"id": c.id, "kind": c.kind, "pid": c.pid, "log": c.log_path,

@@ -241,8 +241,18 @@ int run(const Options& o, const scara::provenance::ProcessStart& start) {
 
 int main(int argc, char** argv) {
   const scara::provenance::ProcessStart start = scara::provenance::process_start(argc, argv);  // once, first
+  try {
+    scara::load_law_plugins(scara::law_plugin_arguments(argc, argv));  // before the --controller choices
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "scara_inproc: %s\n", error.what());
+    return 2;
+  }
   CLI::App app{"SCARA closed loop, all cores in one process (no DDS)"};
   Options o;
+  std::vector<std::string> law_plugins;
+  app.add_option("--law-plugin", law_plugins,
+                 "a control-law plugin (.so built with scara_add_control_law) to load, repeatable; also read from "
+                 "SCARA_LAW_PLUGINS (docs/control-laws.md)");
   app.add_option("--scenario", o.scenario, "scenario name (in --scenario-dir) or path to a .yaml");
   app.add_option("--scenario-dir", o.scenario_dir, "folder of scenario files");
   app.add_option("--controller", o.controller, "the active controller (id 1): " + scara::control_law_list(" | "))

@@ -8,10 +8,12 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
 #include <spdlog/spdlog.h>
 
 #include "observer.hpp"
 #include "scara/common/atomic_file.hpp"
+#include "scara/dds/node_main.hpp"
 #include "scara/dds/clock.hpp"
 #include "scara/dds/signals.hpp"
 #include "scara/scenario/scenario.hpp"
@@ -68,8 +70,12 @@ nlohmann::json observe(const scara::dds::DdsConfig& config, const scara::cyclone
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The plugin laws' wire codes are known kinds too (ControllerStatus.kind).
+  if (!scara::dds::load_law_plugins_or_refuse("scara_cyclone_observer", argc, argv)) return 2;
   CLI::App app{"SCARA observer on Cyclone DDS: checks every topic of the loop"};
   ObserverCli o;
+  std::vector<std::string> law_plugins;
+  scara::dds::add_law_plugin_option(app, law_plugins);
   add_options(app, o);
   try {
     app.parse(argc, argv);

@@ -7,7 +7,7 @@
 namespace scara {
 
 std::unique_ptr<TrackingController> make_controller(const std::string& kind, const Scenario& scenario) {
-  std::unique_ptr<TrackingController> controller = control_law(kind).make(scenario.controllers);
+  std::unique_ptr<TrackingController> controller = control_law(kind).create(scenario.controllers);
   controller->configure(scenario.control_period_s);
   return controller;
 }

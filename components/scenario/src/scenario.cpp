@@ -123,6 +123,25 @@ class Reader {
     return values;
   }
 
+  // A plugin law's section (docs/control-laws.md "Parameters"): every key with its number or list
+  // of numbers, in file order. The law itself says which keys it takes and what they must be.
+  std::vector<LawParameters::Entry> law_parameters() const {
+    if (!node_.IsMap()) fail("", "must be a mapping of parameter names to numbers or lists of numbers");
+    std::vector<LawParameters::Entry> entries;
+    for (const auto& entry : node_) {
+      const std::string key = entry.first.as<std::string>();
+      if (entry.second.IsSequence()) {
+        entries.push_back({key, numbers(key, 1, 1024, [](double) { return true; }, "")});
+      } else {
+        entries.push_back({key, {as_number(entry.second, key)}});
+      }
+    }
+    return entries;
+  }
+
+  // The message of a check made outside the loader (a plugin law's own), after the file's name.
+  [[noreturn]] void fail_with(const std::string& message) const { throw ScenarioError(file_ + ": " + message); }
+
  private:
   std::string join(const std::string& key) const {
     if (key.empty()) return path_;
@@ -281,6 +300,19 @@ void read_controllers(const Reader& r, Scenario& s) {
     for (const LawReader& candidate : kLawReaders) {
       if (law.name == candidate.name) reader = &candidate;
     }
+    if (law.plugin != nullptr) {
+      // A plugin law's section is optional (the shipped scenarios predate it); the law validates
+      // it now, so a bad key is refused when the scenario loads, before anything starts.
+      if (r.has(std::string(law.name))) {
+        s.controllers.plugins[std::string(law.name)] = r.child(std::string(law.name)).law_parameters();
+      }
+      try {
+        (void)law.create(s.controllers);
+      } catch (const std::invalid_argument& error) {
+        r.fail_with(error.what());
+      }
+      continue;
+    }
     if (reader == nullptr) r.fail(std::string(law.name), "is a registered control law the scenario loader cannot read");
     reader->read(r.child(std::string(law.name)), s);
   }
@@ -328,7 +360,16 @@ void apply_override(const std::string& path, YAML::Node root, const ScenarioOver
   // Walk with copies of the handles: YAML::Node assignment would overwrite, not rebind.
   std::vector<YAML::Node> chain{root};
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    const YAML::Node next = chain.back()[parts[i]];
+    YAML::Node next = chain.back()[parts[i]];
+    // A plugin law's section is optional in the file (docs/control-laws.md): an override into
+    // controllers.<plugin law> creates it.
+    if (!next.IsDefined() && i == 1 && parts[0] == "controllers") {
+      const ControlLaw* law = find_control_law(parts[1]);
+      if (law != nullptr && law->plugin != nullptr) {
+        chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+        next = chain.back()[parts[i]];
+      }
+    }
     if (!next.IsDefined() || !next.IsMap()) {
       throw ScenarioError(path + ": override key '" + override_.key + "': '" + parts[i] + "' is not a section of the file");
     }

@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "scara/controller/control_laws.hpp"
 #include "scara/dds/signals.hpp"
 
 namespace scara::dds {
@@ -38,6 +39,22 @@ NodeConfiguration configure(const CommonOptions& o) {
   c.realtime = o.clock == "realtime";
   c.faults = loop::FaultSchedule::parse(o.faults);
   return c;
+}
+
+bool load_law_plugins_or_refuse(const char* name, int argc, char** argv) {
+  try {
+    load_law_plugins(law_plugin_arguments(argc, argv));
+    return true;
+  } catch (const std::exception& error) {
+    spdlog::error("{}: {}", name, error.what());
+    return false;
+  }
+}
+
+void add_law_plugin_option(CLI::App& app, std::vector<std::string>& files) {
+  app.add_option("--law-plugin", files,
+                 "a control-law plugin (.so built with scara_add_control_law) to load, repeatable; also read from "
+                 "SCARA_LAW_PLUGINS (docs/control-laws.md)");
 }
 
 int run_node(const char* name, const std::function<int()>& body) {

@@ -75,14 +75,24 @@ NodeConfiguration configure(const CommonOptions& options);
 /// node and kExitBadInput. Call it before any thread exists (signals are blocked in new threads).
 int run_node(const char* name, const std::function<int()>& body);
 
+/// Loads the control-law plugins of SCARA_LAW_PLUGINS and of every --law-plugin FILE in argv (it
+/// must come first: the --kind choices are built from the registry). On a refused plugin logs
+/// "<name>: law plugin FILE: <what is wrong>" and returns false (the main exits kExitBadInput).
+bool load_law_plugins_or_refuse(const char* name, int argc, char** argv);
+/// Declares --law-plugin FILE (repeatable) so that --help shows it and the parser accepts it.
+void add_law_plugin_option(CLI::App& app, std::vector<std::string>& files);
+
 /// The whole of a node's main: parse the command line into `Cli` (add_options declares it), then
 /// run_node(name, run). CLI11 prints --help (exit 0) and the error of a refused command line,
 /// which is bad input: kExitBadInput, like every other refusal (docs/exit-codes.md).
 template <typename Cli>
 int node_main(int argc, char** argv, const char* name, const char* description,
               void (*add_options)(CLI::App&, Cli&), int (*run)(Cli&)) {
+  if (!load_law_plugins_or_refuse(name, argc, argv)) return kExitBadInput;
   CLI::App app{description};
   Cli cli;
+  std::vector<std::string> law_plugins;  // loaded above; declared so that the parser accepts it
+  add_law_plugin_option(app, law_plugins);
   add_options(app, cli);
   try {
     app.parse(argc, argv);
