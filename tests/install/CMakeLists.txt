@@ -5,6 +5,8 @@
 #                           CMAKE_PREFIX_PATH=<prefix> alone, built and run (find_package(scara_fadsc))
 #   Install.LaunchInproc    <prefix>/share/scara_fadsc/deploy/launch --inproc, no --build-dir
 #   Install.LaunchLockstep  the same launcher, multi-process over Fast DDS in lockstep, DDS domain 130
+#   Install.PluginExample   examples/pd_gravity_law built against the prefix with CMAKE_PREFIX_PATH
+#                           alone, run by the installed launcher in-process and in lockstep (domain 197)
 # It installs what the build has built, so it runs after a full `cmake --build build`.
 set(SCARA_INSTALL_TEST_ARGS
     -DSCARA_SOURCE_DIR=${PROJECT_SOURCE_DIR}
@@ -25,7 +27,7 @@ add_test(NAME Install.Prefix COMMAND ${CMAKE_COMMAND} ${SCARA_INSTALL_TEST_ARGS}
                                      -P ${SCARA_INSTALL_TEST_SCRIPT})
 set_tests_properties(Install.Prefix PROPERTIES LABELS install TIMEOUT 120 FIXTURES_SETUP scara_installed_prefix)
 
-set(steps Consumer:consumer LaunchInproc:launch-inproc)
+set(steps Consumer:consumer LaunchInproc:launch-inproc PluginExample:plugin-example)
 if(TARGET scara_plant)
   list(APPEND steps LaunchLockstep:launch-lockstep)
 endif()

@@ -1,4 +1,4 @@
-# cmake -DSCARA_STEP=prefix|consumer|launch-inproc|launch-lockstep -D... -P install_test.cmake
+# cmake -DSCARA_STEP=prefix|consumer|launch-inproc|launch-lockstep|plugin-example -D... -P install_test.cmake
 # One step of the install tests (tests/install/CMakeLists.txt registers them and passes the
 # variables). Every failure ends in FATAL_ERROR naming the step, the command and what was wrong.
 cmake_minimum_required(VERSION 3.22)
@@ -187,6 +187,69 @@ elseif(SCARA_STEP STREQUAL "launch-lockstep")
   expect_same_joints(${dir}/report.json ${dir}-reference/report.json
                      "the installed launcher in lockstep over DDS and the installed scara_inproc")
 
+elseif(SCARA_STEP STREQUAL "plugin-example")
+  # examples/pd_gravity_law, copied out of the tree and built against the prefix with
+  # CMAKE_PREFIX_PATH alone; its law run by the installed launcher in-process and in lockstep,
+  # alone and swapped FADSC -> pd_gravity -> FADSC, equal to the last bit (docs/control-laws.md).
+  set(dir ${SCARA_WORK_DIR}/plugin-example)
+  file(REMOVE_RECURSE ${dir})
+  file(MAKE_DIRECTORY ${dir})
+  file(COPY ${SCARA_SOURCE_DIR}/examples/pd_gravity_law/ DESTINATION ${dir}/src)
+  set(configure ${CMAKE_COMMAND} -S ${dir}/src -B ${dir}/build -G ${SCARA_GENERATOR}
+      -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=${SCARA_CXX_COMPILER} -DCMAKE_PREFIX_PATH=${prefix}
+      -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_EXPORT_COMPILE_COMMANDS=ON)
+  if(SCARA_CXX_COMPILER_LAUNCHER)
+    list(APPEND configure -DCMAKE_CXX_COMPILER_LAUNCHER=${SCARA_CXX_COMPILER_LAUNCHER})
+  endif()
+  run(${dir}/configure.log ${configure})
+  file(STRINGS ${dir}/build/CMakeCache.txt found REGEX "^scara_fadsc_DIR:")
+  if(NOT found STREQUAL "scara_fadsc_DIR:PATH=${package_dir}")
+    fail("the example found the package elsewhere: '${found}', expected ${package_dir}")
+  endif()
+  run(${dir}/build.log ${CMAKE_COMMAND} --build ${dir}/build)
+  file(READ ${dir}/build/compile_commands.json commands)
+  string(REGEX MATCHALL "(-I|-isystem )[^ \"]+" include_flags "${commands}")
+  foreach(flag IN LISTS include_flags)
+    string(REGEX REPLACE "^(-I|-isystem )" "" include_dir "${flag}")
+    string(FIND "${include_dir}/" "${SCARA_SOURCE_DIR}/" in_source)
+    string(FIND "${include_dir}/" "${prefix}/" in_prefix)
+    if(in_source EQUAL 0 AND NOT in_prefix EQUAL 0)
+      fail("the example compiles with ${flag}, a folder of the repository, not of the prefix")
+    endif()
+  endforeach()
+  set(plugin ${dir}/build/libpd_gravity.so)
+  if(NOT EXISTS ${plugin})
+    fail("the example's build wrote no ${plugin}")
+  endif()
+  run(${dir}/list.log ${prefix}/${SCARA_INSTALL_BINDIR}/scara_inproc --law-plugin ${plugin} --list-control-laws)
+  file(READ ${dir}/list.log listed)
+  string(FIND "${listed}" "pd_gravity\tPD plus gravity compensation" at)
+  if(at EQUAL -1)
+    fail("the installed scara_inproc does not list the example's law:\n${listed}")
+  endif()
+  set(swaps --controller fadsc --swap-at 0.2:pd_gravity --swap-at 0.6:fadsc --settle 200)
+  foreach(case alone swaps)
+    if(case STREQUAL "alone")
+      set(options --controller pd_gravity)
+    else()
+      set(options ${swaps})
+    endif()
+    run(${dir}/${case}-inproc.log ${launcher} --inproc --law-plugin ${plugin} ${options} --duration 1
+        --out ${dir}/${case}-inproc)
+    if(SCARA_WITH_DDS)
+      run(${dir}/${case}-lockstep.log ${launcher} --clock lockstep --law-plugin ${plugin} ${options} --duration 1
+          --domain 197 --out ${dir}/${case}-lockstep)
+      expect_same_joints(${dir}/${case}-inproc/report.json ${dir}/${case}-lockstep/report.json
+                         "the example's law (${case}) in-process and in lockstep over DDS")
+    endif()
+  endforeach()
+  read_report(${dir}/swaps-inproc/report.json swapped)
+  string(JSON events LENGTH "${swapped}" arbitration events)
+  string(JSON first_to GET "${swapped}" arbitration events 0 to_kind)
+  if(NOT events EQUAL 2 OR NOT first_to STREQUAL "pd_gravity")
+    fail("the swap run has ${events} events, the first to '${first_to}'; expected 2, the first to pd_gravity")
+  endif()
+
 else()
-  fail("unknown SCARA_STEP '${SCARA_STEP}' (prefix, consumer, launch-inproc, launch-lockstep)")
+  fail("unknown SCARA_STEP '${SCARA_STEP}' (prefix, consumer, launch-inproc, launch-lockstep, plugin-example)")
 endif()

@@ -143,7 +143,17 @@ void print_paper_json() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  try {
+    scara::load_law_plugins(scara::law_plugin_arguments(argc, argv));  // a plugin law gets its rows too
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "scara_paper_tables: %s\n", error.what());
+    return 2;
+  }
   CLI::App app{"The paper's Tables 2 and 3, reproduced with the in-process loop"};
+  std::vector<std::string> law_plugins;
+  app.add_option("--law-plugin", law_plugins,
+                 "a control-law plugin (.so) to load, repeatable: its law gets a row in every law table "
+                 "(docs/control-laws.md)");
   std::vector<std::string> scenarios{"default", "paper"};
   std::string scenario_dir = "deploy/scenarios";
   app.add_option("--scenario", scenarios, "scenario names or paths (repeatable)");
