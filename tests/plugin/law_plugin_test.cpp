@@ -1,7 +1,7 @@
 // Control-law plugins (docs/control-laws.md): a law built as a MODULE library is listed, configured,
 // run, swapped and failed over like DSC and FADSC, in-process, in lockstep (equal to the last bit)
 // and in realtime (bumpless, beside stress-ng too); a broken or misbehaving plugin is refused by
-// name before the run or counted during it while the loop goes on. Domains 190..195.
+// name before the run or counted during it while the loop goes on. Domains 188 and 190..196.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -152,7 +152,7 @@ TEST_F(LawPlugin, ALawThatThrowsInConfigureIsRefusedBeforeTheRun) {
 #if SCARA_WITH_DDS
   // The launcher's preflight (scara_inproc --check) configures every law of the run first.
   const std::string launch_log = dir + "/launch.log";
-  EXPECT_EQ(run_to_end(launch(dir + "/launch", 190, "lockstep", "1", {"--law-plugin", kMisbehaving, "--standby",
+  EXPECT_EQ(run_to_end(launch(dir + "/launch", 188, "lockstep", "1", {"--law-plugin", kMisbehaving, "--standby",
                                                                       "misbehaving", "--set",
                                                                       "controllers.misbehaving.throw_in_configure=1"}),
                        launch_log), 2) << read_file(launch_log);
@@ -182,17 +182,36 @@ TEST_F(LawPlugin, NonFiniteAndAbsurdAnswersAreCountedRejectionsAndTheStandbyTake
   }
 }
 
+// deploy/sweep loads the plugin into every run's scara_inproc: a plugin law is a sweep's controller.
+TEST_F(LawPlugin, DeploySweepRunsAPluginLawBesideABuiltInOne) {
+  const std::string dir = fresh_dir("plugin/sweep");
+  const std::string log = dir + "/sweep.log";
+  ASSERT_EQ(run_to_end({"python3", kSource + "/deploy/sweep", "--build-dir", kBuild, "--law-plugin", kPdGravity,
+                        "--controller", "pd_gravity", "--controller", "fadsc", "--duration", "1", "--no-plots",
+                        "--jobs", "2", "--out", dir + "/out"}, log), 0) << read_file(log);
+  const std::string runs = read_file(dir + "/out/runs.csv");
+  EXPECT_TRUE(contains(runs, ",pd_gravity,1,False,") && contains(runs, ",fadsc,1,False,")) << runs;
+  ASSERT_EQ(run_to_end(inproc(dir + "/alone", "1", {"--law-plugin", kPdGravity, "--controller", "pd_gravity"}),
+                       dir + "/alone.log"), 0);
+  const double mape = read_json(dir + "/alone/report.json")["joints"][0]["mape"].get<double>();
+  char text[64];
+  std::snprintf(text, sizeof text, ",pd_gravity,1,False,,%.17g,", mape);
+  EXPECT_TRUE(contains(runs, text)) << "the sweep's run is scara_inproc's: " << text << "\n" << runs;
+}
+
 #if SCARA_WITH_DDS
 // Lockstep over DDS computes the in-process run to the last bit: report and trace.
 void expect_lockstep_equals_inproc(const std::string& dir, int domain, const std::string& duration,
-                                   const std::vector<std::string>& options, int launch_exit = 0) {
+                                   const std::vector<std::string>& options, int launch_exit = 0,
+                                   std::vector<std::string> lockstep_only = {}) {
   ASSERT_EQ(run_to_end(inproc(dir + "/inproc", duration, options), dir + "/inproc.log"), 0) << read_file(dir + "/inproc.log");
-  Child run(launch(dir + "/lockstep", domain, "lockstep", duration, options), dir + "/launch.log");
+  lockstep_only.insert(lockstep_only.begin(), options.begin(), options.end());
+  Child run(launch(dir + "/lockstep", domain, "lockstep", duration, lockstep_only), dir + "/launch.log");
   ASSERT_EQ(run.wait(240), launch_exit) << read_file(dir + "/launch.log");
   const nlohmann::json a = read_json(dir + "/inproc/report.json");
   const nlohmann::json b = read_json(dir + "/lockstep/report.json");
   EXPECT_EQ(a["joints"], b["joints"]) << "lockstep equals in-process to the last bit";
-  EXPECT_EQ(a["rejected_commands"], b["rejected_commands"]);
+  if (launch_exit == 0) EXPECT_EQ(a["rejected_commands"], b["rejected_commands"]);
   EXPECT_EQ(a["arbitration"]["events"].size(), b["arbitration"]["events"].size());
   EXPECT_TRUE(read_file(dir + "/inproc/trace.csv") == read_file(dir + "/lockstep/trace.csv")) << "trace.csv differs";
 }
@@ -206,10 +225,27 @@ TEST_F(LawPlugin, PdGravityInProcessAndInLockstepAreEqualToTheLastBit) {
 // writer may carry any id: scara/loop/lockstep_wait.hpp). A law that answers NaN on its own therefore
 // holds period 1000 until the 5 s watchdog declares it dead; from there the run is the in-process one
 // to the last bit, and the plant says what happened (exit 5, so the launcher exits 1).
+#if SCARA_WITH_CYCLONE
+// The Cyclone DDS controller (docs/interop.md) loads the plugin the launcher hands it and runs the
+// law against the Fast DDS plant, in lockstep equal to in-process.
+TEST_F(LawPlugin, TheCycloneControllerRunsAPluginLawEqualToInProcess) {
+  const std::string dir = fresh_dir("plugin/cyclone");
+  expect_lockstep_equals_inproc(dir, 190, "1", {"--law-plugin", kPdGravity, "--controller", "pd_gravity"}, 0,
+                                {"--controller-vendor", "cyclone"});
+  EXPECT_TRUE(contains(read_file(dir + "/lockstep/controller.log"), "scara_cyclone_controller: pd_gravity id 1"))
+      << read_file(dir + "/lockstep/controller.log");
+}
+#endif
+
 TEST_F(LawPlugin, ARejectedPluginAnswerGivesTheSameRunInLockstepAsInProcess) {
   const std::string dir = fresh_dir("plugin/rejected_lockstep");
   expect_lockstep_equals_inproc(dir, 192, "2", {"--law-plugin", kMisbehaving, "--controller", "misbehaving", "--standby",
                                                 "fadsc", "--set", "controllers.misbehaving.nan_from_s=1"}, 1);
+  // Once declared dead the law is not waited for: the plant counts those of its rejected answers
+  // that arrive before the run ends (in-process counts every one, 1000).
+  const nlohmann::json b = read_json(dir + "/lockstep/report.json");
+  EXPECT_GT(b["rejected_commands"]["non_finite"].get<int>(), 0);
+  EXPECT_LE(b["rejected_commands"]["non_finite"].get<int>(), 1000);
   EXPECT_TRUE(contains(read_file(dir + "/lockstep/plant.log"), "1 time(s) a launched controller left a period "
                                                                "unanswered for 5 s (lockstep watchdog)"))
       << read_file(dir + "/lockstep/plant.log");
