@@ -47,7 +47,7 @@ def use_plugins(files, prog):
 def add_plugin_argument(parser):
     parser.add_argument("--law-plugin", action="append", default=[], metavar="FILE",
                         help="load a control-law plugin (.so built with scara_add_control_law; repeatable); "
-                             "its law is then a KIND like dsc and fadsc (docs/control-laws.md)")
+                             "its law is then a KIND like dsc and fadsc (docs/control-laws.md); default: none")
 
 
 def inproc_exe(build_dir):

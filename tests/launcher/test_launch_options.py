@@ -11,7 +11,7 @@ from scara_deploy import launch_options
 KINDS = ["dsc", "fadsc", "ctc"]
 
 # Every option deploy/launch takes, both modes (the parser must have exactly these).
-BOTH_MODES = ["--scenario", "--controller", "--trajectory", "--duration", "--out", "--disturbance", "--set",
+BOTH_MODES = ["--scenario", "--law-plugin", "--controller", "--trajectory", "--duration", "--out", "--disturbance", "--set",
               "--standby", "--swap-at", "--settle", "--fault", "--build-dir"]
 MULTI_PROCESS_ONLY = ["--clock", "--domain", "--failover-after", "--deadline-fraction", "--expect-command-writers",
                       "--expect-state-readers", "--rt-priority", "--cpu", "--discovery-timeout", "--status-interval",

@@ -33,6 +33,8 @@ namespace {
 struct Options {
   std::string scenario = "default", scenario_dir = "deploy/scenarios", controller = "fadsc", out = "runs/inproc";
   std::string disturbance = "on";
+  std::vector<std::string> law_plugins;  // loaded before parsing (main); declared so that the parser takes it
+  bool list_laws = false, check_only = false;
   int trajectory = 1;
   double duration_s = 0.0;
   bool quiet = false;
@@ -237,20 +239,9 @@ int run(const Options& o, const scara::provenance::ProcessStart& start) {
   return result.diverged || result.decisions.stop_period >= 0 ? 3 : 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const scara::provenance::ProcessStart start = scara::provenance::process_start(argc, argv);  // once, first
-  try {
-    scara::load_law_plugins(scara::law_plugin_arguments(argc, argv));  // before the --controller choices
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "scara_inproc: %s\n", error.what());
-    return 2;
-  }
-  CLI::App app{"SCARA closed loop, all cores in one process (no DDS)"};
-  Options o;
-  std::vector<std::string> law_plugins;
-  app.add_option("--law-plugin", law_plugins,
+// Every option of scara_inproc (the registry is loaded first: --controller lists plugin laws too).
+void add_options(CLI::App& app, Options& o) {
+  app.add_option("--law-plugin", o.law_plugins,
                  "a control-law plugin (.so built with scara_add_control_law) to load, repeatable; also read from "
                  "SCARA_LAW_PLUGINS (docs/control-laws.md)");
   app.add_option("--scenario", o.scenario, "scenario name (in --scenario-dir) or path to a .yaml");
@@ -273,28 +264,41 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", o.quiet, "print nothing on success");
   app.add_flag("--no-trace", o.no_trace, "write report.json only, no trace.csv (deploy/sweep)");
   app.add_option("--set", o.overrides, "override a scenario value: dotted.key=value (repeatable)");
-  bool list_laws = false;
-  app.add_flag("--list-control-laws", list_laws,
+  app.add_flag("--list-control-laws", o.list_laws,
                "print every registered control law, one per line: name, tab, what it is (the launcher's list)");
-  bool check_only = false;
-  app.add_flag("--check", check_only,
+  app.add_flag("--check", o.check_only,
                "validate the scenario, every --set and the other options with the run's own checks, print the "
                "resolved run (duration, periods, controllers) as JSON on stdout and exit 0; or print the error "
                "naming file, key and rule and exit 2. Writes nothing");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const scara::provenance::ProcessStart start = scara::provenance::process_start(argc, argv);  // once, first
+  try {
+    scara::load_law_plugins(scara::law_plugin_arguments(argc, argv));  // before the --controller choices
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "scara_inproc: %s\n", error.what());
+    return 2;
+  }
+  CLI::App app{"SCARA closed loop, all cores in one process (no DDS)"};
+  Options o;
+  add_options(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
     // --help prints its text and is 0; any refused command line is bad input, 2 (docs/exit-codes.md).
     return app.exit(error) == 0 ? 0 : 2;
   }
-  if (list_laws) {
+  if (o.list_laws) {
     for (const scara::ControlLaw& law : scara::control_laws()) {
       std::printf("%.*s\t%.*s\n", static_cast<int>(law.name.size()), law.name.data(), static_cast<int>(law.title.size()),
                   law.title.data());
     }
     return 0;
   }
-  if (check_only) {
+  if (o.check_only) {
     try {
       return check(o);
     } catch (const std::exception& error) {
