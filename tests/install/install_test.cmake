@@ -58,6 +58,38 @@ function(expect_same_joints path_a path_b what)
   message(STATUS "${what}: MAPE, IAE and IAE/T of the 4 joints equal (joint 1 MAPE ${mape_1})")
 endfunction()
 
+# build_out_of_tree(SOURCE DIR WHAT): copies SOURCE to DIR/src (outside the source tree: nothing in it
+# can reach the repository's headers), configures it in DIR/build with CMAKE_PREFIX_PATH=<prefix>
+# alone (package registry off), checks that it found the prefix's package and compiles against no
+# repository folder, and builds it.
+function(build_out_of_tree source dir what)
+  file(COPY ${source}/ DESTINATION ${dir}/src)
+  set(configure ${CMAKE_COMMAND} -S ${dir}/src -B ${dir}/build -G ${SCARA_GENERATOR}
+      -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=${SCARA_CXX_COMPILER} -DCMAKE_PREFIX_PATH=${prefix}
+      -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_EXPORT_COMPILE_COMMANDS=ON)
+  if(SCARA_CXX_COMPILER_LAUNCHER)
+    list(APPEND configure -DCMAKE_CXX_COMPILER_LAUNCHER=${SCARA_CXX_COMPILER_LAUNCHER})
+  endif()
+  run(${dir}/configure.log ${configure})
+  file(STRINGS ${dir}/build/CMakeCache.txt found REGEX "^scara_fadsc_DIR:")
+  if(NOT found STREQUAL "scara_fadsc_DIR:PATH=${package_dir}")
+    fail("${what} found the package elsewhere: '${found}', expected ${package_dir}")
+  endif()
+  run(${dir}/build.log ${CMAKE_COMMAND} --build ${dir}/build)
+  # Every header it compiles against comes from the prefix or the system, never from the
+  # repository (whose tree holds the prefix: the test installs into the build folder).
+  file(READ ${dir}/build/compile_commands.json commands)
+  string(REGEX MATCHALL "(-I|-isystem )[^ \"]+" include_flags "${commands}")
+  foreach(flag IN LISTS include_flags)
+    string(REGEX REPLACE "^(-I|-isystem )" "" include_dir "${flag}")
+    string(FIND "${include_dir}/" "${SCARA_SOURCE_DIR}/" in_source)
+    string(FIND "${include_dir}/" "${prefix}/" in_prefix)
+    if(in_source EQUAL 0 AND NOT in_prefix EQUAL 0)
+      fail("${what} compiles with ${flag}, a folder of the repository, not of the prefix")
+    endif()
+  endforeach()
+endfunction()
+
 # The installed scara_inproc's 1 s FADSC run of the installed default scenario, into DIR.
 function(reference_run dir)
   run(${dir}.log ${prefix}/${SCARA_INSTALL_BINDIR}/scara_inproc --scenario default --scenario-dir
@@ -125,32 +157,7 @@ elseif(SCARA_STEP STREQUAL "consumer")
   set(dir ${SCARA_WORK_DIR}/consumer)
   file(REMOVE_RECURSE ${dir})
   file(MAKE_DIRECTORY ${dir})
-  # A copy outside the source tree: nothing in it can reach the repository's headers.
-  file(COPY ${SCARA_SOURCE_DIR}/tests/install/consumer/ DESTINATION ${dir}/src)
-  set(configure ${CMAKE_COMMAND} -S ${dir}/src -B ${dir}/build -G ${SCARA_GENERATOR}
-      -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=${SCARA_CXX_COMPILER} -DCMAKE_PREFIX_PATH=${prefix}
-      -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_EXPORT_COMPILE_COMMANDS=ON)
-  if(SCARA_CXX_COMPILER_LAUNCHER)
-    list(APPEND configure -DCMAKE_CXX_COMPILER_LAUNCHER=${SCARA_CXX_COMPILER_LAUNCHER})
-  endif()
-  run(${dir}/configure.log ${configure})
-  file(STRINGS ${dir}/build/CMakeCache.txt found REGEX "^scara_fadsc_DIR:")
-  if(NOT found STREQUAL "scara_fadsc_DIR:PATH=${package_dir}")
-    fail("the consumer found the package elsewhere: '${found}', expected ${package_dir}")
-  endif()
-  run(${dir}/build.log ${CMAKE_COMMAND} --build ${dir}/build)
-  # Every header the consumer compiles against comes from the prefix or the system, never from
-  # the repository (whose tree holds the prefix: the test installs into the build folder).
-  file(READ ${dir}/build/compile_commands.json commands)
-  string(REGEX MATCHALL "(-I|-isystem )[^ \"]+" include_flags "${commands}")
-  foreach(flag IN LISTS include_flags)
-    string(REGEX REPLACE "^(-I|-isystem )" "" include_dir "${flag}")
-    string(FIND "${include_dir}/" "${SCARA_SOURCE_DIR}/" in_source)
-    string(FIND "${include_dir}/" "${prefix}/" in_prefix)
-    if(in_source EQUAL 0 AND NOT in_prefix EQUAL 0)
-      fail("the consumer compiles with ${flag}, a folder of the repository, not of the prefix")
-    endif()
-  endforeach()
+  build_out_of_tree(${SCARA_SOURCE_DIR}/tests/install/consumer ${dir} "the consumer")
 
   run(${dir}/run.log ${dir}/build/scara_consumer 1000 ${dir}/report.json)
   file(READ ${dir}/run.log out)
@@ -194,29 +201,7 @@ elseif(SCARA_STEP STREQUAL "plugin-example")
   set(dir ${SCARA_WORK_DIR}/plugin-example)
   file(REMOVE_RECURSE ${dir})
   file(MAKE_DIRECTORY ${dir})
-  file(COPY ${SCARA_SOURCE_DIR}/examples/pd_gravity_law/ DESTINATION ${dir}/src)
-  set(configure ${CMAKE_COMMAND} -S ${dir}/src -B ${dir}/build -G ${SCARA_GENERATOR}
-      -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=${SCARA_CXX_COMPILER} -DCMAKE_PREFIX_PATH=${prefix}
-      -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_EXPORT_COMPILE_COMMANDS=ON)
-  if(SCARA_CXX_COMPILER_LAUNCHER)
-    list(APPEND configure -DCMAKE_CXX_COMPILER_LAUNCHER=${SCARA_CXX_COMPILER_LAUNCHER})
-  endif()
-  run(${dir}/configure.log ${configure})
-  file(STRINGS ${dir}/build/CMakeCache.txt found REGEX "^scara_fadsc_DIR:")
-  if(NOT found STREQUAL "scara_fadsc_DIR:PATH=${package_dir}")
-    fail("the example found the package elsewhere: '${found}', expected ${package_dir}")
-  endif()
-  run(${dir}/build.log ${CMAKE_COMMAND} --build ${dir}/build)
-  file(READ ${dir}/build/compile_commands.json commands)
-  string(REGEX MATCHALL "(-I|-isystem )[^ \"]+" include_flags "${commands}")
-  foreach(flag IN LISTS include_flags)
-    string(REGEX REPLACE "^(-I|-isystem )" "" include_dir "${flag}")
-    string(FIND "${include_dir}/" "${SCARA_SOURCE_DIR}/" in_source)
-    string(FIND "${include_dir}/" "${prefix}/" in_prefix)
-    if(in_source EQUAL 0 AND NOT in_prefix EQUAL 0)
-      fail("the example compiles with ${flag}, a folder of the repository, not of the prefix")
-    endif()
-  endforeach()
+  build_out_of_tree(${SCARA_SOURCE_DIR}/examples/pd_gravity_law ${dir} "the example")
   set(plugin ${dir}/build/libpd_gravity.so)
   if(NOT EXISTS ${plugin})
     fail("the example's build wrote no ${plugin}")
