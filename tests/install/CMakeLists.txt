@@ -6,7 +6,8 @@
 #   Install.LaunchInproc    <prefix>/share/scara_fadsc/deploy/launch --inproc, no --build-dir
 #   Install.LaunchLockstep  the same launcher, multi-process over Fast DDS in lockstep, DDS domain 130
 #   Install.PluginExample   examples/pd_gravity_law built against the prefix with CMAKE_PREFIX_PATH
-#                           alone, run by the installed launcher in-process and in lockstep (domain 197)
+#                           alone, run by the installed launcher in-process and in lockstep (domain 197),
+#                           swapped FADSC -> pd_gravity -> FADSC in realtime within the bumpless bound
 # It installs what the build has built, so it runs after a full `cmake --build build`.
 set(SCARA_INSTALL_TEST_ARGS
     -DSCARA_SOURCE_DIR=${PROJECT_SOURCE_DIR}
@@ -39,6 +40,9 @@ foreach(entry IN LISTS steps)
                                         -P ${SCARA_INSTALL_TEST_SCRIPT})
   set_tests_properties(Install.${name} PROPERTIES LABELS install TIMEOUT 300
                                                   FIXTURES_REQUIRED scara_installed_prefix)
+  if(name STREQUAL "PluginExample")
+    set_tests_properties(Install.${name} PROPERTIES RUN_SERIAL TRUE)  # a realtime loop: the machine to itself
+  endif()
 endforeach()
 
 # deploy/install-deps: --help/--list/--check install nothing, apt only for what is missing

@@ -197,7 +197,8 @@ elseif(SCARA_STEP STREQUAL "launch-lockstep")
 elseif(SCARA_STEP STREQUAL "plugin-example")
   # examples/pd_gravity_law, copied out of the tree and built against the prefix with
   # CMAKE_PREFIX_PATH alone; its law run by the installed launcher in-process and in lockstep,
-  # alone and swapped FADSC -> pd_gravity -> FADSC, equal to the last bit (docs/control-laws.md).
+  # alone and swapped FADSC -> pd_gravity -> FADSC, equal to the last bit, and swapped so in
+  # realtime within the bumpless bound (docs/control-laws.md).
   set(dir ${SCARA_WORK_DIR}/plugin-example)
   file(REMOVE_RECURSE ${dir})
   file(MAKE_DIRECTORY ${dir})
@@ -228,6 +229,21 @@ elseif(SCARA_STEP STREQUAL "plugin-example")
                          "the example's law (${case}) in-process and in lockstep over DDS")
     endif()
   endforeach()
+  if(SCARA_WITH_DDS)
+    # Realtime: the same swaps (joins at 1 s and 3.5 s, each takes over 1000 periods later) within
+    # the bumpless bound (tests/install/expect_bumpless.py, the rule of tests/dds/bumpless_checks.hpp).
+    run(${dir}/swaps-realtime.log ${launcher} --clock realtime --law-plugin ${plugin} --controller fadsc
+        --swap-at 1:pd_gravity --swap-at 3.5:fadsc --duration 6 --domain 197 --out ${dir}/swaps-realtime)
+    read_report(${dir}/swaps-realtime/report.json realtime)
+    string(JSON realtime_events LENGTH "${realtime}" arbitration events)
+    if(NOT realtime_events EQUAL 2)
+      fail("the realtime swap run has ${realtime_events} events, expected 2")
+    endif()
+    run(${dir}/bumpless.log python3 ${SCARA_SOURCE_DIR}/tests/install/expect_bumpless.py ${dir}/swaps-realtime
+        ${prefix}/${SCARA_INSTALL_BINDIR}/scara_inproc ${data}/deploy/scenarios ${plugin} 6 fadsc pd_gravity)
+    file(READ ${dir}/bumpless.log bumpless)
+    message(STATUS "the realtime swaps FADSC -> pd_gravity -> FADSC:\n${bumpless}")
+  endif()
   read_report(${dir}/swaps-inproc/report.json swapped)
   string(JSON events LENGTH "${swapped}" arbitration events)
   string(JSON first_to GET "${swapped}" arbitration events 0 to_kind)

@@ -1,7 +1,7 @@
 // Control-law plugins (docs/control-laws.md): a law built as a MODULE library is listed, configured,
 // run, swapped and failed over like DSC and FADSC, in-process, in lockstep (equal to the last bit)
 // and in realtime (bumpless, beside stress-ng too); a broken or misbehaving plugin is refused by
-// name before the run or counted during it while the loop goes on. Domains 188 and 190..196.
+// name before the run or counted during it while the loop goes on. Domains 164, 188 and 190..196.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -182,16 +182,20 @@ TEST_F(LawPlugin, NonFiniteAndAbsurdAnswersAreCountedRejectionsAndTheStandbyTake
   }
 }
 
-// deploy/sweep loads the plugin into every run's scara_inproc: a plugin law is a sweep's controller.
-TEST_F(LawPlugin, DeploySweepRunsAPluginLawBesideABuiltInOne) {
+// deploy/sweep loads the plugin into every run's scara_inproc: a plugin law is a sweep's controller,
+// and its own parameter a grid key (the command).
+TEST_F(LawPlugin, DeploySweepGridsAPluginLawsParameter) {
   const std::string dir = fresh_dir("plugin/sweep");
   const std::string log = dir + "/sweep.log";
   ASSERT_EQ(run_to_end({"python3", kSource + "/deploy/sweep", "--build-dir", kBuild, "--law-plugin", kPdGravity,
-                        "--controller", "pd_gravity", "--controller", "fadsc", "--duration", "1", "--no-plots",
-                        "--jobs", "2", "--out", dir + "/out"}, log), 0) << read_file(log);
+                        "--controller", "pd_gravity", "--grid", "controllers.pd_gravity.shaft_and_tool_mass=5.5,6,6.5",
+                        "--duration", "1", "--no-plots", "--jobs", "2", "--out", dir + "/out"}, log), 0) << read_file(log);
   const std::string runs = read_file(dir + "/out/runs.csv");
-  EXPECT_TRUE(contains(runs, ",pd_gravity,1,False,") && contains(runs, ",fadsc,1,False,")) << runs;
-  ASSERT_EQ(run_to_end(inproc(dir + "/alone", "1", {"--law-plugin", kPdGravity, "--controller", "pd_gravity"}),
+  std::size_t rows = 0;
+  for (std::size_t at = runs.find(",pd_gravity,1,False,"); at != std::string::npos; at = runs.find(",pd_gravity,1,False,", at + 1)) ++rows;
+  EXPECT_EQ(rows, 3U) << runs;
+  ASSERT_EQ(run_to_end(inproc(dir + "/alone", "1", {"--law-plugin", kPdGravity, "--controller", "pd_gravity", "--set",
+                                                   "controllers.pd_gravity.shaft_and_tool_mass=6"}),
                        dir + "/alone.log"), 0);
   const double mape = read_json(dir + "/alone/report.json")["joints"][0]["mape"].get<double>();
   char text[64];
@@ -265,6 +269,22 @@ TEST_F(LawPlugin, FadscToPdGravityAndBackInLockstepEqualsInProcessAndIsBumpless)
     EXPECT_EQ(events[1]["to_kind"], "fadsc") << events[1].dump(1);
     for (const auto& e : events) expect_bumpless(e, std::string(mode) + " swap at period " + e["period"].dump());
   }
+}
+
+// The command, as written (with the test's build, domain and folder): exactly one swap.
+TEST_F(LawPlugin, ALockstepLaunchWithAScriptedSwapToThePluginLawSwapsOnce) {
+  const std::string dir = fresh_dir("plugin/launch_swap");
+  Child run({"python3", kSource + "/deploy/launch", "--build-dir", kBuild, "--domain", "164", "--out", dir + "/run",
+             "--clock", "lockstep", "--law-plugin", kPdGravity, "--controller", "fadsc", "--swap-at", "1:pd_gravity"},
+            dir + "/launch.log");
+  ASSERT_EQ(run.wait(240), 0) << read_file(dir + "/launch.log");
+  const nlohmann::json r = read_json(dir + "/run/report.json");
+  const nlohmann::json& events = r["arbitration"]["events"];
+  ASSERT_EQ(events.size(), 1U) << events.dump(1);
+  EXPECT_EQ(events[0]["kind"], "swap");
+  EXPECT_EQ(events[0]["to_kind"], "pd_gravity");
+  EXPECT_EQ(events[0]["period"], 2000) << "joins at 1 s, takes over after --settle 1000 periods";
+  expect_bumpless(events[0], "lockstep swap to pd_gravity");
 }
 
 // Realtime, as a user would: FADSC runs, `deploy/swap --to pd_gravity` starts the plugin law (the
