@@ -25,8 +25,9 @@ class PdGravityLaw final : public scara::TrackingController {
   // Every key is optional. The defaults are bounded by the sampled loop, not by the joints' own
   // inertia: joints 1 and 2 are coupled (M12 ~ 0.9 kg m^2 at q2 = 0), so with the other joint free
   // each sees only M11 - M12^2/M22 ~ 0.21 and M22 - M12^2/M11 ~ 0.05 kg m^2, and K_d T / M_eff must
-  // stay well below 2 at T = 1 ms. Joint 4 (0.00135 kg m^2 against 100 N m of static friction)
-  // needs a stiff loop to break away at all: K_d,4 T / M44 = 1.1, close to the sampled limit.
+  // stay well below 2 at T = 1 ms. Joint 4 has 100 N m of static friction to break away from; its
+  // inertia is 0.051 kg m^2 in the default scenario (a 0.05 drive inertia, docs/scenarios.md) and
+  // 0.00135 in the literal `paper` one, where K_d,4 T / M44 = 1.1 is still inside the sampled limit.
   explicit PdGravityLaw(const LawParameters& p) {
     p.expect_keys({"kp", "kd", "shaft_and_tool_mass", "tracking_time_constant"});
     kp_ = p.has("kp") ? p.joints("kp", LawParameters::positive, "must be finite and > 0 [N m/rad or N/m]")
