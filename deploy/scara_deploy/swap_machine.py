@@ -183,12 +183,26 @@ class SwapMachine:
         # Normally a swap event; a failover if the old active fell silent first. The old process
         # is stopped once the plant has recorded the event and the blend from its answers to the
         # new one's (loop.swap.blend_periods) is over.
-        event = None
-        if live.get("active_controller") == swap["to_id"]:
-            event = next((e for e in reversed(live.get("events", []))
-                          if e.get("to") == swap["to_id"] and e.get("period", -1) >= swap["started_period"]), None)
+        # The event is looked up whatever the active is now: the plant may have failed over away
+        # from the new active before this step saw it active (a host stall of F periods right after
+        # the switch; live_plant.json is sampled, not a stream). The swap happened all the same.
+        events = live.get("events", [])
+        event = next((e for e in reversed(events)
+                      if e.get("to") == swap["to_id"] and e.get("period", -1) >= swap["started_period"]), None)
         keep_old = swap.get("keep_old", False)
-        if event is not None and (keep_old or live.get("periods", 0) >= event["period"] + event.get("blend_periods", 0)):
+        lost = None if event is None else next(
+            (e for e in events if e.get("from") == swap["to_id"] and e.get("period", -1) > event["period"]), None)
+        if lost is not None:
+            # Done, then lost again: the controller that took over keeps running whatever the swap
+            # asked (the old one may be the active again), and the report says what happened.
+            swap.update(by=event.get("kind"), result="done", period=event.get("period"), lost_by=lost.get("kind"),
+                        lost_at_period=lost.get("period"), lost_to_id=lost.get("to"))
+            return [Say(f"deploy/launch: swap done: id {swap['from_id']} ({swap['from_kind']}) -> id {swap['to_id']} "
+                        f"({swap['to']}) by {event.get('kind')} at period {event.get('period')}; then id {swap['to_id']} "
+                        f"lost control by {lost.get('kind')} at period {lost.get('period')} to id {lost.get('to')}, so "
+                        f"every controller keeps running"), WritePids()]
+        if event is not None and (keep_old or (live.get("active_controller") == swap["to_id"] and
+                                               live.get("periods", 0) >= event["period"] + event.get("blend_periods", 0))):
             actions = []
             if not keep_old:
                 actions += [StopController(c.name) for c in controllers if c.id == swap["from_id"] and c.running]

@@ -37,34 +37,39 @@ std::unique_ptr<Child> hog(const std::string& dir) {
 
 // Realtime, 25 s, FADSC active and a DSC standby, 8 deploy/swap --to-id requests alternating
 // between them, one every 2.8 s of the plant's periods (so that each switch has its 1000 periods
-// before and, but for the last, its 1600 after).
+// before and, but for the last, its 1600 after). Each request goes to the controller that is not
+// active at that moment: on this shared machine a host stall of F = 5 periods right after a switch
+// makes the plant fail over back to the old active (a fresh-clone CI saw it 103 periods after a
+// swap). That failover is the arbiter doing its job; it is an event like the swaps, and it too
+// must be bumpless.
 void alternating_swaps(const std::string& name, int domain, bool beside_stress) {
   const std::string dir = fresh_dir(name);
   std::unique_ptr<Child> stress = beside_stress ? hog(dir) : nullptr;
   Child run(launch(dir + "/run", domain, "realtime", "25", {"--controller", "fadsc", "--standby", "dsc"}),
             dir + "/launch.log");
-  int to = 2;
   for (int n = 0; n < 8; ++n) {
     ASSERT_TRUE(wait_for_periods(dir + "/run", 1500 + 2800 * n, 90, run)) << read_file(dir + "/launch.log");
+    const int to = live_plant(dir + "/run").value("active_controller", 1) == 2 ? 1 : 2;
     Child swap({"python3", kSource + "/deploy/swap", "--out", dir + "/run", "--to-id", std::to_string(to)},
                dir + "/swap-" + std::to_string(n) + ".log");
     ASSERT_EQ(swap.wait(60), 0) << read_file(dir + "/swap-" + std::to_string(n) + ".log");
-    to = to == 2 ? 1 : 2;
   }
   ASSERT_EQ(run.wait(120), 0) << read_file(dir + "/launch.log");
   stress.reset();
   const nlohmann::json report = read_json(dir + "/run/report.json");
   EXPECT_EQ(report["periods"], 25000);
   const nlohmann::json& events = report["arbitration"]["events"];
-  ASSERT_EQ(events.size(), 8U) << report["arbitration"].dump(1);
+  const auto swaps = std::count_if(events.begin(), events.end(), [](const nlohmann::json& e) { return e["kind"] == "swap"; });
+  EXPECT_EQ(swaps, 8) << report["arbitration"].dump(1);
   const double joint4_own = std::max({joint4_outside_switches(trace_torques(dir + "/run/trace.csv"), events),
                                       joint4_alone(dir, "fadsc", "25"), joint4_alone(dir, "dsc", "25")});
   for (const auto& e : events) {
-    EXPECT_EQ(e["kind"], "swap");
-    expect_bumpless(e, "swap at period " + e["period"].dump(), joint4_own);
+    EXPECT_TRUE(e["kind"] == "swap" || e["kind"] == "failover") << e.dump(1);
+    expect_bumpless(e, e["kind"].get<std::string>() + " at period " + e["period"].dump(), joint4_own);
   }
-  std::printf("[ bumpless ] %s: misses %s, slew-limited periods %s\n", name.c_str(),
-              report["deadline_misses"].dump().c_str(), report["arbitration"]["slew_limited_periods"].dump().c_str());
+  std::printf("[ bumpless ] %s: misses %s, slew-limited periods %s, failovers (host stalls) %zu\n", name.c_str(),
+              report["deadline_misses"].dump().c_str(), report["arbitration"]["slew_limited_periods"].dump().c_str(),
+              events.size() - static_cast<std::size_t>(swaps));
 }
 
 TEST(Bumpless, RealtimeSwapsBetweenRunningControllersNeverJoltTheArm) { alternating_swaps("bumpless/swaps", 131, false); }

@@ -97,7 +97,7 @@ TEST(Swap, ToIdMakesARunningStandbyActiveAndListShowsEveryControllersState) {
             std::string::npos) << wrong_id.output;
   const Command wrong_kind = swap_command(dir, "wrong-kind", {"--to", "pid"});
   EXPECT_EQ(wrong_kind.code, 2) << wrong_kind.output;
-  EXPECT_NE(wrong_kind.output.find("invalid choice: 'pid' (choose from 'dsc', 'fadsc', 'ctc')"), std::string::npos)
+  EXPECT_NE(wrong_kind.output.find("--to pid: not a registered control law (known: dsc, fadsc, ctc;"), std::string::npos)
       << wrong_kind.output;
   const Command already = swap_command(dir, "already", {"--to-id", "1"});
   EXPECT_EQ(already.code, 2) << already.output;

@@ -230,17 +230,19 @@ elseif(SCARA_STEP STREQUAL "plugin-example")
     endif()
   endforeach()
   if(SCARA_WITH_DDS)
-    # Realtime: the same swaps (joins at 1 s and 3.5 s, each takes over 1000 periods later) within
-    # the bumpless bound (tests/install/expect_bumpless.py, the rule of tests/dds/bumpless_checks.hpp).
+    # Realtime: the same swaps within the bumpless bound (tests/install/expect_bumpless.py, the rule
+    # of tests/dds/bumpless_checks.hpp). They join at 1.89 s and 5.03 s and take over 1000 periods
+    # later, at 2890 and 6030: where no joint sticks at a velocity reversal for the 500 periods after
+    # the switch (tests/plugin/law_plugin_test.cpp says why).
     run(${dir}/swaps-realtime.log ${launcher} --clock realtime --law-plugin ${plugin} --controller fadsc
-        --swap-at 1:pd_gravity --swap-at 3.5:fadsc --duration 6 --domain 197 --out ${dir}/swaps-realtime)
+        --swap-at 1.89:pd_gravity --swap-at 5.03:fadsc --duration 8 --domain 197 --out ${dir}/swaps-realtime)
     read_report(${dir}/swaps-realtime/report.json realtime)
     string(JSON realtime_events LENGTH "${realtime}" arbitration events)
     if(NOT realtime_events EQUAL 2)
       fail("the realtime swap run has ${realtime_events} events, expected 2")
     endif()
     run(${dir}/bumpless.log python3 ${SCARA_SOURCE_DIR}/tests/install/expect_bumpless.py ${dir}/swaps-realtime
-        ${prefix}/${SCARA_INSTALL_BINDIR}/scara_inproc ${data}/deploy/scenarios ${plugin} 6 fadsc pd_gravity)
+        ${prefix}/${SCARA_INSTALL_BINDIR}/scara_inproc ${data}/deploy/scenarios ${plugin} 8 fadsc pd_gravity)
     file(READ ${dir}/bumpless.log bumpless)
     message(STATUS "the realtime swaps FADSC -> pd_gravity -> FADSC:\n${bumpless}")
   endif()

@@ -114,6 +114,21 @@ class ASwapToANewController(unittest.TestCase):
         actions = self.m.step(2.0, live(801, 2, [event]), running)
         self.assertEqual(of(actions, sm.Reply)[0].summary["by"], "failover")
 
+    def test_a_switch_the_plant_made_and_then_lost_by_failover_is_done_and_stops_nothing(self):
+        # live_plant.json is sampled: the new active may lose control (a host stall of F periods)
+        # before any step sees it active. The swap happened; nobody is stopped.
+        self.m.step(1.0, live(2213, 1), self.running)
+        running = self.running + [view("controller-2-1", 2, "dsc")]
+        events = [{"kind": "swap", "period": 2236, "to": 2, "from": 1, "blend_periods": 500},
+                  {"kind": "failover", "period": 2339, "to": 1, "from": 2, "blend_periods": 0}]
+        actions = self.m.step(2.0, live(2400, 1, events), running)
+        self.assertFalse(of(actions, sm.StopController), "the old one is the active again")
+        summary = of(actions, sm.Reply)[0].summary
+        self.assertEqual((summary["result"], summary["period"], summary["lost_by"], summary["lost_at_period"],
+                          summary["lost_to_id"]), ("done", 2236, "failover", 2339, 1))
+        self.assertIn("then id 2 lost control by failover at period 2339 to id 1", of(actions, sm.Say)[0].text)
+        self.assertFalse(of(actions, sm.Say)[0].error)
+
     def test_the_new_controller_ending_fails_the_swap(self):
         self.m.step(1.0, live(500, 1), self.running)
         actions = self.m.step(2.0, live(600, 1), self.running + [view("controller-2-1", 2, "dsc", exit_code=-9)])
@@ -162,6 +177,17 @@ class ASwitchToARunningController(unittest.TestCase):
         self.assertFalse(of(actions, sm.StopController), "the old active stays a standby")
         summary = of(actions, sm.Reply)[0].summary
         self.assertEqual((summary["result"], summary["keep_old"], summary["to"]), ("done", True, "dsc"))
+
+    def test_a_switch_lost_again_before_a_step_saw_it_is_done(self):
+        # The fresh-clone CI of 94f5cf3..: id 2 took over at 2236 and failed back at 2339 (5 periods
+        # unanswered on a stalled host); the launcher used to wait for id 2 to be active and reported
+        # "not completed: the run ended first".
+        self.m.receive("req", '{"to_id": 2}', "done.json")
+        self.m.step(1.0, live(2213, 1), self.running)
+        events = [{"kind": "swap", "period": 2236, "to": 2, "from": 1, "blend_periods": 500},
+                  {"kind": "failover", "period": 2339, "to": 1, "from": 2, "blend_periods": 0}]
+        summary = of(self.m.step(2.0, live(2400, 1, events), self.running), sm.Reply)[0].summary
+        self.assertEqual((summary["result"], summary["lost_at_period"]), ("done", 2339))
 
     def test_an_id_that_is_not_running_or_already_active_fails(self):
         self.m.receive("a", '{"to_id": 7}', "a.done")

@@ -1,7 +1,7 @@
 // Control-law plugins (docs/control-laws.md): a law built as a MODULE library is listed, configured,
 // run, swapped and failed over like DSC and FADSC, in-process, in lockstep (equal to the last bit)
 // and in realtime (bumpless, beside stress-ng too); a broken or misbehaving plugin is refused by
-// name before the run or counted during it while the loop goes on. Domains 164, 188 and 190..196.
+// name before the run or counted during it while the loop goes on. Domains 163, 164, 188 and 190..196.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -287,8 +287,16 @@ TEST_F(LawPlugin, ALockstepLaunchWithAScriptedSwapToThePluginLawSwapsOnce) {
   expect_bumpless(events[0], "lockstep swap to pd_gravity");
 }
 
-// Realtime, as a user would: FADSC runs, `deploy/swap --to pd_gravity` starts the plugin law (the
-// deployment's plugins travel through pids.json), then `deploy/swap --to fadsc` goes back.
+// The trajectory's velocity reversals (periods 2094, 2744, 3539, ... 5885, 6681: every joint
+// reverses together). A joint that reverses stops against its static friction, and the laws' answer
+// to that stick-slip event is a torque step of its own, which pd_gravity makes up to 2.65 N m a
+// period on joint 2 (a fresh-clone CI: a switch at 2000, joint 2 stuck at 2017, ratio 1.14) against
+// 1.5 for either law alone. Joint 2 stays stuck from about 90 periods before a reversal to 270
+// after it (e.g. 2018..2288 around 2094). The realtime switches are therefore scripted (the plant
+// switches at an exact period, deploy/swap at one the launcher's polling sets) and placed where no
+// joint sticks for the 500 periods after them, at 2890 (free 2855..3453) and 6030 (free
+// 5992..6589), so that the ratio measures the switch (docs/control-laws.md "Testing and
+// hot-swapping a law"); joint 4 keeps the Bumpless allowance.
 void realtime_swaps(const std::string& name, int domain, bool beside_stress) {
   const std::string dir = fresh_dir(name);
   std::unique_ptr<Child> stress;
@@ -296,33 +304,61 @@ void realtime_swaps(const std::string& name, int domain, bool beside_stress) {
     stress = std::make_unique<Child>(std::vector<std::string>{"stress-ng", "--cpu", "2", "--timeout", "120s", "--quiet"},
                                      dir + "/stress-ng.log", false);
   }
-  Child run(launch(dir + "/run", domain, "realtime", "10", {"--law-plugin", kPdGravity, "--controller", "fadsc"}),
+  Child run(launch(dir + "/run", domain, "realtime", "8", {"--law-plugin", kPdGravity, "--controller", "fadsc",
+                                                           "--swap-at", "1.89:pd_gravity", "--swap-at", "5.03:fadsc"}),
             dir + "/launch.log");
-  int n = 0;
-  for (const auto& [at, to] : std::vector<std::pair<std::int64_t, std::string>>{{1500, "pd_gravity"}, {5500, "fadsc"}}) {
-    ASSERT_TRUE(wait_for_periods(dir + "/run", at, 90, run)) << read_file(dir + "/launch.log");
-    const std::string log = dir + "/swap-" + std::to_string(n++) + ".log";
-    Child swap({"python3", kSource + "/deploy/swap", "--out", dir + "/run", "--to", to}, log);
-    ASSERT_EQ(swap.wait(60), 0) << read_file(log);
-  }
   ASSERT_EQ(run.wait(120), 0) << read_file(dir + "/launch.log");
   stress.reset();
   const nlohmann::json report = read_json(dir + "/run/report.json");
-  EXPECT_EQ(report["periods"], 10000);
+  EXPECT_EQ(report["periods"], 8000);
   const nlohmann::json& events = report["arbitration"]["events"];
-  ASSERT_EQ(events.size(), 2U) << report["arbitration"].dump(1);
-  EXPECT_EQ(events[0]["to_kind"], "pd_gravity");
-  EXPECT_EQ(events[1]["to_kind"], "fadsc");
   ::setenv("SCARA_LAW_PLUGINS", kPdGravity.c_str(), 1);  // joint4_alone runs scara_inproc --controller pd_gravity
   const double joint4_own = std::max({joint4_outside_switches(trace_torques(dir + "/run/trace.csv"), events),
-                                      joint4_alone(dir, "fadsc", "10"), joint4_alone(dir, "pd_gravity", "10")});
-  for (const auto& e : events) expect_bumpless(e, name + " swap at period " + e["period"].dump(), joint4_own);
-  std::printf("[ plugin ] %s: misses %s\n", name.c_str(), report["deadline_misses"].dump().c_str());
+                                      joint4_alone(dir, "fadsc", "8"), joint4_alone(dir, "pd_gravity", "8")});
+  std::vector<std::int64_t> swaps;
+  for (const auto& e : events) {
+    // A failover back (a host stall of F periods on the new active's CPU) is an event like a swap.
+    if (e["kind"] == "swap") {
+      swaps.push_back(e["period"].get<std::int64_t>());
+      EXPECT_EQ(e["to_kind"], swaps.size() == 1 ? "pd_gravity" : "fadsc") << e.dump(1);
+    }
+    expect_bumpless(e, name + " " + e["kind"].get<std::string>() + " at period " + e["period"].dump(), joint4_own);
+  }
+  EXPECT_EQ(swaps, (std::vector<std::int64_t>{2890, 6030})) << report["arbitration"].dump(1);
+  std::printf("[ plugin ] %s: misses %s, events %zu\n", name.c_str(), report["deadline_misses"].dump().c_str(),
+              events.size());
 }
 
 TEST_F(LawPlugin, RealtimeSwapsFadscToPdGravityAndBackAreBumpless) { realtime_swaps("plugin/swap_realtime", 194, false); }
 
 TEST_F(LawPlugin, RealtimeSwapsBesideStressNgAreBumpless) { realtime_swaps("plugin/swap_realtime_stress", 195, true); }
+
+// deploy/swap --to KIND with a plugin law, as a user would, in realtime: the launcher starts a
+// pd_gravity process (the deployment's plugins travel through pids.json), it settles and takes
+// over, the old process is stopped; then --to fadsc brings a new FADSC. The bound of a switch at a
+// period the launcher's polling sets is the scripted tests' business (a velocity reversal may fall
+// into its window, above). Not in lockstep: there the stopped old process costs one 5 s watchdog
+// expiry (docs/control-laws.md).
+TEST_F(LawPlugin, DeploySwapToThePluginLawStartsItAndSwaps) {
+  const std::string dir = fresh_dir("plugin/swap_to_kind");
+  Child run(launch(dir + "/run", 163, "realtime", "8", {"--law-plugin", kPdGravity, "--controller", "fadsc"}),
+            dir + "/launch.log");
+  int n = 0;
+  for (const auto& [at, to] : std::vector<std::pair<std::int64_t, std::string>>{{500, "pd_gravity"}, {4500, "fadsc"}}) {
+    ASSERT_TRUE(wait_for_periods(dir + "/run", at, 90, run)) << read_file(dir + "/launch.log");
+    const std::string log = dir + "/swap-" + std::to_string(n++) + ".log";
+    Child swap({"python3", kSource + "/deploy/swap", "--out", dir + "/run", "--to", to}, log);
+    ASSERT_EQ(swap.wait(90), 0) << read_file(log);
+    EXPECT_TRUE(contains(read_file(log), "(" + to + ") at period")) << read_file(log);
+  }
+  ASSERT_EQ(run.wait(120), 0) << read_file(dir + "/launch.log");
+  const nlohmann::json report = read_json(dir + "/run/report.json");
+  const nlohmann::json& events = report["arbitration"]["events"];
+  ASSERT_EQ(events.size(), 2U) << report["arbitration"].dump(1);
+  EXPECT_EQ(events[0]["to_kind"], "pd_gravity");
+  EXPECT_EQ(events[1]["to_kind"], "fadsc");
+  EXPECT_EQ(report["arbitration"]["active_kind_final"], "fadsc");
+}
 
 // Realtime: from t = 2 s the active plugin law blocks 50 ms in every update. The plant's periods go
 // on without it: the FADSC standby serves and takes over, the run ends complete, not stopped.
