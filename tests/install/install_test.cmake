@@ -35,15 +35,20 @@ function(read_report path out_var)
   set(${out_var} "${json}" PARENT_SCOPE)
 endfunction()
 
-# expect_same_joints(A B WHAT): the per-joint MAPE, IAE and IAE/T of two report.json are equal
+# expect_same_joints(A B WHAT [PERIODS]): the per-joint MAPE, IAE and IAE/T of two report.json of
+# PERIODS periods each (default 1000) are equal
 # (the same cores on the same input compute the same numbers to the last bit).
 function(expect_same_joints path_a path_b what)
   read_report(${path_a} a)
   read_report(${path_b} b)
   string(JSON periods_a GET "${a}" periods)
   string(JSON periods_b GET "${b}" periods)
-  if(NOT periods_a EQUAL 1000 OR NOT periods_b EQUAL 1000)
-    fail("${what}: periods ${periods_a} (${path_a}) and ${periods_b} (${path_b}), expected 1000 each")
+  set(expected 1000)
+  if(ARGC GREATER 3)
+    set(expected ${ARGV3})
+  endif()
+  if(NOT periods_a EQUAL expected OR NOT periods_b EQUAL expected)
+    fail("${what}: periods ${periods_a} (${path_a}) and ${periods_b} (${path_b}), expected ${expected} each")
   endif()
   foreach(joint RANGE 3)
     foreach(field mape iae iae_mean)
@@ -213,38 +218,46 @@ elseif(SCARA_STEP STREQUAL "plugin-example")
   if(at EQUAL -1)
     fail("the installed scara_inproc does not list the example's law:\n${listed}")
   endif()
-  set(swaps --controller fadsc --swap-at 0.2:pd_gravity --swap-at 0.6:fadsc --settle 200)
+  # The swaps join at 1.89 s and 5.03 s and take over 1000 periods later, at 2890 and 6030: where no
+  # joint sticks at a velocity reversal for the 500 periods after the switch, so that the bumpless
+  # bound (tests/install/expect_bumpless.py, the rule of tests/dds/bumpless_checks.hpp) measures
+  # the switch (tests/plugin/law_plugin_test.cpp says why).
+  set(swaps --controller fadsc --swap-at 1.89:pd_gravity --swap-at 5.03:fadsc)
+  set(bumpless python3 ${SCARA_SOURCE_DIR}/tests/install/expect_bumpless.py)
+  set(bumpless_laws ${prefix}/${SCARA_INSTALL_BINDIR}/scara_inproc ${data}/deploy/scenarios ${plugin} 8 fadsc pd_gravity)
   foreach(case alone swaps)
     if(case STREQUAL "alone")
       set(options --controller pd_gravity)
+      set(duration 1)
     else()
       set(options ${swaps})
+      set(duration 8)
     endif()
-    run(${dir}/${case}-inproc.log ${launcher} --inproc --law-plugin ${plugin} ${options} --duration 1
+    run(${dir}/${case}-inproc.log ${launcher} --inproc --law-plugin ${plugin} ${options} --duration ${duration}
         --out ${dir}/${case}-inproc)
     if(SCARA_WITH_DDS)
-      run(${dir}/${case}-lockstep.log ${launcher} --clock lockstep --law-plugin ${plugin} ${options} --duration 1
-          --domain 197 --out ${dir}/${case}-lockstep)
+      run(${dir}/${case}-lockstep.log ${launcher} --clock lockstep --law-plugin ${plugin} ${options}
+          --duration ${duration} --domain 197 --out ${dir}/${case}-lockstep)
+      math(EXPR periods "${duration} * 1000")
       expect_same_joints(${dir}/${case}-inproc/report.json ${dir}/${case}-lockstep/report.json
-                         "the example's law (${case}) in-process and in lockstep over DDS")
+                         "the example's law (${case}) in-process and in lockstep over DDS" ${periods})
     endif()
   endforeach()
+  run(${dir}/bumpless-inproc.log ${bumpless} ${dir}/swaps-inproc ${bumpless_laws})
   if(SCARA_WITH_DDS)
-    # Realtime: the same swaps within the bumpless bound (tests/install/expect_bumpless.py, the rule
-    # of tests/dds/bumpless_checks.hpp). They join at 1.89 s and 5.03 s and take over 1000 periods
-    # later, at 2890 and 6030: where no joint sticks at a velocity reversal for the 500 periods after
-    # the switch (tests/plugin/law_plugin_test.cpp says why).
-    run(${dir}/swaps-realtime.log ${launcher} --clock realtime --law-plugin ${plugin} --controller fadsc
-        --swap-at 1.89:pd_gravity --swap-at 5.03:fadsc --duration 8 --domain 197 --out ${dir}/swaps-realtime)
+    run(${dir}/swaps-realtime.log ${launcher} --clock realtime --law-plugin ${plugin} ${swaps} --duration 8
+        --domain 197 --out ${dir}/swaps-realtime)
     read_report(${dir}/swaps-realtime/report.json realtime)
     string(JSON realtime_events LENGTH "${realtime}" arbitration events)
     if(NOT realtime_events EQUAL 2)
       fail("the realtime swap run has ${realtime_events} events, expected 2")
     endif()
-    run(${dir}/bumpless.log python3 ${SCARA_SOURCE_DIR}/tests/install/expect_bumpless.py ${dir}/swaps-realtime
-        ${prefix}/${SCARA_INSTALL_BINDIR}/scara_inproc ${data}/deploy/scenarios ${plugin} 8 fadsc pd_gravity)
-    file(READ ${dir}/bumpless.log bumpless)
-    message(STATUS "the realtime swaps FADSC -> pd_gravity -> FADSC:\n${bumpless}")
+    run(${dir}/bumpless-lockstep.log ${bumpless} ${dir}/swaps-lockstep ${bumpless_laws})
+    run(${dir}/bumpless-realtime.log ${bumpless} ${dir}/swaps-realtime ${bumpless_laws})
+    foreach(mode lockstep realtime)
+      file(READ ${dir}/bumpless-${mode}.log bumpless_text)
+      message(STATUS "the swaps FADSC -> pd_gravity -> FADSC, ${mode}:\n${bumpless_text}")
+    endforeach()
   endif()
   read_report(${dir}/swaps-inproc/report.json swapped)
   string(JSON events LENGTH "${swapped}" arbitration events)
