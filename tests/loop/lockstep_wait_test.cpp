@@ -89,6 +89,24 @@ TEST(LockstepWait, TheWatchdogMarksTheSilentDeadUntilTheyAreHeardFrom) {
   EXPECT_FALSE(wait.complete(arbiter, none));
 }
 
+TEST(LockstepWait, AControllerThatLeftIsNotWaitedForUntilItsIdAnswersAgain) {
+  // deploy/swap --to KIND stops the old process after the blend: its writer unmatches, and the
+  // plant must not hold the next period for the 5 s watchdog.
+  Arbiter arbiter(params());
+  LockstepWait wait(params(), {1, 2});
+  const FaultSchedule none;
+  arbiter.open_period(0, 0);
+  arbiter.offer({2, 0, JointVector::Zero(), 0});
+  EXPECT_FALSE(wait.complete(arbiter, none)) << "1 is launched and expected";
+  wait.left(1);
+  EXPECT_TRUE(wait.dead(1));
+  EXPECT_TRUE(wait.complete(arbiter, none)) << "1 left: not waited for";
+  wait.left(7);  // an id the arbiter does not accept: ignored
+  EXPECT_FALSE(wait.dead(2));
+  wait.heard_from(1);  // a new process answering for id 1
+  EXPECT_FALSE(wait.complete(arbiter, none));
+}
+
 TEST(LockstepWait, ANonFiniteAnswerOutsideANanPeriodAnswersNothing) {
   // A rogue writer may carry any accepted id: its nan must not close a period (DdsLoop.BadCommands...).
   Arbiter arbiter(params());

@@ -1,7 +1,7 @@
 // Control-law plugins (docs/control-laws.md): a law built as a MODULE library is listed, configured,
 // run, swapped and failed over like DSC and FADSC, in-process, in lockstep (equal to the last bit)
 // and in realtime (bumpless, beside stress-ng too); a broken or misbehaving plugin is refused by
-// name before the run or counted during it while the loop goes on. Domains 163, 164, 188 and 190..196.
+// name before the run or counted during it while the loop goes on. Domains 163, 164, 168, 188 and 190..196.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -333,18 +333,23 @@ TEST_F(LawPlugin, RealtimeSwapsFadscToPdGravityAndBackAreBumpless) { realtime_sw
 
 TEST_F(LawPlugin, RealtimeSwapsBesideStressNgAreBumpless) { realtime_swaps("plugin/swap_realtime_stress", 195, true); }
 
-// deploy/swap --to KIND with a plugin law, as a user would, in realtime: the launcher starts a
-// pd_gravity process (the deployment's plugins travel through pids.json), it settles and takes
-// over, the old process is stopped; then --to fadsc brings a new FADSC. The bound of a switch at a
-// period the launcher's polling sets is the scripted tests' business (a velocity reversal may fall
-// into its window, above). Not in lockstep: there the stopped old process costs one 5 s watchdog
-// expiry (docs/control-laws.md).
-TEST_F(LawPlugin, DeploySwapToThePluginLawStartsItAndSwaps) {
-  const std::string dir = fresh_dir("plugin/swap_to_kind");
-  Child run(launch(dir + "/run", 163, "realtime", "8", {"--law-plugin", kPdGravity, "--controller", "fadsc"}),
+// deploy/swap --to KIND with a plugin law, as a user would: the launcher starts a pd_gravity
+// process (the deployment's plugins travel through pids.json), it settles and takes over, the old
+// process is stopped; then --to fadsc brings a new FADSC. In lockstep the plant stops waiting for a
+// controller whose writer left (loop::LockstepWait::left): no watchdog wait, exit 0. The bound of a
+// switch at a period the launcher's polling sets is the scripted tests' business (a velocity
+// reversal may fall into its window, above).
+// Lockstep runs several times faster than real time, so its run is longer: both swaps (a process
+// start and 1000 settling periods each) fit in it.
+void swap_to_kind(const std::string& name, int domain, const std::string& clock, int duration_s,
+                  std::int64_t second_request) {
+  const std::string dir = fresh_dir(name);
+  Child run(launch(dir + "/run", domain, clock, std::to_string(duration_s),
+                   {"--law-plugin", kPdGravity, "--controller", "fadsc"}),
             dir + "/launch.log");
   int n = 0;
-  for (const auto& [at, to] : std::vector<std::pair<std::int64_t, std::string>>{{500, "pd_gravity"}, {4500, "fadsc"}}) {
+  for (const auto& [at, to] :
+       std::vector<std::pair<std::int64_t, std::string>>{{500, "pd_gravity"}, {second_request, "fadsc"}}) {
     ASSERT_TRUE(wait_for_periods(dir + "/run", at, 90, run)) << read_file(dir + "/launch.log");
     const std::string log = dir + "/swap-" + std::to_string(n++) + ".log";
     Child swap({"python3", kSource + "/deploy/swap", "--out", dir + "/run", "--to", to}, log);
@@ -352,12 +357,22 @@ TEST_F(LawPlugin, DeploySwapToThePluginLawStartsItAndSwaps) {
     EXPECT_TRUE(contains(read_file(log), "(" + to + ") at period")) << read_file(log);
   }
   ASSERT_EQ(run.wait(120), 0) << read_file(dir + "/launch.log");
+  EXPECT_FALSE(contains(read_file(dir + "/run/plant.log"), "lockstep watchdog")) << read_file(dir + "/run/plant.log");
   const nlohmann::json report = read_json(dir + "/run/report.json");
   const nlohmann::json& events = report["arbitration"]["events"];
   ASSERT_EQ(events.size(), 2U) << report["arbitration"].dump(1);
   EXPECT_EQ(events[0]["to_kind"], "pd_gravity");
   EXPECT_EQ(events[1]["to_kind"], "fadsc");
   EXPECT_EQ(report["arbitration"]["active_kind_final"], "fadsc");
+  EXPECT_EQ(report["periods"], duration_s * 1000);
+}
+
+TEST_F(LawPlugin, DeploySwapToThePluginLawStartsItAndSwaps) {
+  swap_to_kind("plugin/swap_to_kind", 163, "realtime", 8, 4500);
+}
+
+TEST_F(LawPlugin, DeploySwapToThePluginLawInLockstepStopsTheOldProcessWithoutAWatchdogWait) {
+  swap_to_kind("plugin/swap_to_kind_lockstep", 168, "lockstep", 60, 30000);
 }
 
 // Realtime: from t = 2 s the active plugin law blocks 50 ms in every update. The plant's periods go

@@ -66,6 +66,11 @@ void LockstepWait::heard_from(std::int32_t id) noexcept {
   if (i >= 0) dead_[static_cast<std::size_t>(i)] = false;
 }
 
+void LockstepWait::left(std::int32_t id) noexcept {
+  const int i = index_of(id);
+  if (i >= 0) dead_[static_cast<std::size_t>(i)] = true;
+}
+
 bool LockstepWait::dead(std::int32_t id) const noexcept {
   const int i = index_of(id);
   return i >= 0 && dead_[static_cast<std::size_t>(i)];

@@ -120,7 +120,21 @@ void PlantNode::on_sample(const msg::PromotionRequest& request) noexcept {
 // Listener thread. Fast DDS calls one reader's listener from one thread at a time, so the ring has
 // a single producer. The rules that need no loop state are applied here (a flood of unknown ids
 // or NaNs never reaches the loop); the arbiter applies the rest when the loop drains the ring.
-void PlantNode::on_sample(const msg::TorqueCommand& command) noexcept {
+void PlantNode::on_sample(const msg::TorqueCommand& command,
+                          const eprosima::fastrtps::rtps::InstanceHandle_t& writer) noexcept {
+  if (!realtime_) {
+    // Lockstep: remember the writer of an accepted id once (its first sample), for on_writer_left.
+    const auto id = static_cast<std::int32_t>(command.controller_id());
+    if (core_.arbiter().accepts(id)) {
+      std::lock_guard<std::mutex> lock(writers_mutex_);
+      bool known = false;
+      for (const CommandWriter& w : writers_) known = known || (w.controller_id == id && w.handle == writer);
+      if (!known) {
+        writers_[writers_next_ % writers_.size()] = {writer, id};
+        ++writers_next_;
+      }
+    }
+  }
   const loop::Answer answer{static_cast<std::int32_t>(command.controller_id()), command.state_seq(),
                             torque_of(command), dds::monotonic_ns(), command.adaptive_weight_norm()};
   const loop::Verdict verdict = loop::screen(core_.arbiter().parameters(), answer);
@@ -155,6 +169,38 @@ void PlantNode::on_sample(const msg::TorqueCommand& command) noexcept {
   ring_head_.store(head + 1, std::memory_order_release);
   wake_.fetch_add(1, std::memory_order_release);
   dds::futex_wake_all(wake_);
+}
+
+// A command writer unmatched (matching thread): in lockstep, the id it answered for is not waited
+// for any more, unless another writer answers for it (a new process that took the id).
+void PlantNode::on_writer_left(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) noexcept {
+  if (realtime_) return;
+  const auto& ids = core_.arbiter().parameters().controller_ids;
+  std::uint32_t bits = 0;
+  {
+    std::lock_guard<std::mutex> lock(writers_mutex_);
+    for (CommandWriter& w : writers_) {
+      if (w.controller_id < 0 || !(w.handle == writer)) continue;
+      bool other = false;  // another live writer for the same id
+      for (const CommandWriter& o : writers_) other = other || (&o != &w && o.controller_id == w.controller_id);
+      for (std::size_t i = 0; i < ids.size(); ++i) {
+        if (ids[i] == w.controller_id && !other) bits |= 1U << i;
+      }
+      w.controller_id = -1;
+    }
+  }
+  if (bits == 0) return;
+  left_mask_.fetch_or(bits, std::memory_order_release);
+  wake_.fetch_add(1, std::memory_order_release);
+  dds::futex_wake_all(wake_);
+}
+
+void PlantNode::note_departures() noexcept {
+  const std::uint32_t bits = left_mask_.exchange(0, std::memory_order_acq_rel);
+  const auto& ids = core_.arbiter().parameters().controller_ids;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if ((bits & (1U << i)) != 0) lockstep_wait_.left(ids[i]);
+  }
 }
 
 void PlantNode::drain_answers() noexcept {
@@ -264,7 +310,10 @@ void PlantNode::wait_for_answers(std::int64_t deadline_ns, RunFigures& figures) 
   for (;;) {
     const std::uint32_t seen = wake_.load(std::memory_order_acquire);
     drain_answers();
-    if (!realtime_) note_non_finite_answers();
+    if (!realtime_) {
+      note_non_finite_answers();
+      note_departures();  // after the drain: a departed writer's last answers came before it left
+    }
     const std::int64_t now = dds::monotonic_ns();
     bool done = true;
     if (realtime_) {

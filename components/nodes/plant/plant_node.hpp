@@ -27,6 +27,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -119,12 +120,15 @@ class PlantNode : public dds::NodeBase<Options> {
   friend class dds::TakeListener;  // calls on_sample
   static constexpr std::size_t kRing = 1024;  // answers in flight between the listener and the loop
 
-  void on_sample(const msg::TorqueCommand& command) noexcept;     // listener threads, below
+  void on_sample(const msg::TorqueCommand& command,
+                 const eprosima::fastrtps::rtps::InstanceHandle_t& writer) noexcept;  // listener threads, below
+  void on_writer_left(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) noexcept;
   void on_sample(const msg::MonitorStatus& status) noexcept;
   void on_sample(const msg::PromotionRequest& request) noexcept;
   // Loop thread only, below.
   void drain_answers() noexcept;                                   // ring → arbiter
   void note_non_finite_answers() noexcept;                         // non_finite_period_ → lockstep wait
+  void note_departures() noexcept;                                 // left_mask_ → lockstep wait
   bool wait_for_monitor(std::uint64_t period) noexcept;            // lockstep flow control
   bool await_release(std::int64_t k, loop::RealtimeSchedule& schedule, std::int64_t wake_early_ns,
                      std::int64_t& wake_late_ns) noexcept;         // until period k may open
@@ -158,6 +162,17 @@ class PlantNode : public dds::NodeBase<Options> {
   // Per accepted id (arbiter slot order): the newest period of a non-finite answer carrying it that
   // the listener rejected (-1: none); lockstep's nan periods wait for it (loop::LockstepWait).
   std::array<std::atomic<std::int64_t>, loop::kMaxControllers> non_finite_period_{};
+  // Lockstep: which command writer answered for which accepted id, so that a writer that unmatches
+  // (its process exited) is not waited for (loop::LockstepWait::left). The data and the matching
+  // callbacks come on different Fast DDS threads: a mutex between those two, never the loop's.
+  struct CommandWriter {
+    eprosima::fastrtps::rtps::InstanceHandle_t handle;
+    std::int32_t controller_id = -1;
+  };
+  std::mutex writers_mutex_;
+  std::array<CommandWriter, 16> writers_{};  // a ring: the newest writers
+  std::size_t writers_next_ = 0;
+  std::atomic<std::uint32_t> left_mask_{0};  // per accepted id (arbiter slot order): its writer left
   // Events for the status thread: copied from the arbiter by the loop, published by the count.
   std::array<ArbitrationEvent, loop::kMaxEvents> events_{};
   std::atomic<int> event_count_{0};

@@ -14,8 +14,8 @@
 /// rejected answer is not proof of its sender (a rogue writer may carry any id,
 /// DdsLoop.BadCommandsAreRejectedCountedAndNeverApplied), so outside them it never closes a
 /// period. A controller is dead
-/// when the watchdog expired while the loop waited for it (expire()); it is expected again as soon
-/// as anything arrives from it (heard_from()). Pure: the watchdog's time is the caller's.
+/// when the watchdog expired while the loop waited for it (expire()) or when its process left the
+/// domain (left()); it is expected again as soon as anything arrives from it (heard_from()). Pure: the watchdog's time is the caller's.
 
 #include <array>
 #include <cstdint>
@@ -44,6 +44,10 @@ class LockstepWait {
   int expire(const Arbiter& arbiter, const FaultSchedule& faults) noexcept;
   /// Something arrived from `id`: it is expected again.
   void heard_from(std::int32_t id) noexcept;
+  /// The process that answered for `id` left the domain (its command writer unmatched: a clean exit,
+  /// e.g. the old controller that `deploy/swap --to KIND` stops). It is not waited for, as if the
+  /// watchdog had expired, until something arrives from `id` again (a new process may take the id).
+  void left(std::int32_t id) noexcept;
   /// A non-finite answer carrying `id` to `period` was rejected before it reached the arbiter.
   void non_finite_answer(std::int32_t id, std::int64_t period) noexcept;
   bool dead(std::int32_t id) const noexcept;
