@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <stdexcept>
 
@@ -57,9 +58,10 @@ bool valid_law_name(std::string_view name) {
   throw std::runtime_error("law plugin " + file + ": " + rule);
 }
 
-// Files loaded so far (canonical paths), and the strings the registry's views point into.
-std::vector<std::string>& loaded_files() {
-  static std::vector<std::string> files;
+// Files loaded so far (canonical paths), and the strings the registry's plugin_file views point
+// into: a deque, whose push_back moves no element (a short string's characters live inside it).
+std::deque<std::string>& loaded_files() {
+  static std::deque<std::string> files;
   return files;
 }
 
@@ -107,8 +109,7 @@ void load_one(const std::string& given) {
   }
   if (registry().size() == kMaxLaws) refuse(file, "is one plugin too many (at most " + std::to_string(kMaxLaws - 3) + ")");
   loaded_files().push_back(file);
-  // The file name lives as long as the process, like the library.
-  registry().push_back({name, wire_kind, plugin->title, nullptr, plugin, *new std::string(file)});
+  registry().push_back({name, wire_kind, plugin->title, nullptr, plugin, loaded_files().back()});
 }
 
 std::vector<std::string> split_paths(const char* list) {

@@ -122,19 +122,7 @@ void PlantNode::on_sample(const msg::PromotionRequest& request) noexcept {
 // or NaNs never reaches the loop); the arbiter applies the rest when the loop drains the ring.
 void PlantNode::on_sample(const msg::TorqueCommand& command,
                           const eprosima::fastrtps::rtps::InstanceHandle_t& writer) noexcept {
-  if (!realtime_) {
-    // Lockstep: remember the writer of an accepted id once (its first sample), for on_writer_left.
-    const auto id = static_cast<std::int32_t>(command.controller_id());
-    if (core_.arbiter().accepts(id)) {
-      std::lock_guard<std::mutex> lock(writers_mutex_);
-      bool known = false;
-      for (const CommandWriter& w : writers_) known = known || (w.controller_id == id && w.handle == writer);
-      if (!known) {
-        writers_[writers_next_ % writers_.size()] = {writer, id};
-        ++writers_next_;
-      }
-    }
-  }
+  if (!realtime_) note_writer(static_cast<std::int32_t>(command.controller_id()), writer);
   const loop::Answer answer{static_cast<std::int32_t>(command.controller_id()), command.state_seq(),
                             torque_of(command), dds::monotonic_ns(), command.adaptive_weight_norm()};
   const loop::Verdict verdict = loop::screen(core_.arbiter().parameters(), answer);
@@ -169,6 +157,26 @@ void PlantNode::on_sample(const msg::TorqueCommand& command,
   ring_head_.store(head + 1, std::memory_order_release);
   wake_.fetch_add(1, std::memory_order_release);
   dds::futex_wake_all(wake_);
+}
+
+// Lockstep, data thread: remember which writer answers for an accepted id. The data thread alone
+// keeps seen_writer_, so the steady state (the same writers, period after period) takes no lock;
+// only a writer new for its id takes the mutex shared with on_writer_left.
+void PlantNode::note_writer(std::int32_t id, const eprosima::fastrtps::rtps::InstanceHandle_t& writer) noexcept {
+  const auto& ids = core_.arbiter().parameters().controller_ids;
+  std::size_t index = ids.size();
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (ids[i] == id) index = i;
+  }
+  if (index == ids.size() || seen_writer_[index] == writer) return;
+  seen_writer_[index] = writer;
+  std::lock_guard<std::mutex> lock(writers_mutex_);
+  bool known = false;
+  for (const CommandWriter& w : writers_) known = known || (w.controller_id == id && w.handle == writer);
+  if (!known) {
+    writers_[writers_next_ % writers_.size()] = {writer, id};
+    ++writers_next_;
+  }
 }
 
 // A command writer unmatched (matching thread): in lockstep, the id it answered for is not waited

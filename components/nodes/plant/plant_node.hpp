@@ -123,6 +123,7 @@ class PlantNode : public dds::NodeBase<Options> {
   void on_sample(const msg::TorqueCommand& command,
                  const eprosima::fastrtps::rtps::InstanceHandle_t& writer) noexcept;  // listener threads, below
   void on_writer_left(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) noexcept;
+  void note_writer(std::int32_t id, const eprosima::fastrtps::rtps::InstanceHandle_t& writer) noexcept;
   void on_sample(const msg::MonitorStatus& status) noexcept;
   void on_sample(const msg::PromotionRequest& request) noexcept;
   // Loop thread only, below.
@@ -172,6 +173,9 @@ class PlantNode : public dds::NodeBase<Options> {
   std::mutex writers_mutex_;
   std::array<CommandWriter, 16> writers_{};  // a ring: the newest writers
   std::size_t writers_next_ = 0;
+  // Data thread only: the writer last seen per accepted id (arbiter slot order), so that a known
+  // writer costs a compare and no lock.
+  std::array<eprosima::fastrtps::rtps::InstanceHandle_t, loop::kMaxControllers> seen_writer_{};
   std::atomic<std::uint32_t> left_mask_{0};  // per accepted id (arbiter slot order): its writer left
   // Events for the status thread: copied from the arbiter by the loop, published by the count.
   std::array<ArbitrationEvent, loop::kMaxEvents> events_{};
