@@ -47,7 +47,7 @@ if(SCARA_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
   # Wire types, the Fast DDS runtime, then one thin node per component (docs/dds.md).
   add_subdirectory(idl)
   add_subdirectory(components/nodes/fastdds_runtime)
-  foreach(node plant controller trajgen monitor)
+  foreach(node plant controller trajgen monitor dashboard_feed)
     add_subdirectory(components/nodes/${node})
   endforeach()
 endif()

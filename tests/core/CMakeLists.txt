@@ -1,5 +1,6 @@
 scara_add_test(trajectory_test SOURCES trajectory_test.cpp LIBS scara::trajgen_core)
 scara_add_test(metrics_test SOURCES metrics_test.cpp LIBS scara::monitor_core)
+scara_add_test(live_view_test SOURCES live_view_test.cpp ../support/allocation_counter.cpp LIBS scara::monitor_core scara::loop_core)
 scara_add_test(plant_test SOURCES plant_test.cpp LIBS scara::inproc_loop scara::scenario)
 scara_add_test(controller_test SOURCES controller_test.cpp ../support/allocation_counter.cpp LIBS scara::inproc_loop scara::scenario)
 scara_add_test(scenario_test SOURCES scenario_test.cpp LIBS scara::inproc_loop scara::scenario)
