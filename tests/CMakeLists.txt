@@ -30,7 +30,7 @@ function(scara_add_test name)
 endfunction()
 
 # Test folders, one per area; each is optional so that a checkout without the DDS layer builds.
-foreach(area core loop model dds interop security fault install launcher report sweep multihost layout plugin)
+foreach(area core loop model dds interop security fault install launcher report sweep multihost layout plugin dashboard)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

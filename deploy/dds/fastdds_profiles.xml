@@ -309,5 +309,18 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
+    <!-- scara_dashboard_feed's readers of state, reference and decision (docs/dashboard.md): BEST_EFFORT
+         and VOLATILE, so the live view sends no ACKNACK into the plant and is never replayed to; a
+         sample it misses is shown as missing in its bucket, never waited for. -->
+    <data_reader profile_name="dashboard_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+    </data_reader>
   </profiles>
 </dds>

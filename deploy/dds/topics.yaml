@@ -45,6 +45,7 @@ topics:
     reader_profile: state_reader
 monitor_reader_profile: monitor_reader   # the monitor's readers of the loop topics
 watch_reader_profile: monitor_watch_reader  # a watcher's (scara_monitor --watch) readers: nothing replayed to it
+dashboard_reader_profile: dashboard_reader   # scara_dashboard_feed's loop readers: best effort, nothing replayed (docs/dashboard.md)
 loop:
   reference_lookahead: 32          # trajgen keeps references k .. k+L-1 published ahead of state k
   lockstep_monitor_window: 128     # lockstep: the plant runs at most this many periods ahead of the monitor

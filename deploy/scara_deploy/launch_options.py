@@ -153,11 +153,18 @@ def build_parser(kinds, repo, description=None):
                        help="place each role on a host of FILE (deploy/hosts/*.yaml, docs/multi-host.md): network "
                             "namespaces on this machine (made when missing, removed after) or real hosts; "
                             "default: every process on this host, loopback only")
+    multi.add_argument("--dashboard", type=int, nargs="?", const=DASHBOARD_PORT, default=None, metavar="PORT",
+                       help=f"serve the live view on http://127.0.0.1:PORT/ (deploy/dashboard, docs/dashboard.md; 0: "
+                            f"any free port, named in <out>/dashboard.json); after the run the page stays up with the "
+                            f"whole run until Ctrl-C; PORT defaults to {DASHBOARD_PORT}; default: no dashboard")
     multi.add_argument("--controller-vendor", choices=["fastdds", "cyclone"], default=None,
                        help=f"the active controller's DDS: fastdds (scara_controller) or cyclone "
                             f"(scara_cyclone_controller, docs/interop.md); standbys are Fast DDS; default: "
                             f"{d['controller_vendor']}")
     return parser
+
+
+DASHBOARD_PORT = 8050
 
 
 def multiprocess_only(parser):
@@ -210,6 +217,11 @@ def check(parser, args, kinds):
     # --failover-after becomes a --set, checked with the scenario by scara_inproc --check.
     if args.deadline_fraction is not None and not 0.05 <= args.deadline_fraction <= 0.99:
         raise InputError(f"--deadline-fraction: must be in 0.05..0.99, got {args.deadline_fraction:g}")
+    if args.dashboard is not None and not 0 <= args.dashboard <= 65535:
+        raise InputError(f"--dashboard: the port must be in 0..65535, got {args.dashboard}")
+    if args.dashboard is not None and args.hosts:
+        raise InputError("--dashboard: not with --hosts (the page and its feed run on this host's loopback; "
+                         "attach deploy/dashboard inside the monitor's namespace instead)")
     if args.rt_priority is not None and not 0 <= args.rt_priority <= 99:
         raise InputError(f"--rt-priority: must be in 0..99, got {args.rt_priority}")
     if args.status_interval is not None and args.status_interval < 0:

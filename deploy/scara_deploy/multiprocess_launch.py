@@ -154,7 +154,7 @@ def secure_environments(env, security_dir, repo, owned, protection=None):
             failed_before_start(f"--secure: {setup} --force {security_dir} failed")
     result = {}
     base = os.path.join(repo, "deploy", "dds", "fastdds_profiles.xml")
-    for node in launch_commands.NODES:
+    for node in launch_commands.NODES + ("dashboard",):  # the dashboard's feed has an identity of its own
         profile = os.path.join(security_dir, "profiles", node + ".xml")
         if not os.path.isfile(profile):
             exit_codes.refuse("deploy/launch", f"--secure: {profile} missing (rerun deploy/security/setup --force "
@@ -332,6 +332,81 @@ def remove_left_segments(before, prog="deploy/launch"):
               f"{shm_segments.SHM}", flush=True)
 
 
+def start_dashboard(args, repo, deployment, sup, env):
+    """--dashboard: deploy/dashboard on the run folder, started before the nodes so that its feed is
+    matched when period 0 runs. Placed on the monitor's CPUs at SCHED_OTHER (below every FIFO role of
+    the loop: it can never take a CPU from the loop or the monitor), in its own process group, and
+    tied to this launcher's life. Refuses (exit 2) when it cannot listen on the port."""
+    sup.write_pids()  # the scenario, topics and domain it attaches with
+    cpus = deployment.roles["monitor"][0] if deployment.roles is not None else None
+
+    def place():
+        placement.die_with_parent()
+        if cpus is not None:
+            os.sched_setaffinity(0, cpus)
+
+    log_path = os.path.join(deployment.out, "dashboard.log")
+    info_path = os.path.join(deployment.out, "dashboard.json")
+    with open(log_path, "ab") as log:
+        proc = subprocess.Popen([sys.executable, os.path.join(repo, "deploy", "dashboard"), "--run", deployment.out,
+                                 "--port", str(args.dashboard)], stdout=log, stderr=subprocess.STDOUT,
+                                env=dict(env, SCARA_BUILD_DIR=deployment.build_dir), cwd=repo,
+                                start_new_session=True, preexec_fn=place)
+    deadline = time.monotonic() + 30.0
+    while time.monotonic() < deadline:
+        info = read_json(info_path)
+        if info is not None and info.get("pid") == proc.pid:
+            print(f"deploy/launch: dashboard at {info['url']} (pid {proc.pid}, log {log_path})", flush=True)
+            return proc, info
+        if proc.poll() is not None:
+            break
+        time.sleep(0.05)
+    stop_dashboard(proc)
+    why = run_summary.last_error_line(log_path) or f"no {info_path} within 30 s"
+    exit_codes.refuse("deploy/launch", f"--dashboard {args.dashboard}: the dashboard did not start: {why}")
+
+
+def dashboard_environment(env, node_env, sup):
+    """--secure --dashboard: the feed's participant has its own identity and read-only grant
+    (deploy/security/setup "dashboard"); pids.json names its profile for deploy/dashboard."""
+    profile = node_env["dashboard"]["FASTRTPS_DEFAULT_PROFILES_FILE"]
+    sup.dashboard_profiles = profile
+    return dict(env, FASTRTPS_DEFAULT_PROFILES_FILE=profile)
+
+
+def stop_dashboard(proc):
+    """SIGTERM to its process group (the server and its feed), SIGKILL after 5 s."""
+    if proc is None or proc.poll() is not None:
+        return
+    try:
+        os.killpg(proc.pid, signal.SIGTERM)
+        proc.wait(timeout=5)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    except ProcessLookupError:
+        pass
+
+
+def keep_dashboard_up(proc, info):
+    """After the run: the page shows the whole run until SIGINT/SIGTERM (or the dashboard ends)."""
+    print(f"deploy/launch: the dashboard stays up at {info['url']} with the whole run; Ctrl-C stops it", flush=True)
+    stop = []
+
+    def on_signal(signum, _frame):
+        stop.append(signum)
+
+    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        while not stop and proc.poll() is None:
+            time.sleep(0.1)
+    finally:
+        stop_dashboard(proc)
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+    print(f"deploy/launch: dashboard stopped ({'signal ' + str(stop[-1]) if stop else 'it ended'})", flush=True)
+
+
 def run(args, repo, checked, deployment, kinds):
     env = dict(os.environ)
     env["FASTRTPS_DEFAULT_PROFILES_FILE"] = os.path.join(repo, "deploy", "dds", "fastdds_profiles.xml")
@@ -361,6 +436,11 @@ def run(args, repo, checked, deployment, kinds):
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     segments_before = set(shm_segments.present())  # what the run's processes create is new
+    dashboard = None
+    if args.dashboard is not None:
+        # Its own environment: the secure profile of its own identity under --secure (read-only).
+        dash_env = env if not args.secure else dashboard_environment(env, node_env, sup)
+        dashboard = start_dashboard(args, repo, deployment, sup, dash_env)
     try:
         for spec in plan:
             sup.start(spec)
@@ -404,4 +484,11 @@ def run(args, repo, checked, deployment, kinds):
                 else f"still running when the run ended; stopped by the launcher ({supervision.describe_exit(proc.code)})")
         print(f"deploy/launch: {proc.label()} failed ({fate})"
               + (f": {why}" if why else "") + f"; see {proc.log_path}", file=sys.stderr, flush=True)
-    return teardown.exit_status(sup.codes, sup.failures, interrupted)
+    status = teardown.exit_status(sup.codes, sup.failures, interrupted)
+    if dashboard is not None:
+        if interrupted:
+            stop_dashboard(dashboard[0])
+        else:
+            keep_dashboard_up(*dashboard)
+        remove_left_segments(segments_before)
+    return status

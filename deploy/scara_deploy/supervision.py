@@ -111,6 +111,7 @@ class Supervisor:
         self.swaps = swap_machine.SwapMachine(kinds, deployment.ids, args.settle,
                                               timeout_s=30.0 + args.discovery_timeout)
         self.placed_active = deployment.ids[0]  # whose process has the active controller's placement
+        self.dashboard_profiles = None  # --secure --dashboard: the dashboard's own secure profiles file
 
     # --- starting -------------------------------------------------------------------------------
     def start(self, spec):
@@ -132,6 +133,9 @@ class Supervisor:
     def write_pids(self):
         try_write_json(os.path.join(self.d.out, "pids.json"), {
             "launcher": os.getpid(), "domain": self.d.domain, "clock": self.args.clock,
+            # deploy/dashboard attaches with these (its feed node loads the same scenario and topics).
+            "scenario": self.d.scenario, "topics": self.d.topics, "deadline_fraction": self.args.deadline_fraction,
+            **({"dashboard_profiles": self.dashboard_profiles} if self.dashboard_profiles else {}),
             # deploy/swap --to KIND loads the same plugin laws as this deployment.
             "law_plugins": [f for f in os.environ.get("SCARA_LAW_PLUGINS", "").split(":") if f],
             **{name: p.pid for name, p in self.procs.items() if p.id is None},

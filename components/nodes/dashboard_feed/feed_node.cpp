@@ -37,8 +37,9 @@ FeedNode::FeedNode(const Scenario& scenario, const dds::DdsConfig& config, Optio
   metrics_listener_ = std::make_unique<dds::TakeListener<msg::Metrics, FeedNode>>(*this);
   participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_dashboard_feed");
   auto& p = *participant_;
-  // The watcher's readers (VOLATILE, nothing replayed): joining a running loop costs its writers nothing.
-  const std::string& watch = config_.watch_reader_profile;
+  // Best effort and VOLATILE (deploy/dds/topics.yaml dashboard_reader_profile): no acknowledgement
+  // into the plant, nothing replayed; joining a running loop costs its writers nothing.
+  const std::string& watch = config_.dashboard_reader_profile;
   p.reader(p.topic(config_.state, TypeSupport(new msg::JointStatePubSubType())), watch, state_listener_.get());
   p.reader(p.topic(config_.reference, TypeSupport(new msg::JointReferencePubSubType())), watch,
            reference_listener_.get());

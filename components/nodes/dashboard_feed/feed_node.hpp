@@ -4,9 +4,9 @@
 /// its decimated frames, one JSON object per line, to an output stream (deploy/dashboard reads them
 /// from its stdout and streams them to the page; docs/dashboard.md).
 ///
-/// Never on the loop's path: its readers use the watcher's profile (deploy/dds/topics.yaml
-/// watch_reader_profile: VOLATILE, nothing replayed, no part in lockstep flow control: the plant
-/// never waits for this node), and it writes nothing on DDS. Listeners feed the core under a mutex;
+/// Never on the loop's path: its readers use deploy/dds/topics.yaml's dashboard_reader_profile
+/// (BEST_EFFORT, VOLATILE: no acknowledgement into the plant, nothing replayed, no part in lockstep
+/// flow control: the plant never waits for this node), and it writes nothing on DDS. Listeners feed the core under a mutex;
 /// the main thread takes the closed buckets every frame period and writes them.
 
 #include <cstdint>

@@ -104,7 +104,7 @@ DdsConfig load_dds_config(const std::string& path) {
   }
   DdsConfig config;
   config.source_path = path;
-  expect_keys(root, "", {"domain_id", "participant_profile", "topics", "monitor_reader_profile", "watch_reader_profile", "loop"}, path);
+  expect_keys(root, "", {"domain_id", "participant_profile", "topics", "monitor_reader_profile", "watch_reader_profile", "dashboard_reader_profile", "loop"}, path);
   config.domain_id = integer(root, "domain_id", path, "domain_id", 0, 232);
   config.participant_profile = text(root, "participant_profile", path, "participant_profile");
   const YAML::Node topics = child(root, "topics", path, "topics");
@@ -123,6 +123,7 @@ DdsConfig load_dds_config(const std::string& path) {
   config.decision = topic(topics, "decision", path);
   config.monitor_reader_profile = text(root, "monitor_reader_profile", path, "monitor_reader_profile");
   config.watch_reader_profile = text(root, "watch_reader_profile", path, "watch_reader_profile");
+  config.dashboard_reader_profile = text(root, "dashboard_reader_profile", path, "dashboard_reader_profile");
   const YAML::Node loop = child(root, "loop", path, "loop");
   expect_keys(loop, "loop",
               {"reference_lookahead", "lockstep_monitor_window", "accepted_controller_ids"},

@@ -53,6 +53,7 @@ struct DdsConfig {
   /// replays no history through the loop's writers (a replay to a late watcher cost the
   /// deployment's own monitor a reference, DdsMonitor.WatcherAttachesLate...).
   std::string watch_reader_profile;
+  std::string dashboard_reader_profile;  ///< scara_dashboard_feed's loop readers (best effort: loss is shown, never waited for)
   int reference_lookahead = 32;
   int lockstep_monitor_window = 128;
   std::vector<std::int32_t> accepted_controller_ids;

@@ -1,0 +1,7 @@
+# The dashboard (docs/dashboard.md), label dashboard: the page in Debian's headless chromium driven
+# by playwright-core (deploy/dashboard-web, installed by deploy/install-deps). RUN_SERIAL: a lockstep
+# deployment, the dashboard and a browser on 2 cores. Domain 176.
+add_test(NAME Dashboard.PageShowsTheLoopAndSwapsToTheStandby
+         COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR} -p "test_dashboard_page.py" -v)
+set_tests_properties(Dashboard.PageShowsTheLoopAndSwapsToTheStandby PROPERTIES LABELS dashboard TIMEOUT 600
+                     RUN_SERIAL TRUE ENVIRONMENT "SCARA_BUILD_DIR=${PROJECT_BINARY_DIR}")

@@ -1,0 +1,68 @@
+// Drives the dashboard page in Debian's chromium (playwright-core from deploy/dashboard-web, the
+// system browser, no browser download) for tests/dashboard/test_dashboard_page.py:
+//   node drive_page.mjs URL OUT_DIR SWAP_TO_ID
+// waits for data, checks that every plot has points and that the controller table shows the active
+// controller, clicks "swap to" on SWAP_TO_ID, waits for the swap's answer, saves OUT_DIR/dashboard.png,
+// then waits for the run's end and saves OUT_DIR/dashboard-run.png (the whole run). Prints one JSON
+// line with what it saw; exits 1 with the reason when a check fails.
+import { createRequire } from "node:module";
+import { mkdtempSync, rmSync } from "node:fs";
+import { tmpdir } from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const require = createRequire(path.join(here, "..", "..", "deploy", "dashboard-web", "package.json"));
+const { chromium } = require("playwright-core");
+
+const [url, outDir, swapTo] = process.argv.slice(2);
+const PLOTS = ["plot-q1", "plot-q2", "plot-q3", "plot-q4", "plot-e", "plot-tau", "plot-latency", "plot-misses"];
+const seen = {};
+const profile = mkdtempSync(path.join(tmpdir(), "scara-dashboard-chromium-"));
+// The flags this machine needs (no network: nothing may reach out; root: no sandbox).
+const browser = await chromium.launchPersistentContext(profile, {
+  executablePath: "/usr/bin/chromium",
+  args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+         "--disable-component-update", "--disable-sync"],
+  headless: true,
+  viewport: { width: 1500, height: 1100 },
+});
+let failed = null;
+try {
+  const page = await browser.newPage();
+  const requests = [];
+  page.on("request", (r) => requests.push(r.url()));
+  await page.goto(url);
+  // Data: every plot holds non-null values.
+  await page.waitForFunction((ids) => ids.every((id) => Number(document.getElementById(id).dataset.values || 0) > 0),
+                             PLOTS, { timeout: 60000 });
+  seen.points = await page.evaluate((ids) => Object.fromEntries(ids.map((id) => [id, Number(document.getElementById(id).dataset.points)])), PLOTS);
+  // The controller table shows the active controller.
+  await page.waitForSelector("#controllers tr.active", { timeout: 30000 });
+  seen.active_row = await page.$eval("#controllers tr.active", (tr) => ({ id: Number(tr.dataset.id), state: tr.dataset.state }));
+  if (seen.active_row.state !== "active") throw new Error(`the active row says ${seen.active_row.state}`);
+  // Swap to the standby.
+  const button = `#controllers button.swap-to[data-id="${swapTo}"]`;
+  await page.waitForSelector(button, { timeout: 30000 });
+  await page.click(button);
+  await page.waitForFunction(() => /done|refused/.test(document.getElementById("swap-message").className),
+                             null, { timeout: 90000 });
+  seen.swap_message = await page.$eval("#swap-message", (d) => d.textContent);
+  seen.swap_ok = await page.$eval("#swap-message", (d) => d.classList.contains("done"));
+  await page.waitForSelector(`#controllers tr.active[data-id="${swapTo}"]`, { timeout: 30000 });
+  await page.screenshot({ path: path.join(outDir, "dashboard.png") });
+  // After the run: the whole run from report.json and trace.csv.
+  await page.waitForFunction(() => document.body.dataset.phase === "ended", null, { timeout: 180000 });
+  seen.run_state = await page.$eval("#run-state", (s) => s.textContent);
+  seen.whole_run_points = await page.evaluate((ids) => Object.fromEntries(ids.map((id) => [id, Number(document.getElementById(id).dataset.points)])), PLOTS);
+  seen.events = await page.$$eval("#events tr.event", (rows) => rows.map((r) => r.textContent));
+  await page.screenshot({ path: path.join(outDir, "dashboard-run.png") });
+  seen.off_host_requests = requests.filter((r) => !r.startsWith(url));
+} catch (error) {
+  failed = String(error && error.message ? error.message : error);
+} finally {
+  await browser.close();
+  rmSync(profile, { recursive: true, force: true });
+}
+console.log(JSON.stringify({ ok: failed === null, failed, ...seen }));
+process.exit(failed === null ? 0 : 1);

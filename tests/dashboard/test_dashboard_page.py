@@ -1,0 +1,113 @@
+#!/usr/bin/env python3
+"""The dashboard in a browser (ctest label dashboard; docs/dashboard.md).
+
+A lockstep deployment with --dashboard (FADSC active, a DSC standby) is opened in Debian's headless
+chromium (drive_page.mjs, playwright-core): the page gets data, every plot has points, the
+controller table shows the active controller, a click swaps to the standby, and the swap is then in
+report.json (the launcher's record of it and the plant's event). Screenshots go into the run folder.
+Then the page shows the whole run, the launcher keeps it up until SIGINT, and exits with the run's
+status; no process of the run is left. Every request of the page went to the dashboard itself.
+Domain 176.
+"""
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DOMAIN = 176
+
+
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+        return True
+    except ProcessLookupError:
+        return False
+
+
+class DashboardPageTest(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="scara-dashboard-test-")
+        self.out = os.path.join(self.dir, "run")
+        self.launcher = None
+
+    def tearDown(self):
+        if self.launcher is not None and self.launcher.poll() is None:
+            os.killpg(self.launcher.pid, signal.SIGTERM)
+            try:
+                self.launcher.wait(timeout=60)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.launcher.pid, signal.SIGKILL)
+                self.launcher.wait()
+        keep = os.environ.get("SCARA_DASHBOARD_KEEP")
+        if keep:  # docs/dashboard.md's screenshot comes from here
+            os.makedirs(keep, exist_ok=True)
+            for name in ("dashboard.png", "dashboard-run.png"):
+                if os.path.isfile(os.path.join(self.out, name)):
+                    shutil.copy(os.path.join(self.out, name), keep)
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def test_the_page_shows_the_loop_and_swaps_to_the_standby(self):
+        log = open(os.path.join(self.dir, "launch.log"), "wb")
+        self.launcher = subprocess.Popen(
+            [sys.executable, os.path.join(REPO, "deploy", "launch"), "--clock", "lockstep", "--duration", "40",
+             "--controller", "fadsc", "--standby", "dsc", "--domain", str(DOMAIN), "--out", self.out,
+             "--dashboard", "0", "--status-interval", "0"],
+            stdout=log, stderr=subprocess.STDOUT, cwd=REPO, start_new_session=True)
+        log.close()
+        info_path = os.path.join(self.out, "dashboard.json")
+        deadline = time.monotonic() + 60
+        while not os.path.isfile(info_path) and time.monotonic() < deadline and self.launcher.poll() is None:
+            time.sleep(0.1)
+        self.assertTrue(os.path.isfile(info_path), self.launch_log())
+        with open(info_path) as handle:
+            info = json.load(handle)
+        self.assertTrue(info["url"].startswith("http://127.0.0.1:"), info)
+        drive = subprocess.run(["node", os.path.join(REPO, "tests", "dashboard", "drive_page.mjs"), info["url"],
+                                self.out, "2"], capture_output=True, text=True, timeout=400)
+        lines = [line for line in drive.stdout.splitlines() if line.startswith("{")]
+        self.assertTrue(lines, f"drive_page.mjs printed nothing: {drive.stdout}\n{drive.stderr}")
+        seen = json.loads(lines[-1])
+        self.assertTrue(seen["ok"], f"{seen}\n{drive.stderr}\n{self.launch_log()}")
+        self.assertEqual(seen["active_row"]["id"], 1)
+        self.assertTrue(seen["swap_ok"], seen["swap_message"])
+        self.assertIn("-> id 2 (dsc)", seen["swap_message"])
+        self.assertTrue(all(n > 0 for n in seen["points"].values()), seen["points"])
+        self.assertTrue(all(n > 0 for n in seen["whole_run_points"].values()), seen["whole_run_points"])
+        self.assertTrue(seen["run_state"].startswith("ended: completed"), seen["run_state"])
+        self.assertEqual(seen["off_host_requests"], [], "the page asked for something the dashboard does not serve")
+        self.assertTrue(any("swap" in e and "1 (fadsc) → 2 (dsc)" in e for e in seen["events"]), seen["events"])
+        for name in ("dashboard.png", "dashboard-run.png"):
+            self.assertGreater(os.path.getsize(os.path.join(self.out, name)), 10000, name)
+        # The swap is in report.json: the launcher's record and the plant's event.
+        with open(os.path.join(self.out, "report.json")) as handle:
+            report = json.load(handle)
+        launcher_swaps = report["arbitration"]["launcher_swaps"]
+        self.assertTrue(any(s.get("to_id") == 2 and s.get("result") == "done" for s in launcher_swaps), launcher_swaps)
+        self.assertTrue(any(s["to"] == 2 and s["from"] == 1 for s in report["arbitration"]["swaps"]),
+                        report["arbitration"]["swaps"])
+        self.assertEqual(report["lost_samples"], 0)
+        # The page stays up after the run until SIGINT; then the launcher exits with the run's status.
+        with open(os.path.join(self.out, "pids.json")) as handle:
+            pids = json.load(handle)
+        self.assertTrue(alive(info["pid"]), "the dashboard went away after the run")
+        os.kill(self.launcher.pid, signal.SIGINT)
+        self.assertEqual(self.launcher.wait(timeout=60), 0, self.launch_log())
+        started = [pids[k] for k in ("monitor", "trajgen", "plant")] + [c["pid"] for c in pids["controllers"]]
+        for pid in started + [info["pid"]]:
+            self.assertFalse(alive(pid), f"pid {pid} outlived the launcher")
+        self.assertIn("dashboard stopped (signal 2)", self.launch_log())
+
+    def launch_log(self):
+        with open(os.path.join(self.dir, "launch.log"), errors="replace") as handle:
+            return handle.read()[-4000:]
+
+
+if __name__ == "__main__":
+    unittest.main()
