@@ -5,3 +5,8 @@ add_test(NAME Dashboard.PageShowsTheLoopAndSwapsToTheStandby
          COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR} -p "test_dashboard_page.py" -v)
 set_tests_properties(Dashboard.PageShowsTheLoopAndSwapsToTheStandby PROPERTIES LABELS dashboard TIMEOUT 600
                      RUN_SERIAL TRUE ENVIRONMENT "SCARA_BUILD_DIR=${PROJECT_BINARY_DIR}")
+# A realtime 10 s run with the page open loses no sample, alone and beside stress-ng --cpu 2 (domains 177, 174).
+add_test(NAME Dashboard.RealtimeRunsWithThePageOpenLoseNoSample
+         COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR} -p "test_dashboard_realtime.py" -v)
+set_tests_properties(Dashboard.RealtimeRunsWithThePageOpenLoseNoSample PROPERTIES LABELS dashboard TIMEOUT 600
+                     RUN_SERIAL TRUE ENVIRONMENT "SCARA_BUILD_DIR=${PROJECT_BINARY_DIR}")
