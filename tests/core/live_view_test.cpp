@@ -130,7 +130,7 @@ TEST(LiveView, RollingLatencyPercentilesAreOverTheLastWindow) {
   ASSERT_EQ(out.size(), 1u);
   // k = 0 carries no latency (nothing before it); k = 1's 9 ms fell out of the window of 8 (k = 2 … 9).
   EXPECT_EQ(out[0].latency_p99_ns, 109'000);
-  EXPECT_EQ(out[0].latency_p50_ns, 106'000);
+  EXPECT_EQ(out[0].latency_p50_ns, 105'000);  // nearest rank: the 4th of 8
 }
 
 TEST(LiveView, AGrowthOfTheCumulativeMissCountLocatesTheMissesWithCauseAndSource) {

@@ -10,3 +10,8 @@ add_test(NAME Dashboard.RealtimeRunsWithThePageOpenLoseNoSample
          COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR} -p "test_dashboard_realtime.py" -v)
 set_tests_properties(Dashboard.RealtimeRunsWithThePageOpenLoseNoSample PROPERTIES LABELS dashboard TIMEOUT 600
                      RUN_SERIAL TRUE ENVIRONMENT "SCARA_BUILD_DIR=${PROJECT_BINARY_DIR}")
+# The dashboard's own read-only identity under --secure (domains 230, 231).
+add_test(NAME Dashboard.SecureFeedHasAReadOnlyIdentityOfItsOwn
+         COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR} -p "test_dashboard_secure.py" -v)
+set_tests_properties(Dashboard.SecureFeedHasAReadOnlyIdentityOfItsOwn PROPERTIES LABELS "dashboard;security"
+                     TIMEOUT 600 RUN_SERIAL TRUE ENVIRONMENT "SCARA_BUILD_DIR=${PROJECT_BINARY_DIR}")

@@ -16,7 +16,7 @@ BOTH_MODES = ["--scenario", "--law-plugin", "--controller", "--trajectory", "--d
 MULTI_PROCESS_ONLY = ["--clock", "--domain", "--failover-after", "--deadline-fraction", "--expect-command-writers",
                       "--expect-state-readers", "--rt-priority", "--cpu", "--discovery-timeout", "--status-interval",
                       "--secure", "--security-dir", "--placement", "--dds-config", "--hosts",
-                      "--controller-vendor"]
+                      "--dashboard", "--controller-vendor"]
 EVERY_OPTION = ["--help", "--inproc"] + BOTH_MODES + MULTI_PROCESS_ONLY
 
 

@@ -11,8 +11,8 @@
 ///   τ_j(k)      LoopDecision k's torque (the one the plant applied in period k)
 /// A min/max pair per bucket keeps every extreme (a one-period torque spike survives any N), which
 /// plain subsampling would drop. Latency: state k carries period k−1's (state sent → command
-/// accepted); at each bucket's close the bucket reports the p50 and p99 of the last
-/// `latency_window` latencies received (rolling).
+/// accepted); at each bucket's close the bucket reports the p50 and p99 (nearest rank,
+/// scara/common/nearest_rank.hpp) of the last `latency_window` latencies received (rolling).
 ///
 /// Deadline misses: JointState.deadline_misses is the plant's cumulative count before period k, so
 /// a growth of d between consecutive received states k' < k locates d misses in the periods just
@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "scara/common/nearest_rank.hpp"
 #include "scara/common/types.hpp"
 #include "scara/loop/miss_cause.hpp"
 
@@ -231,8 +232,8 @@ class LiveView {
     const std::size_t have = static_cast<std::size_t>(std::min<std::uint64_t>(latency_next_, latencies_.size()));
     if (have == 0) return;
     scratch_.assign(latencies_.begin(), latencies_.begin() + static_cast<std::ptrdiff_t>(have));
-    const auto at = [&](double p) {
-      const auto i = static_cast<std::size_t>(std::min<double>(static_cast<double>(have - 1), std::floor(p * static_cast<double>(have))));
+    const auto at = [&](double p) {  // the project's one percentile: nearest rank
+      const auto i = static_cast<std::size_t>(nearest_rank(p, have) - 1);
       std::nth_element(scratch_.begin(), scratch_.begin() + static_cast<std::ptrdiff_t>(i), scratch_.end());
       return scratch_[i];
     };
