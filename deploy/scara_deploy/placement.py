@@ -233,6 +233,15 @@ def apply_to_self(roles, role):
         os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
 
 
+def taskset_prefix(clock, role, placement_file=None):
+    """argv prefix that runs a helper program (a browser watching the dashboard, in tests/dashboard and
+    bench/dashboard) on `role`'s CPUs of the placement file, at SCHED_OTHER; [] with no placement."""
+    placement_file = placement_file or os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                                    "placement.yaml")
+    roles = resolve(placement_file, clock)
+    return [] if roles is None else ["taskset", "-c", ",".join(map(str, roles[role][0]))]
+
+
 def main():
     import argparse
     parser = argparse.ArgumentParser(prog="deploy/placement", description="Print one role's placement.")

@@ -16,6 +16,9 @@ import time
 import unittest
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(REPO, "deploy"))
+# The browser runs where the dashboard runs, on the monitor's CPUs, off the loop's (docs/dashboard.md).
+from scara_deploy import placement  # noqa: E402
 
 
 def stop_group(proc, timeout=60):
@@ -61,7 +64,7 @@ class DashboardRealtimeTest(unittest.TestCase):
         self.assertTrue(os.path.isfile(info_path), self.log(name + ".log"))
         with open(info_path) as handle:
             url = json.load(handle)["url"]
-        page = subprocess.run(["node", os.path.join(REPO, "tests", "dashboard", "open_page.mjs"), url, "120"],
+        page = subprocess.run(placement.taskset_prefix("realtime", "monitor") + ["node", os.path.join(REPO, "tests", "dashboard", "open_page.mjs"), url, "120"],
                               capture_output=True, text=True, timeout=200)
         seen = json.loads([line for line in page.stdout.splitlines() if line.startswith("{")][-1])
         self.assertTrue(seen["ok"], f"{seen}\n{page.stderr}\n{self.log(name + '.log')}")
