@@ -20,9 +20,6 @@ import time
 import unittest
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(REPO, "deploy"))
-# The browser runs where the dashboard runs, on the monitor's CPUs, off the loop's (docs/dashboard.md).
-from scara_deploy import placement  # noqa: E402
 DOMAIN = 176
 
 
@@ -72,7 +69,10 @@ class DashboardPageTest(unittest.TestCase):
         with open(info_path) as handle:
             info = json.load(handle)
         self.assertTrue(info["url"].startswith("http://127.0.0.1:"), info)
-        drive = subprocess.run(placement.taskset_prefix("lockstep", "monitor") + ["node", os.path.join(REPO, "tests", "dashboard", "drive_page.mjs"), info["url"],
+        # Lockstep has no deadline to protect, and its monitor's CPU also runs the standby: a browser
+        # pinned there starved the DSC standby so that it never caught up to be promoted (deploy/swap
+        # timed out after 60 s). The browser is left to the OS here (docs/dashboard.md).
+        drive = subprocess.run(["node", os.path.join(REPO, "tests", "dashboard", "drive_page.mjs"), info["url"],
                                 self.out, "2"], capture_output=True, text=True, timeout=400)
         lines = [line for line in drive.stdout.splitlines() if line.startswith("{")]
         self.assertTrue(lines, f"drive_page.mjs printed nothing: {drive.stdout}\n{drive.stderr}")
