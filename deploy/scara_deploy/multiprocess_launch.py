@@ -388,22 +388,18 @@ def stop_dashboard(proc):
         pass
 
 
-def keep_dashboard_up(proc, info):
-    """After the run: the page shows the whole run until SIGINT/SIGTERM (or the dashboard ends)."""
-    print(f"deploy/launch: the dashboard stays up at {info['url']} with the whole run; Ctrl-C stops it", flush=True)
-    stop = []
-
-    def on_signal(signum, _frame):
-        stop.append(signum)
-
-    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+def keep_dashboard_up(proc, info, stop):
+    """After the run: the page shows the whole run until SIGINT/SIGTERM (or the dashboard ends).
+    `stop`: the signals recorded since the teardown began (the recorder appends to it); one that
+    came during the teardown ends the linger at once."""
+    if not stop:
+        print(f"deploy/launch: the dashboard stays up at {info['url']} with the whole run; Ctrl-C stops it",
+              flush=True)
     try:
         while not stop and proc.poll() is None:
             time.sleep(0.1)
     finally:
         stop_dashboard(proc)
-        for s, handler in previous.items():
-            signal.signal(s, handler)
     print(f"deploy/launch: dashboard stopped ({'signal ' + str(stop[-1]) if stop else 'it ended'})", flush=True)
 
 
@@ -435,6 +431,7 @@ def run(args, repo, checked, deployment, kinds):
         raise KeyboardInterrupt
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    late_signals = []
     segments_before = set(shm_segments.present())  # what the run's processes create is new
     dashboard = None
     if args.dashboard is not None:
@@ -455,9 +452,10 @@ def run(args, repo, checked, deployment, kinds):
         print(f"deploy/launch: interrupted (signal {interrupted[-1] if interrupted else 'SIGINT'}), stopping "
               f"every process", file=sys.stderr, flush=True)
     finally:
-        # No second signal may cut the clean-up short.
+        # No second signal may cut the clean-up short; one that comes meanwhile is kept for the
+        # dashboard's linger (a Ctrl-C during the teardown means: do not keep the page up).
         for s in previous:
-            signal.signal(s, signal.SIG_IGN)
+            signal.signal(s, lambda signum, _frame: late_signals.append(signum))
         teardown.stop_all_but_monitor(sup.procs, sup.codes)
         sup.execute(sup.swaps.finish())
         sup.write_pids()
@@ -468,8 +466,9 @@ def run(args, repo, checked, deployment, kinds):
         teardown.stop_monitor(sup.procs, sup.codes, sup.plant_lost)
         report = teardown.report_or_stand_in(deployment.out, commands.monitor_stand_in(), role_env.get("monitor"), repo)
         remove_left_segments(segments_before)
-        for s, handler in previous.items():
-            signal.signal(s, handler)
+        if dashboard is None:  # with one, the recorder stays until its linger has ended
+            for s, handler in previous.items():
+                signal.signal(s, handler)
 
     for line in run_summary.multiprocess_summary(report, deployment.out, deployment.domain):
         print(line, flush=True)
@@ -488,7 +487,10 @@ def run(args, repo, checked, deployment, kinds):
     if dashboard is not None:
         if interrupted:
             stop_dashboard(dashboard[0])
+            print(f"deploy/launch: dashboard stopped (signal {interrupted[-1]})", flush=True)
         else:
-            keep_dashboard_up(*dashboard)
+            keep_dashboard_up(*dashboard, late_signals)
         remove_left_segments(segments_before)
+        for s, handler in previous.items():
+            signal.signal(s, handler)
     return status
