@@ -24,7 +24,8 @@ def scripts():
     installs packages: not run here)."""
     found = []
     for top in ("deploy", "bench"):
-        for folder, _, names in os.walk(os.path.join(REPO, top)):
+        for folder, dirs, names in os.walk(os.path.join(REPO, top)):
+            dirs[:] = [d for d in dirs if d != "node_modules"]  # npm's packages (deploy/dashboard-web) are not ours
             for name in names:
                 path = os.path.join(folder, name)
                 if os.access(path, os.X_OK) and not name.endswith((".py", ".xml", ".yaml")):

@@ -101,7 +101,7 @@ def supervisor(test, out, settle=1000):
     quiet(test)
     args = argparse.Namespace(clock="lockstep", status_interval=0.0, settle=settle, discovery_timeout=1.0,
                               controller="fadsc", trajectory=1, disturbance="on", set=[], fault=[],
-                              failover_after=None, controller_vendor="fastdds")
+                              failover_after=None, controller_vendor="fastdds", deadline_fraction=None)
     d = launch_commands.Deployment(build_dir="/nonexistent", scenario="/s.yaml", topics="/t.yaml", domain=189,
                                    ids=[1, 2, 3], out=out, plant_status=os.path.join(out, "live_plant.json"))
     os.makedirs(os.path.join(out, "swap-requests"), exist_ok=True)
