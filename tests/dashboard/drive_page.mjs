@@ -41,6 +41,18 @@ try {
   await page.waitForSelector("#controllers tr.active", { timeout: 30000 });
   seen.active_row = await page.$eval("#controllers tr.active", (tr) => ({ id: Number(tr.dataset.id), state: tr.dataset.state }));
   if (seen.active_row.state !== "active") throw new Error(`the active row says ${seen.active_row.state}`);
+  // Requests deploy/swap refuses are refused on the page with deploy/swap's own reason (the page's
+  // swap() is the one its buttons call).
+  seen.refusals = {};
+  for (const [what, request, words] of [["id 7", { to_id: 7 }, "no running controller has that id"],
+                                        ["law pid", { to: "pid" }, "not a registered control law"]]) {
+    await page.evaluate(([r, w]) => swap(r, w), [request, what]);
+    await page.waitForFunction(() => /done|refused/.test(document.getElementById("swap-message").className),
+                               null, { timeout: 60000 });
+    const text = await page.$eval("#swap-message", (d) => d.className + ": " + d.textContent);
+    seen.refusals[what] = text;
+    if (!text.startsWith("message refused") || !text.includes(words)) throw new Error(`${what}: the page showed '${text}'`);
+  }
   // Swap to the standby.
   const button = `#controllers button.swap-to[data-id="${swapTo}"]`;
   await page.waitForSelector(button, { timeout: 30000 });

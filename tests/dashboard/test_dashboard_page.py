@@ -3,7 +3,8 @@
 
 A lockstep deployment with --dashboard (FADSC active, a DSC standby) is opened in Debian's headless
 chromium (drive_page.mjs, playwright-core): the page gets data, every plot has points, the
-controller table shows the active controller, a click swaps to the standby, and the swap is then in
+controller table shows the active controller, an id that is not running and a law that is not
+registered are refused with deploy/swap's own reasons, a click swaps to the standby, and the swap is then in
 report.json (the launcher's record of it and the plant's event). Screenshots go into the run folder.
 Then the page shows the whole run, the launcher keeps it up until SIGINT, and exits with the run's
 status; no process of the run is left. Every request of the page went to the dashboard itself.
@@ -79,6 +80,8 @@ class DashboardPageTest(unittest.TestCase):
         seen = json.loads(lines[-1])
         self.assertTrue(seen["ok"], f"{seen}\n{drive.stderr}\n{self.launch_log()}")
         self.assertEqual(seen["active_row"]["id"], 1)
+        self.assertIn("deploy/swap: --to-id 7: no running controller has that id", seen["refusals"]["id 7"])
+        self.assertIn("deploy/swap: --to pid: not a registered control law", seen["refusals"]["law pid"])
         self.assertTrue(seen["swap_ok"], seen["swap_message"])
         self.assertIn("-> id 2 (dsc)", seen["swap_message"])
         self.assertTrue(all(n > 0 for n in seen["points"].values()), seen["points"])
