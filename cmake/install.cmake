@@ -74,7 +74,7 @@ install(FILES ${PROJECT_BINARY_DIR}/cmake/scara_fadscConfig.cmake
 # Executables: those this configuration builds (the DDS and Cyclone ones are optional).
 set(SCARA_INSTALLED_EXECUTABLES "")
 foreach(executable scara_inproc scara_paper_tables scara_plant scara_controller scara_trajgen scara_monitor
-                   scara_cyclone_controller scara_cyclone_observer)
+                   scara_dashboard_feed scara_cyclone_controller scara_cyclone_observer)
   if(TARGET ${executable})
     list(APPEND SCARA_INSTALLED_EXECUTABLES ${executable})
   endif()
@@ -82,7 +82,10 @@ endforeach()
 install(TARGETS ${SCARA_INSTALLED_EXECUTABLES} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/ DESTINATION ${SCARA_PACKAGE_DATA_DIR}/deploy USE_SOURCE_PERMISSIONS
-        PATTERN __pycache__ EXCLUDE PATTERN "*.pyc" EXCLUDE)
+        PATTERN __pycache__ EXCLUDE PATTERN "*.pyc" EXCLUDE
+        # The dashboard page's uPlot goes with it (deploy/dashboard serves it); playwright-core only
+        # drives the browser tests of this tree.
+        PATTERN playwright-core EXCLUDE PATTERN .bin EXCLUDE)
 install(FILES ${PROJECT_SOURCE_DIR}/idl/scara_msgs.idl DESTINATION ${SCARA_PACKAGE_DATA_DIR}/idl)
 
 # The build-tree layout under libexec: one relative symlink per executable, so the prefix can move.
