@@ -244,6 +244,14 @@ async function start() {
   source.addEventListener("loop", (e) => onLoop(JSON.parse(e.data)));
   source.addEventListener("controllers", (e) => { state.controllers = JSON.parse(e.data); renderControllers(); });
   source.addEventListener("status", (e) => { state.status = JSON.parse(e.data); renderStatus(); });
+  source.addEventListener("feed_end", (e) => {
+    const end = JSON.parse(e.data);
+    if (!end.clean && !end.stopping) {
+      document.getElementById("swap-message").className = "message refused";
+      document.getElementById("swap-message").textContent =
+        `the live data source ended (exit ${end.exit}): the plots stop here; see ${end.log}`;
+    }
+  });
   setInterval(redraw, 100);
 }
 

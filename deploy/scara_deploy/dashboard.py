@@ -204,7 +204,11 @@ class Dashboard:
             except ValueError:
                 continue  # the feed writes whole lines; a torn one at a kill is dropped
             self.hub.publish("loop", frame)
-        self.feed.wait()
+        code = self.feed.wait()
+        # The page says when its data source ended, and how (a clean end after the plant's final
+        # figures, a stop, or a crash: then its log names why).
+        self.hub.publish("feed_end", {"exit": code, "log": self.feed_log,
+                                      "clean": code == 0, "stopping": self.stopping.is_set()})
 
     def stop_feed(self):
         if self.feed is not None and self.feed.poll() is None:

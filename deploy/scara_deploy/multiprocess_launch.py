@@ -357,7 +357,7 @@ def start_dashboard(args, repo, deployment, sup, env):
         info = read_json(info_path)
         if info is not None and info.get("pid") == proc.pid:
             print(f"deploy/launch: dashboard at {info['url']} (pid {proc.pid}, log {log_path})", flush=True)
-            return proc, info
+            return proc, dict(info, log=log_path)
         if proc.poll() is not None:
             break
         time.sleep(0.05)
@@ -392,6 +392,12 @@ def keep_dashboard_up(proc, info, stop):
     """After the run: the page shows the whole run until SIGINT/SIGTERM (or the dashboard ends).
     `stop`: the signals recorded since the teardown began (the recorder appends to it); one that
     came during the teardown ends the linger at once."""
+    if proc.poll() is not None:
+        # Not a process of the loop: its end never changes the run's status, but it is said.
+        print(f"deploy/launch: the dashboard (pid {proc.pid}) ended during the run: "
+              f"{supervision.describe_exit(proc.returncode)}; see {os.path.dirname(info['log'])}/dashboard.log",
+              file=sys.stderr, flush=True)
+        return
     if not stop:
         print(f"deploy/launch: the dashboard stays up at {info['url']} with the whole run; Ctrl-C stops it",
               flush=True)

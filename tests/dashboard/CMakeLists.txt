@@ -15,3 +15,8 @@ add_test(NAME Dashboard.SecureFeedHasAReadOnlyIdentityOfItsOwn
          COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR} -p "test_dashboard_secure.py" -v)
 set_tests_properties(Dashboard.SecureFeedHasAReadOnlyIdentityOfItsOwn PROPERTIES LABELS "dashboard;security"
                      TIMEOUT 600 RUN_SERIAL TRUE ENVIRONMENT "SCARA_BUILD_DIR=${PROJECT_BINARY_DIR}")
+# Bad input refused before anything starts (no DDS entity).
+add_test(NAME Dashboard.BadInputIsRefusedBeforeAnythingStarts
+         COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR} -p "test_dashboard_refusals.py" -v)
+set_tests_properties(Dashboard.BadInputIsRefusedBeforeAnythingStarts PROPERTIES LABELS dashboard TIMEOUT 120
+                     ENVIRONMENT "SCARA_BUILD_DIR=${PROJECT_BINARY_DIR}")
