@@ -38,7 +38,7 @@ function makePlot(id, title, series, bands, yLabel) {
     legend: { show: true, live: false },
   };
   const data = [[], ...series.map(() => [])];
-  plots[id] = { plot: new uPlot(opts, data, div), div, n: series.length };
+  plots[id] = { plot: new uPlot(opts, data, div), div, n: series.length, sources: [] };
 }
 
 function setupPlots() {
@@ -52,7 +52,7 @@ function setupPlots() {
   makePlot("plot-tau", "applied torque τ", perJoint("τ"), bands, "N·m | N");
   makePlot("plot-latency", "loop latency (rolling over 1000 periods)",
            [{ label: "p50", stroke: "#1f77b4", width: 1.5 }, { label: "p99", stroke: "#d62728", width: 1.5 }], [], "µs");
-  makePlot("plot-misses", "deadline misses per bucket, by cause",
+  makePlot("plot-misses", "deadline misses per bucket, by cause and by source",
            [{ label: "host", stroke: "#d62728", width: 1.5 }, { label: "loop", stroke: "#ff7f0e", width: 1.5 }], [],
            "misses");
 }
@@ -86,16 +86,27 @@ function redraw() {
   } else {
     set("plot-latency", [xs, buckets.map((b) => b.latency_us[0]), buckets.map((b) => b.latency_us[1])]);
   }
-  // Misses binned into the buckets shown (a bucket's periods: [k, k + n)).
+  // Misses binned into the buckets shown (a bucket's periods: [k, k + n)), by cause and, one series
+  // per controller id as ids appear, by source (the controller that was active).
+  const missPlot = plots["plot-misses"];
+  for (const m of state.misses) {
+    if (!missPlot.sources.includes(m.source)) {
+      missPlot.sources.push(m.source);
+      missPlot.plot.addSeries({ label: m.source < 0 ? "no active" : `source id ${m.source}`, width: 1, dash: [4, 3],
+                                stroke: COLORS[missPlot.sources.length % COLORS.length] });
+    }
+  }
   const host = buckets.map(() => 0), loop = buckets.map(() => 0);
+  const bySource = missPlot.sources.map(() => buckets.map(() => 0));
   let bi = 0;
   for (const m of state.misses) {
     while (bi < buckets.length && buckets[bi].k + buckets[bi].n <= m.k) bi++;
     if (bi >= buckets.length) break;
     if (m.k < buckets[bi].k) continue;
     (m.cause === "host" ? host : loop)[bi]++;
+    bySource[missPlot.sources.indexOf(m.source)][bi]++;
   }
-  set("plot-misses", [xs, host, loop]);
+  set("plot-misses", [xs, host, loop, ...bySource]);
   renderMissSources();
 }
 

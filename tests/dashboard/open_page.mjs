@@ -4,25 +4,12 @@
 // Used where the page must be open during a run: tests/dashboard (a realtime run loses no sample
 // with the page open) and bench/dashboard (the loop's p50 with and without it). Prints one JSON line:
 // ok, whether data arrived, the phase reached, the points of each plot at the end.
-import { createRequire } from "node:module";
-import { mkdtempSync, rmSync } from "node:fs";
-import { tmpdir } from "node:os";
 import path from "node:path";
-import { fileURLToPath } from "node:url";
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const require = createRequire(path.join(here, "..", "..", "deploy", "dashboard-web", "package.json"));
-const { chromium } = require("playwright-core");
+import { openBrowser } from "./browser.mjs";
 
 const [url, timeoutS] = process.argv.slice(2);
-const profile = mkdtempSync(path.join(tmpdir(), "scara-dashboard-chromium-"));
-const browser = await chromium.launchPersistentContext(profile, {
-  executablePath: "/usr/bin/chromium",
-  args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync"],
-  headless: true,
-  viewport: { width: 1500, height: 1100 },
-});
+const { context: browser, close } = await openBrowser();
 const result = { ok: false };
 try {
   const page = await browser.newPage();
@@ -38,8 +25,7 @@ try {
 } catch (error) {
   result.failed = String(error && error.message ? error.message : error);
 } finally {
-  await browser.close();
-  rmSync(profile, { recursive: true, force: true });
+  await close();
 }
 console.log(JSON.stringify(result));
 process.exit(result.ok ? 0 : 1);

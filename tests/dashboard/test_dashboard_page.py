@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """The dashboard in a browser (ctest label dashboard; docs/dashboard.md).
 
-A lockstep deployment with --dashboard (FADSC active, a DSC standby) is opened in Debian's headless
-chromium (drive_page.mjs, playwright-core): the page gets data, every plot has points, the
+A lockstep deployment with --dashboard (FADSC active, a DSC standby, both silent in periods
+1000-1002: three misses) is opened in Debian's headless
+chromium (drive_page.mjs, playwright-core): the page gets data, every plot has points, the three misses show by source, the
 controller table shows the active controller, an id that is not running and a law that is not
-registered are refused with deploy/swap's own reasons, a click swaps to the standby, and the swap is then in
+registered are refused with deploy/swap's own reasons, a click swaps to the standby, "start & swap"
+starts a new FADSC controller and swaps to it, and both swaps are then in
 report.json (the launcher's record of it and the plant's event). Screenshots go into the run folder.
 Then the page shows the whole run, the launcher keeps it up until SIGINT, and exits with the run's
 status; no process of the run is left. Every request of the page went to the dashboard itself.
@@ -19,6 +21,8 @@ import sys
 import tempfile
 import time
 import unittest
+
+from dashboard_tests import stop_group
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DOMAIN = 176
@@ -39,13 +43,7 @@ class DashboardPageTest(unittest.TestCase):
         self.launcher = None
 
     def tearDown(self):
-        if self.launcher is not None and self.launcher.poll() is None:
-            os.killpg(self.launcher.pid, signal.SIGTERM)
-            try:
-                self.launcher.wait(timeout=60)
-            except subprocess.TimeoutExpired:
-                os.killpg(self.launcher.pid, signal.SIGKILL)
-                self.launcher.wait()
+        stop_group(self.launcher)
         keep = os.environ.get("SCARA_DASHBOARD_KEEP")
         if keep:  # docs/dashboard.md's screenshot comes from here
             os.makedirs(keep, exist_ok=True)
@@ -57,9 +55,10 @@ class DashboardPageTest(unittest.TestCase):
     def test_the_page_shows_the_loop_and_swaps_to_the_standby(self):
         log = open(os.path.join(self.dir, "launch.log"), "wb")
         self.launcher = subprocess.Popen(
-            [sys.executable, os.path.join(REPO, "deploy", "launch"), "--clock", "lockstep", "--duration", "40",
+            [sys.executable, os.path.join(REPO, "deploy", "launch"), "--clock", "lockstep", "--duration", "60",
              "--controller", "fadsc", "--standby", "dsc", "--domain", str(DOMAIN), "--out", self.out,
-             "--dashboard", "0", "--status-interval", "0"],
+             "--dashboard", "0", "--status-interval", "0", "--fault", "silent:1@1000+3",
+             "--fault", "silent:2@1000+3"],
             stdout=log, stderr=subprocess.STDOUT, cwd=REPO, start_new_session=True)
         log.close()
         info_path = os.path.join(self.out, "dashboard.json")
@@ -80,10 +79,16 @@ class DashboardPageTest(unittest.TestCase):
         seen = json.loads(lines[-1])
         self.assertTrue(seen["ok"], f"{seen}\n{drive.stderr}\n{self.launch_log()}")
         self.assertEqual(seen["active_row"]["id"], 1)
+        # silent:1 and silent:2 @1000+3: three periods nobody answered while id 1 was active: the loop's
+        # misses (a late active's period that a standby served is no miss).
+        self.assertEqual(seen["miss_sources"], [["1", "0", "3"]])
+        self.assertIn("source id 1", seen["miss_series"])
         self.assertIn("deploy/swap: --to-id 7: no running controller has that id", seen["refusals"]["id 7"])
         self.assertIn("deploy/swap: --to pid: not a registered control law", seen["refusals"]["law pid"])
         self.assertTrue(seen["swap_ok"], seen["swap_message"])
         self.assertIn("-> id 2 (dsc)", seen["swap_message"])
+        self.assertIn("done: id 2 (dsc) -> id 3 (fadsc)", seen["start_message"])
+        self.assertIn("the old process is stopped", seen["start_message"])
         self.assertTrue(all(n > 0 for n in seen["points"].values()), seen["points"])
         self.assertTrue(all(n > 0 for n in seen["whole_run_points"].values()), seen["whole_run_points"])
         self.assertTrue(seen["run_state"].startswith("ended: completed"), seen["run_state"])
@@ -96,9 +101,12 @@ class DashboardPageTest(unittest.TestCase):
             report = json.load(handle)
         launcher_swaps = report["arbitration"]["launcher_swaps"]
         self.assertTrue(any(s.get("to_id") == 2 and s.get("result") == "done" for s in launcher_swaps), launcher_swaps)
+        self.assertTrue(any(s.get("to_id") == 3 and s.get("to") == "fadsc" and s.get("result") == "done"
+                            for s in launcher_swaps), launcher_swaps)
         self.assertTrue(any(s["to"] == 2 and s["from"] == 1 for s in report["arbitration"]["swaps"]),
                         report["arbitration"]["swaps"])
         self.assertEqual(report["lost_samples"], 0)
+        self.assertEqual(report["deadline_misses"], 3)
         # The page stays up after the run until SIGINT; then the launcher exits with the run's status.
         with open(os.path.join(self.out, "pids.json")) as handle:
             pids = json.load(handle)

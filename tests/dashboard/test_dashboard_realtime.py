@@ -15,21 +15,12 @@ import tempfile
 import time
 import unittest
 
+from dashboard_tests import stop_group
+
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(REPO, "deploy"))
 # The browser runs where the dashboard runs, on the monitor's CPUs, off the loop's (docs/dashboard.md).
 from scara_deploy import placement  # noqa: E402
-
-
-def stop_group(proc, timeout=60):
-    if proc is None or proc.poll() is not None:
-        return
-    os.killpg(proc.pid, signal.SIGTERM)
-    try:
-        proc.wait(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
 
 
 class DashboardRealtimeTest(unittest.TestCase):

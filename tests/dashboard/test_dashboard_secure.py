@@ -17,6 +17,8 @@ import sys
 import tempfile
 import time
 import unittest
+
+from dashboard_tests import stop_group
 import urllib.request
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -41,13 +43,7 @@ class DashboardSecureTest(unittest.TestCase):
         self.launcher = None
 
     def tearDown(self):
-        if self.launcher is not None and self.launcher.poll() is None:
-            os.killpg(self.launcher.pid, signal.SIGTERM)
-            try:
-                self.launcher.wait(timeout=60)
-            except subprocess.TimeoutExpired:
-                os.killpg(self.launcher.pid, signal.SIGKILL)
-                self.launcher.wait()
+        stop_group(self.launcher)
 
     def test_the_grant_is_read_only(self):
         with open(os.path.join(self.material, "permissions.xml")) as handle:

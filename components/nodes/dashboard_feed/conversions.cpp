@@ -1,24 +1,12 @@
 #include "conversions.hpp"
 
+#include "scara/dds/joint_arrays.hpp"
+
 namespace scara::dashboard_feed {
 
-JointVector position_of(const msg::JointState& state) noexcept {
-  JointVector out;
-  for (int j = 0; j < kJointCount; ++j) out(j) = state.position()[j];
-  return out;
-}
-
-JointVector position_of(const msg::JointReference& reference) noexcept {
-  JointVector out;
-  for (int j = 0; j < kJointCount; ++j) out(j) = reference.position()[j];
-  return out;
-}
-
-JointVector torque_of(const msg::LoopDecision& decision) noexcept {
-  JointVector out;
-  for (int j = 0; j < kJointCount; ++j) out(j) = decision.torque()[j];
-  return out;
-}
+JointVector position_of(const msg::JointState& state) noexcept { return dds::joints_of(state.position()); }
+JointVector position_of(const msg::JointReference& reference) noexcept { return dds::joints_of(reference.position()); }
+JointVector torque_of(const msg::LoopDecision& decision) noexcept { return dds::joints_of(decision.torque()); }
 
 namespace {
 nlohmann::json range_json(const JointRange& r) {

@@ -2,26 +2,14 @@
 
 #include <cmath>
 
+#include "scara/dds/joint_arrays.hpp"
+
 
 namespace scara::monitor_node {
 
-JointVector position_of(const msg::JointState& state) noexcept {
-  JointVector out;
-  for (int j = 0; j < kJointCount; ++j) out(j) = state.position()[j];
-  return out;
-}
-
-JointVector position_of(const msg::JointReference& reference) noexcept {
-  JointVector out;
-  for (int j = 0; j < kJointCount; ++j) out(j) = reference.position()[j];
-  return out;
-}
-
-JointVector torque_of(const msg::TorqueCommand& command) noexcept {
-  JointVector out;
-  for (int j = 0; j < kJointCount; ++j) out(j) = command.torque()[j];
-  return out;
-}
+JointVector position_of(const msg::JointState& state) noexcept { return dds::joints_of(state.position()); }
+JointVector position_of(const msg::JointReference& reference) noexcept { return dds::joints_of(reference.position()); }
+JointVector torque_of(const msg::TorqueCommand& command) noexcept { return dds::joints_of(command.torque()); }
 
 std::int64_t compute_time_of(const msg::TorqueCommand& command) noexcept {
   // The IDL's -1 (or any negative value) means "not measured"; both controllers measure.
