@@ -353,14 +353,20 @@ def start_dashboard(args, repo, deployment, sup, env):
                                 env=dict(env, SCARA_BUILD_DIR=deployment.build_dir), cwd=repo,
                                 start_new_session=True, preexec_fn=place)
     deadline = time.monotonic() + 30.0
-    while time.monotonic() < deadline:
-        info = read_json(info_path)
-        if info is not None and info.get("pid") == proc.pid:
-            print(f"deploy/launch: dashboard at {info['url']} (pid {proc.pid}, log {log_path})", flush=True)
-            return proc, dict(info, log=log_path)
-        if proc.poll() is not None:
-            break
-        time.sleep(0.05)
+    try:
+        while time.monotonic() < deadline:
+            info = read_json(info_path)
+            if info is not None and info.get("pid") == proc.pid:
+                print(f"deploy/launch: dashboard at {info['url']} (pid {proc.pid}, log {log_path})", flush=True)
+                return proc, dict(info, log=log_path)
+            if proc.poll() is not None:
+                break
+            time.sleep(0.05)
+    except KeyboardInterrupt:  # SIGINT/SIGTERM before any node started: stop it, start nothing
+        stop_dashboard(proc)
+        print("deploy/launch: interrupted while the dashboard started; nothing else was started", file=sys.stderr,
+              flush=True)
+        sys.exit(exit_codes.FAILED)
     stop_dashboard(proc)
     why = run_summary.last_error_line(log_path) or f"no {info_path} within 30 s"
     exit_codes.refuse("deploy/launch", f"--dashboard {args.dashboard}: the dashboard did not start: {why}")
