@@ -106,6 +106,12 @@ void Observer::problem_locked(StreamStats& stream, bool non_finite, const std::s
 
 void Observer::sequence_locked(StreamStats& stream, const std::string& topic, std::uint64_t seq) {
   const auto s = static_cast<std::int64_t>(seq);
+  if (topic == "state" && s == stream.last_seq) {
+    // The lockstep plant writes state k again while an expected answer to k is missing
+    // (loop::LockstepResend: 10, 30, 70 ... ms after the first write): a re-send, not a problem.
+    ++stream.repeats;
+    return;
+  }
   ++stream.samples;
   if (stream.first_seq < 0) {
     stream.first_seq = s;
@@ -347,7 +353,7 @@ nlohmann::json Observer::summary() const {
         nlohmann::json w = {{"samples", s.samples},        {"first_seq", s.first_seq},
                             {"last_seq", s.last_seq},      {"gaps", s.gaps},
                             {"out_of_order", s.out_of_order}, {"non_finite", s.non_finite},
-                            {"implausible", s.implausible}};
+                            {"implausible", s.implausible}, {"repeats", s.repeats}};
         if (std::string(topic) == "command") {
           w["first_state_seq"] = s.first_state_seq;
           w["last_state_seq"] = s.last_state_seq;

@@ -9,7 +9,9 @@
 //   sequence   per writer (a topic may have several: two controllers during a swap), seq must
 //              go up by exactly one from the first sample seen: a jump is a gap (counted as the
 //              number of missing samples), a repeat or a step back is out of order. Metrics carry
-//              the period count in seq, not a counter, and are exempt.
+//              the period count in seq, not a counter, and are exempt. A state whose seq repeats
+//              the newest is the lockstep plant's re-send (loop::LockstepResend), counted in
+//              `repeats`, not a problem.
 // At the end (stop signal, or --exit-after-final seconds after the plant's final Metrics) it writes
 // a JSON summary (schema in docs/interop.md) that the interop tests read.
 
@@ -40,7 +42,8 @@ struct StreamStats {
   std::uint64_t samples = 0;
   std::int64_t first_seq = -1, last_seq = -1;
   std::uint64_t gaps = 0;          // samples missing between consecutive seqs
-  std::uint64_t out_of_order = 0;  // repeated or decreasing seq
+  std::uint64_t out_of_order = 0;  // repeated or decreasing seq (but a state's re-send, below)
+  std::uint64_t repeats = 0;       // state only: the newest seq again, the lockstep plant's re-send
   std::uint64_t non_finite = 0;
   std::uint64_t implausible = 0;
   std::int64_t last_send_ns = 0;
