@@ -53,13 +53,16 @@ def trace_buckets(rows, period_s, max_buckets=MAX_TRACE_BUCKETS):
     buckets = []
     for start in range(0, n_rows, per):
         chunk = rows[start:start + per]
-        bucket = {"k": round(float(chunk[0]["t"]) / period_s), "t": float(chunk[0]["t"]), "n": len(chunk),
-                  "latency_us": [None, None], "missing": [0, 0, 0], "active": None}
-        for name, key in (("q", "q"), ("qd", "qd"), ("tau", "tau")):
-            bucket[name] = [[min(float(r[f"{key}{j}"]) for r in chunk), max(float(r[f"{key}{j}"]) for r in chunk)]
-                            for j in range(1, 5)]
-        bucket["e"] = [[min(float(r[f"q{j}"]) - float(r[f"qd{j}"]) for r in chunk),
-                        max(float(r[f"q{j}"]) - float(r[f"qd{j}"]) for r in chunk)] for j in range(1, 5)]
+        t0 = float(chunk[0]["t"])
+        bucket = {"k": round(t0 / period_s), "t": t0, "n": len(chunk), "latency_us": [None, None],
+                  "missing": [0, 0, 0], "active": None, "q": [], "qd": [], "tau": [], "e": []}
+        for j in range(1, 5):  # each value parsed once
+            q = [float(r[f"q{j}"]) for r in chunk]
+            qd = [float(r[f"qd{j}"]) for r in chunk]
+            tau = [float(r[f"tau{j}"]) for r in chunk]
+            e = [a - b for a, b in zip(q, qd)]
+            for name, values in (("q", q), ("qd", qd), ("tau", tau), ("e", e)):
+                bucket[name].append([min(values), max(values)])
         buckets.append(bucket)
     return buckets
 
@@ -105,7 +108,7 @@ def run_status(pids, live_plant, monitor_status, report, launch):
     return status
 
 
-def swap_command(repo, out, request, kinds):
+def swap_command(repo, out, request):
     """deploy/swap's argv for a page's request ({"to_id": N} or {"to": KIND}), or (None, why)."""
     if not isinstance(request, dict):
         return None, "a swap request is a JSON object with to_id or to"
@@ -277,7 +280,7 @@ class Dashboard:
             return 403, {"ok": False, "message": "swap buttons are off (deploy/dashboard --no-swap)"}
         if read_json(self.path("report.json")) is not None:
             return 409, {"ok": False, "message": "the run has ended; nothing to swap"}
-        argv, why = swap_command(self.repo, self.out, request, self.kinds)
+        argv, why = swap_command(self.repo, self.out, request)
         if argv is None:
             return 400, {"ok": False, "message": why}
         env = dict(os.environ, SCARA_BUILD_DIR=self.build_dir)

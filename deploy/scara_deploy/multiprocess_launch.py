@@ -347,11 +347,10 @@ def start_dashboard(args, repo, deployment, sup, env):
 
     log_path = os.path.join(deployment.out, "dashboard.log")
     info_path = os.path.join(deployment.out, "dashboard.json")
-    with open(log_path, "ab") as log:
-        proc = subprocess.Popen([sys.executable, os.path.join(repo, "deploy", "dashboard"), "--run", deployment.out,
-                                 "--port", str(args.dashboard)], stdout=log, stderr=subprocess.STDOUT,
-                                env=dict(env, SCARA_BUILD_DIR=deployment.build_dir), cwd=repo,
-                                start_new_session=True, preexec_fn=place)
+    # A child of the run like the nodes (its own process group, stopped by it), not one of its nodes.
+    proc = supervision.Proc("dashboard", [sys.executable, os.path.join(repo, "deploy", "dashboard"), "--run",
+                                          deployment.out, "--port", str(args.dashboard)],
+                            log_path, repo, dict(env, SCARA_BUILD_DIR=deployment.build_dir), preexec=place)
     deadline = time.monotonic() + 30.0
     try:
         while time.monotonic() < deadline:
@@ -363,11 +362,11 @@ def start_dashboard(args, repo, deployment, sup, env):
                 break
             time.sleep(0.05)
     except KeyboardInterrupt:  # SIGINT/SIGTERM before any node started: stop it, start nothing
-        stop_dashboard(proc)
+        proc.stop()
         print("deploy/launch: interrupted while the dashboard started; nothing else was started", file=sys.stderr,
               flush=True)
         sys.exit(exit_codes.FAILED)
-    stop_dashboard(proc)
+    proc.stop()
     why = run_summary.last_error_line(log_path) or f"no {info_path} within 30 s"
     exit_codes.refuse("deploy/launch", f"--dashboard {args.dashboard}: the dashboard did not start: {why}")
 
@@ -380,20 +379,6 @@ def dashboard_environment(env, node_env, sup):
     return dict(env, FASTRTPS_DEFAULT_PROFILES_FILE=profile)
 
 
-def stop_dashboard(proc):
-    """SIGTERM to its process group (the server and its feed), SIGKILL after 5 s."""
-    if proc is None or proc.poll() is not None:
-        return
-    try:
-        os.killpg(proc.pid, signal.SIGTERM)
-        proc.wait(timeout=5)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
-    except ProcessLookupError:
-        pass
-
-
 def keep_dashboard_up(proc, info, stop):
     """After the run: the page shows the whole run until SIGINT/SIGTERM (or the dashboard ends).
     `stop`: the signals recorded since the teardown began (the recorder appends to it); one that
@@ -401,8 +386,8 @@ def keep_dashboard_up(proc, info, stop):
     if proc.poll() is not None:
         # Not a process of the loop: its end never changes the run's status, but it is said.
         print(f"deploy/launch: the dashboard (pid {proc.pid}) ended during the run: "
-              f"{supervision.describe_exit(proc.returncode)}; see {os.path.dirname(info['log'])}/dashboard.log",
-              file=sys.stderr, flush=True)
+              f"{supervision.describe_exit(proc.code)}; see {info['log']}", file=sys.stderr, flush=True)
+        proc.stop()  # closes its log
         return
     if not stop:
         print(f"deploy/launch: the dashboard stays up at {info['url']} with the whole run; Ctrl-C stops it",
@@ -411,7 +396,7 @@ def keep_dashboard_up(proc, info, stop):
         while not stop and proc.poll() is None:
             time.sleep(0.1)
     finally:
-        stop_dashboard(proc)
+        proc.stop()  # SIGTERM to its process group (the server and its feed), SIGKILL after 5 s
     print(f"deploy/launch: dashboard stopped ({'signal ' + str(stop[-1]) if stop else 'it ended'})", flush=True)
 
 
@@ -498,7 +483,7 @@ def run(args, repo, checked, deployment, kinds):
     status = teardown.exit_status(sup.codes, sup.failures, interrupted)
     if dashboard is not None:
         if interrupted:
-            stop_dashboard(dashboard[0])
+            dashboard[0].stop()
             print(f"deploy/launch: dashboard stopped (signal {interrupted[-1]})", flush=True)
         else:
             keep_dashboard_up(*dashboard, late_signals)

@@ -73,17 +73,17 @@ class RunStatus(unittest.TestCase):
 
 class SwapCommand(unittest.TestCase):
     def test_the_page_asks_through_deploy_swap(self):
-        argv, why = dashboard.swap_command("/r", "/o", {"to_id": 2}, ["dsc"])
+        argv, why = dashboard.swap_command("/r", "/o", {"to_id": 2})
         self.assertIsNone(why)
         self.assertEqual(argv[1:], ["/r/deploy/swap", "--to-id", "2", "--out", "/o"])
-        argv, _ = dashboard.swap_command("/r", "/o", {"to": "pid"}, ["dsc"])
+        argv, _ = dashboard.swap_command("/r", "/o", {"to": "pid"})
         self.assertEqual(argv[1:], ["/r/deploy/swap", "--to", "pid", "--out", "/o"],
                          "an unknown law is deploy/swap's to refuse, with its own message")
 
     def test_a_malformed_request_is_refused_with_the_rule(self):
         for request, words in ((None, "JSON object"), ({"to_id": "two"}, "not a controller id"),
                                ({}, "names to_id")):
-            argv, why = dashboard.swap_command("/r", "/o", request, [])
+            argv, why = dashboard.swap_command("/r", "/o", request)
             self.assertIsNone(argv)
             self.assertIn(words, why)
 

@@ -72,6 +72,7 @@ PlantNode::PlantNode(const Scenario& scenario, const dds::DdsConfig& config, Opt
       realtime_(options_.clock == ClockMode::kRealtime) {
   latency_ns_.assign(static_cast<std::size_t>(periods_), -1);
   for (auto& period : non_finite_period_) period.store(-1, std::memory_order_relaxed);
+  command_writers_ = loop::CommandWriters(core_.arbiter().parameters().controller_ids);  // before any listener
   for (const loop::ScheduledSwap& swap : options_.scheduled_swaps) lockstep_wait_.join(swap.controller_id, swap.join_period);
 
   listener_ = std::make_unique<dds::TakeListener<msg::TorqueCommand, PlantNode>>(*this);
@@ -162,40 +163,31 @@ void PlantNode::on_sample(const msg::TorqueCommand& command,
 // Lockstep, data thread: remember which writer answers for an accepted id. The data thread alone
 // keeps seen_writer_, so the steady state (the same writers, period after period) takes no lock;
 // only a writer new for its id takes the mutex shared with on_writer_left.
+namespace {
+loop::CommandWriters::Key key_of(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) noexcept {
+  loop::CommandWriters::Key key;
+  const eprosima::fastrtps::rtps::octet* bytes = writer.value;
+  std::copy(bytes, bytes + key.size(), key.begin());
+  return key;
+}
+}  // namespace
+
 void PlantNode::note_writer(std::int32_t id, const eprosima::fastrtps::rtps::InstanceHandle_t& writer) noexcept {
-  const auto& ids = core_.arbiter().parameters().controller_ids;
-  std::size_t index = ids.size();
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    if (ids[i] == id) index = i;
-  }
-  if (index == ids.size() || seen_writer_[index] == writer) return;
-  seen_writer_[index] = writer;
+  const int slot = command_writers_.slot_of(id);  // the ids never change after construction
+  if (slot < 0 || seen_writer_[static_cast<std::size_t>(slot)] == writer) return;
+  seen_writer_[static_cast<std::size_t>(slot)] = writer;
   std::lock_guard<std::mutex> lock(writers_mutex_);
-  bool known = false;
-  for (const CommandWriter& w : writers_) known = known || (w.controller_id == id && w.handle == writer);
-  if (!known) {
-    writers_[writers_next_ % writers_.size()] = {writer, id};
-    ++writers_next_;
-  }
+  command_writers_.note(id, key_of(writer));
 }
 
-// A command writer unmatched (matching thread): in lockstep, the id it answered for is not waited
-// for any more, unless another writer answers for it (a new process that took the id).
+// A command writer unmatched (matching thread): in lockstep, the ids it alone answered for are not
+// waited for any more (loop::CommandWriters decides which).
 void PlantNode::on_writer_left(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) noexcept {
   if (realtime_) return;
-  const auto& ids = core_.arbiter().parameters().controller_ids;
   std::uint32_t bits = 0;
   {
     std::lock_guard<std::mutex> lock(writers_mutex_);
-    for (CommandWriter& w : writers_) {
-      if (w.controller_id < 0 || !(w.handle == writer)) continue;
-      bool other = false;  // another live writer for the same id
-      for (const CommandWriter& o : writers_) other = other || (&o != &w && o.controller_id == w.controller_id);
-      for (std::size_t i = 0; i < ids.size(); ++i) {
-        if (ids[i] == w.controller_id && !other) bits |= 1U << i;
-      }
-      w.controller_id = -1;
-    }
+    bits = command_writers_.left(key_of(writer));
   }
   if (bits == 0) return;
   left_mask_.fetch_or(bits, std::memory_order_release);

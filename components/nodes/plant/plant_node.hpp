@@ -31,6 +31,8 @@
 #include <string>
 #include <vector>
 
+#include "scara/loop/command_writers.hpp"
+
 #include "scara/dds/config.hpp"
 #include "scara/dds/node_base.hpp"
 #include "scara/dds/participant.hpp"
@@ -166,13 +168,8 @@ class PlantNode : public dds::NodeBase<Options> {
   // Lockstep: which command writer answered for which accepted id, so that a writer that unmatches
   // (its process exited) is not waited for (loop::LockstepWait::left). The data and the matching
   // callbacks come on different Fast DDS threads: a mutex between those two, never the loop's.
-  struct CommandWriter {
-    eprosima::fastrtps::rtps::InstanceHandle_t handle;
-    std::int32_t controller_id = -1;
-  };
   std::mutex writers_mutex_;
-  std::array<CommandWriter, 16> writers_{};  // a ring: the newest writers
-  std::size_t writers_next_ = 0;
+  loop::CommandWriters command_writers_;  // under writers_mutex_
   // Data thread only: the writer last seen per accepted id (arbiter slot order), so that a known
   // writer costs a compare and no lock.
   std::array<eprosima::fastrtps::rtps::InstanceHandle_t, loop::kMaxControllers> seen_writer_{};

@@ -1,0 +1,74 @@
+#pragma once
+/// Which command writer answers for which accepted controller id, so that when a writer leaves the
+/// domain (its process exited cleanly: the old controller `deploy/swap --to KIND` stops) the ids it
+/// alone answered for are not waited for in lockstep (loop::LockstepWait::left). Pure and
+/// preallocated: a writer is an opaque 16-byte key (the DDS instance handle's bytes); the caller
+/// owns the threads (the plant node calls it under one mutex from its data and matching threads).
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "scara/loop/arbiter.hpp"  // kMaxControllers
+
+namespace scara::loop {
+
+class CommandWriters {
+ public:
+  using Key = std::array<std::uint8_t, 16>;
+  static constexpr std::size_t kCapacity = 16;  ///< the newest writers kept (a ring)
+
+  CommandWriters() = default;  ///< no accepted id yet
+  /// `accepted_ids`: the arbiter's ids, in slot order (at most kMaxControllers).
+  explicit CommandWriters(const std::vector<std::int32_t>& accepted_ids) noexcept {
+    for (std::size_t i = 0; i < accepted_ids.size() && i < ids_.size(); ++i) ids_[count_++] = accepted_ids[i];
+  }
+
+  /// The arbiter slot of `id`, or -1 when it is not an accepted id.
+  int slot_of(std::int32_t id) const noexcept {
+    for (std::size_t i = 0; i < count_; ++i) {
+      if (ids_[i] == id) return static_cast<int>(i);
+    }
+    return -1;
+  }
+
+  /// `writer` answered for `id`. Returns true when the pair was new (registered), false when it was
+  /// known already or `id` is not accepted.
+  bool note(std::int32_t id, const Key& writer) noexcept {
+    if (slot_of(id) < 0) return false;
+    for (const Entry& e : entries_) {
+      if (e.id == id && e.writer == writer) return false;
+    }
+    entries_[next_ % kCapacity] = {writer, id};
+    ++next_;
+    return true;
+  }
+
+  /// `writer` left the domain: forgets it. Returns the ids, as a bit per arbiter slot, that no
+  /// remaining writer answers for (0: none, or the writer was not known).
+  std::uint32_t left(const Key& writer) noexcept {
+    std::uint32_t gone = 0;
+    for (Entry& e : entries_) {
+      if (e.id < 0 || e.writer != writer) continue;
+      gone |= 1U << slot_of(e.id);
+      e.id = -1;
+    }
+    for (const Entry& e : entries_) {
+      if (e.id >= 0) gone &= ~(1U << slot_of(e.id));  // another writer still answers for it
+    }
+    return gone;
+  }
+
+ private:
+  struct Entry {
+    Key writer{};
+    std::int32_t id = -1;
+  };
+  std::array<std::int32_t, kMaxControllers> ids_{};
+  std::size_t count_ = 0;
+  std::array<Entry, kCapacity> entries_{};
+  std::size_t next_ = 0;
+};
+
+}  // namespace scara::loop
