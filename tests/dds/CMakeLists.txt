@@ -33,5 +33,5 @@ scara_add_test(swap_test SOURCES swap_test.cpp LIBS ${SCARA_DDS_TEST_LIBS} LABEL
                DEPENDS ${SCARA_NODES} scara_inproc)
 # Bumpless under real timing: swaps, failovers and late answers in realtime (beside stress-ng too),
 # lockstep equals in-process with the late fault (docs/deployment.md); domains 131..138.
-scara_add_test(bumpless_test SOURCES bumpless_test.cpp LIBS ${SCARA_DDS_TEST_LIBS} LABELS dds TIMEOUT 300 SERIAL
+scara_add_test(bumpless_test SOURCES bumpless_test.cpp LIBS ${SCARA_DDS_TEST_LIBS} scara::scenario LABELS dds TIMEOUT 300 SERIAL
                DEPENDS ${SCARA_NODES} scara_inproc)

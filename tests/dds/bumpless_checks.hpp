@@ -2,7 +2,7 @@
 // The bumpless bound of a switch, as the Bumpless tests and the plugin laws' swap tests check it
 // (docs/deployment.md "Bumpless under real timing"): the largest |dtau| after it over the laws' own
 // level, max(2 p99, max) of |dtau| before and after (the event's smoothness.ratio), at most 1 on
-// every joint, with joint 4's stick-slip allowance.
+// every joint, with joint 4's stick-slip allowance (joint4_stick_slip_bound).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "process.hpp"
+#include "scara/scenario/scenario.hpp"
 
 namespace scara::test {
 
@@ -57,49 +58,40 @@ inline std::array<double, 4> max_change(const std::vector<std::array<double, 4>>
   return worst;
 }
 
+// Joint 4's stick-slip bound, f_s − f_c of the default scenario (84 N·m; docs/deployment.md
+// "Bumpless under real timing"). When joint 4 breaks away, its friction falls from f_s towards f_c
+// within a period or two, and nothing else on it changes as fast: in one period its velocity moves
+// by at most (f_s − f_c) T / I (T = 1 ms, I ≥ 0.05 kg·m², the drive alone), and a law with a
+// velocity gain g answers with g (f_s − f_c) T / I, at most f_s − f_c while g ≤ I / T = 50: DSC and
+// FADSC have g = c2 = 50 (−c2 S2, S2 = q̇ − α1), CTC K_d M̂₄₄, pd_gravity k_d = 1.5. Quasi-statically
+// the breakaway ends where g v* + f_v v* = f_s − f_c, a step of g v* < f_s − f_c in all. FADSC alone
+// reaches 61.0 N·m over 672 such events in 60 s; a realtime CI swap 64.5. The jolts of the fallback
+// paths this bound is there to catch were 152 to 2591 N·m.
+inline double joint4_stick_slip_bound() {
+  const Scenario scenario = load_scenario_file(kSource + "/deploy/scenarios/default.yaml");
+  return scenario.plant.friction.static_[3] - scenario.plant.friction.coulomb[3];
+}
+
 // Every event's smoothness.ratio is at most 1 on every joint (null: a level of 0, not expected).
-// `joint4_run_level` >= 0: joint 4's stick-slip allowance (docs/deployment.md "Bumpless under real
-// timing"): its ratio may exceed 1 only if the largest |dtau| after the switch is no larger than
-// joint 4's largest |dtau| anywhere else in the run or in the run's laws applied alone (a
-// stick-slip event of the size the laws make on their own), and the test says so.
-inline void expect_bumpless(const nlohmann::json& event, const std::string& what, double joint4_run_level = -1.0) {
+// `joint4_bound` >= 0: joint 4's stick-slip allowance (docs/deployment.md "Bumpless under real
+// timing"): the laws' own stick-slip events make joint 4's ratio a coin flip (two events of the same
+// size, 1 ± 0.1), so its ratio may exceed 1 only if the largest |dtau| after the switch stays within
+// joint4_stick_slip_bound(), and the test says so.
+inline void expect_bumpless(const nlohmann::json& event, const std::string& what, double joint4_bound = -1.0) {
   const nlohmann::json& s = event["smoothness"];
   ASSERT_TRUE(s.is_object() && s.contains("ratio")) << what << ": not measured\n" << event.dump(1);
   for (std::size_t j = 0; j < 4; ++j) {
     ASSERT_TRUE(s["ratio"][j].is_number()) << what << " joint " << j + 1 << "\n" << event.dump(1);
     const double after = s["max_change_after_switch"][j].get<double>();
-    if (j == 3 && joint4_run_level >= 0.0 && s["ratio"][j].get<double>() > 1.0) {
-      std::printf("[ bumpless ] %s: joint 4 ratio %.3f, its largest |dtau| %.2f against the run's own %.2f\n",
-                  what.c_str(), s["ratio"][j].get<double>(), after, joint4_run_level);
-      EXPECT_LE(after, joint4_run_level) << what << " joint 4\n" << event.dump(1);
+    if (j == 3 && joint4_bound >= 0.0 && s["ratio"][j].get<double>() > 1.0) {
+      std::printf("[ bumpless ] %s: joint 4 ratio %.3f, its largest |dtau| %.2f against the stick-slip bound %.2f\n",
+                  what.c_str(), s["ratio"][j].get<double>(), after, joint4_bound);
+      EXPECT_LE(after, joint4_bound) << what << " joint 4\n" << event.dump(1);
       continue;
     }
     EXPECT_LE(s["ratio"][j].get<double>(), 1.0) << what << " joint " << j + 1 << ": largest |dtau| " << after
                                                 << " against the laws' level " << s["level"][j] << "\n" << event.dump(1);
   }
-}
-
-// Joint 4's largest |dtau| over periods 1000 .. end of `kind` applied alone in-process for
-// `duration` seconds (its own stick-slip events, docs/deployment.md).
-inline double joint4_alone(const std::string& dir, const std::string& kind, const std::string& duration) {
-  Child in(inproc(dir + "/alone-" + kind, duration, {"--controller", kind}), dir + "/alone-" + kind + ".log");
-  EXPECT_EQ(in.wait(60), 0) << read_file(dir + "/alone-" + kind + ".log");
-  const auto tau = trace_torques(dir + "/alone-" + kind + "/trace.csv");
-  return max_change(tau, 1000, static_cast<std::int64_t>(tau.size()))[3];
-}
-
-// Joint 4's largest |dtau| over periods 1000 .. end, outside [S, S + 500) of every switch S.
-inline double joint4_outside_switches(const std::vector<std::array<double, 4>>& tau, const nlohmann::json& events) {
-  double worst = 0.0;
-  for (std::size_t k = 1000; k < tau.size(); ++k) {
-    bool after_switch = false;
-    for (const auto& e : events) {
-      const std::int64_t at = e["smoothness"].value("switch_period", std::int64_t{-1});
-      after_switch = after_switch || (at >= 0 && static_cast<std::int64_t>(k) >= at && static_cast<std::int64_t>(k) < at + 500);
-    }
-    if (!after_switch) worst = std::max(worst, std::abs(tau[k][3] - tau[k - 1][3]));
-  }
-  return worst;
 }
 
 }  // namespace scara::test

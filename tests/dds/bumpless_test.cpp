@@ -61,11 +61,9 @@ void alternating_swaps(const std::string& name, int domain, bool beside_stress) 
   const nlohmann::json& events = report["arbitration"]["events"];
   const auto swaps = std::count_if(events.begin(), events.end(), [](const nlohmann::json& e) { return e["kind"] == "swap"; });
   EXPECT_EQ(swaps, 8) << report["arbitration"].dump(1);
-  const double joint4_own = std::max({joint4_outside_switches(trace_torques(dir + "/run/trace.csv"), events),
-                                      joint4_alone(dir, "fadsc", "25"), joint4_alone(dir, "dsc", "25")});
   for (const auto& e : events) {
     EXPECT_TRUE(e["kind"] == "swap" || e["kind"] == "failover") << e.dump(1);
-    expect_bumpless(e, e["kind"].get<std::string>() + " at period " + e["period"].dump(), joint4_own);
+    expect_bumpless(e, e["kind"].get<std::string>() + " at period " + e["period"].dump(), joint4_stick_slip_bound());
   }
   std::printf("[ bumpless ] %s: misses %s, slew-limited periods %s, failovers (host stalls) %zu\n", name.c_str(),
               report["deadline_misses"].dump().c_str(), report["arbitration"]["slew_limited_periods"].dump().c_str(),
@@ -121,8 +119,7 @@ void failover_after_dsc(const std::string& name, int domain, bool beside_stress)
     EXPECT_LE(after[j], (*failover)["smoothness"]["level"][j].get<double>()) << "joint " << j + 1;
   }
   std::printf("[ bumpless ] %s: 500-period ratio %s\n", name.c_str(), (*failover)["smoothness"]["ratio"].dump().c_str());
-  expect_bumpless(*failover, name,
-                  std::max(joint4_outside_switches(realtime, report["arbitration"]["events"]), joint4_alone(dir, "fadsc", "15")));
+  expect_bumpless(*failover, name, joint4_stick_slip_bound());
   std::printf("[ bumpless ] %s: failover at %lld, served by standby %s, misses %s\n", name.c_str(),
               static_cast<long long>(switch_period), report["arbitration"]["served_by_standby"].dump().c_str(),
               report["deadline_misses"].dump().c_str());
@@ -139,8 +136,8 @@ TEST(Bumpless, RealtimeFailoverBesideStressNgIsBumpless) { failover_after_dsc("b
 // friction for 10 s, must break away once FADSC drives it, some 200 periods after the switch, and
 // then stick-slips as FADSC does on its own: every such event is a |dtau| of 45-60 N·m, so its
 // 500-period ratio compares two events of the same size (0.61 in-process, up to 1.12 over a sweep
-// of the switch period; docs/deployment.md). Asserted for joint 4: ratio <= 1 or no larger a
-// |dtau| than the run shows anywhere else, and the 100 periods after the switch within the level.
+// of the switch period; docs/deployment.md). Asserted for joint 4: ratio <= 1 or no |dtau| beyond
+// the stick-slip bound f_s - f_c, and the 100 periods after the switch within the level.
 void realtime_failover_after_10s(const std::string& name, int domain, bool beside_stress) {
   const std::string dir = fresh_dir(name);
   std::unique_ptr<Child> stress = beside_stress ? hog(dir) : nullptr;
@@ -154,8 +151,7 @@ void realtime_failover_after_10s(const std::string& name, int domain, bool besid
   ASSERT_NE(failover, nullptr) << report["arbitration"].dump(1);
   const nlohmann::json& s = (*failover)["smoothness"];
   const auto tau = trace_torques(dir + "/run/trace.csv");
-  expect_bumpless(*failover, name,
-                  std::max(joint4_outside_switches(tau, report["arbitration"]["events"]), joint4_alone(dir, "fadsc", "15")));
+  expect_bumpless(*failover, name, joint4_stick_slip_bound());
   const std::int64_t at = s["switch_period"].get<std::int64_t>();
   EXPECT_LE(max_change(tau, at, at + 100)[3], s["level"][3].get<double>())
       << "joint 4, the 100 periods after the switch " << s.dump(1);
@@ -163,6 +159,27 @@ void realtime_failover_after_10s(const std::string& name, int domain, bool besid
 }
 
 TEST(Bumpless, RealtimeFailoverOntoFadscAfterDscRan10s) { realtime_failover_after_10s("bumpless/failover_10s_rt", 138, false); }
+
+// The stick-slip bound the realtime tests allow joint 4 (bumpless_checks.hpp) holds for every law
+// on its own: over 30 s in-process on both trajectories, no joint-4 |dtau| after period 1000
+// exceeds f_s - f_c (FADSC reaches 61.0 N·m, CTC 41.8, DSC, which leaves the joint stuck, 4.7).
+TEST(Bumpless, EveryLawsOwnJoint4StickSlipStaysWithinTheStickSlipBound) {
+  const std::string dir = fresh_dir("bumpless/stick_slip_bound");
+  const double bound = joint4_stick_slip_bound();
+  EXPECT_NEAR(bound, 84.0, 1e-9) << "f_s - f_c of joint 4 in deploy/scenarios/default.yaml";
+  for (const std::string law : {"fadsc", "dsc", "ctc"}) {
+    for (const std::string trajectory : {"1", "2"}) {
+      const std::string out = dir + "/" + law + "-" + trajectory;
+      Child in(inproc(out, "30", {"--controller", law, "--trajectory", trajectory}), out + ".log");
+      ASSERT_EQ(in.wait(60), 0) << read_file(out + ".log");
+      const auto tau = trace_torques(out + "/trace.csv");
+      const double worst = max_change(tau, 1000, static_cast<std::int64_t>(tau.size()))[3];
+      std::printf("[ bumpless ] %s, trajectory %s: joint 4's largest |dtau| %.2f N·m (bound %.1f)\n", law.c_str(),
+                  trajectory.c_str(), worst, bound);
+      EXPECT_LE(worst, bound) << law << " trajectory " << trajectory;
+    }
+  }
+}
 
 // The deterministic modes: lockstep equals in-process to the last bit, and the bound holds.
 void lockstep_equals_inproc(const std::string& name, int domain, const std::string& duration,

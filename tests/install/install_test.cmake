@@ -224,7 +224,7 @@ elseif(SCARA_STEP STREQUAL "plugin-example")
   # the switch (tests/plugin/law_plugin_test.cpp says why).
   set(swaps --controller fadsc --swap-at 1.89:pd_gravity --swap-at 5.03:fadsc)
   set(bumpless python3 ${SCARA_SOURCE_DIR}/tests/install/expect_bumpless.py)
-  set(bumpless_laws ${prefix}/${SCARA_INSTALL_BINDIR}/scara_inproc ${data}/deploy/scenarios ${plugin} 8 fadsc pd_gravity)
+  set(bumpless_laws ${data}/deploy/scenarios)
   foreach(case alone swaps)
     if(case STREQUAL "alone")
       set(options --controller pd_gravity)

@@ -20,7 +20,7 @@ if(TARGET scara_cyclone_controller)
   list(APPEND SCARA_PLUGIN_TEST_DEPENDS scara_cyclone_controller)
 endif()
 # Domains 163, 164, 168, 188 and 190..196; SERIAL: the realtime cases (and the lockstep ones) run loops.
-scara_add_test(law_plugin_test SOURCES law_plugin_test.cpp LIBS nlohmann_json::nlohmann_json LABELS plugin
+scara_add_test(law_plugin_test SOURCES law_plugin_test.cpp LIBS nlohmann_json::nlohmann_json scara::scenario LABELS plugin
                TIMEOUT 300 SERIAL DEPENDS ${SCARA_PLUGIN_TEST_DEPENDS})
 target_include_directories(law_plugin_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/dds)
 target_compile_definitions(law_plugin_test PRIVATE SCARA_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}"

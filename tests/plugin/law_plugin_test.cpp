@@ -312,9 +312,6 @@ void realtime_swaps(const std::string& name, int domain, bool beside_stress) {
   const nlohmann::json report = read_json(dir + "/run/report.json");
   EXPECT_EQ(report["periods"], 8000);
   const nlohmann::json& events = report["arbitration"]["events"];
-  ::setenv("SCARA_LAW_PLUGINS", kPdGravity.c_str(), 1);  // joint4_alone runs scara_inproc --controller pd_gravity
-  const double joint4_own = std::max({joint4_outside_switches(trace_torques(dir + "/run/trace.csv"), events),
-                                      joint4_alone(dir, "fadsc", "8"), joint4_alone(dir, "pd_gravity", "8")});
   std::vector<std::int64_t> swaps;
   for (const auto& e : events) {
     // A failover back (a host stall of F periods on the new active's CPU) is an event like a swap.
@@ -322,7 +319,7 @@ void realtime_swaps(const std::string& name, int domain, bool beside_stress) {
       swaps.push_back(e["period"].get<std::int64_t>());
       EXPECT_EQ(e["to_kind"], swaps.size() == 1 ? "pd_gravity" : "fadsc") << e.dump(1);
     }
-    expect_bumpless(e, name + " " + e["kind"].get<std::string>() + " at period " + e["period"].dump(), joint4_own);
+    expect_bumpless(e, name + " " + e["kind"].get<std::string>() + " at period " + e["period"].dump(), joint4_stick_slip_bound());
   }
   EXPECT_EQ(swaps, (std::vector<std::int64_t>{2890, 6030})) << report["arbitration"].dump(1);
   std::printf("[ plugin ] %s: misses %s, events %zu\n", name.c_str(), report["deadline_misses"].dump().c_str(),
