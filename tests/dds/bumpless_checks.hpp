@@ -64,9 +64,10 @@ inline std::array<double, 4> max_change(const std::vector<std::array<double, 4>>
 // by at most (f_s − f_c) T / I (T = 1 ms, I ≥ 0.05 kg·m², the drive alone), and a law with a
 // velocity gain g answers with g (f_s − f_c) T / I, at most f_s − f_c while g ≤ I / T = 50: DSC and
 // FADSC have g = c2 = 50 (−c2 S2, S2 = q̇ − α1), CTC K_d M̂₄₄, pd_gravity k_d = 1.5. Quasi-statically
-// the breakaway ends where g v* + f_v v* = f_s − f_c, a step of g v* < f_s − f_c in all. FADSC alone
-// reaches 61.0 N·m over 672 such events in 60 s; a realtime CI swap 64.5. The jolts of the fallback
-// paths this bound is there to catch were 152 to 2591 N·m.
+// the breakaway ends where g v* + f_v v* = f_s − f_c, a step of g v* < f_s − f_c in all. Each law
+// alone stays within it (Bumpless.EveryLawsOwnJoint4StickSlipStaysWithinTheStickSlipBound); a
+// realtime CI swap reached 64.5 N·m. The jolts of the fallback paths this bound is there to catch
+// were 152 to 2591 N·m.
 inline double joint4_stick_slip_bound() {
   const Scenario scenario = load_scenario_file(kSource + "/deploy/scenarios/default.yaml");
   return scenario.plant.friction.static_[3] - scenario.plant.friction.coulomb[3];

@@ -61,9 +61,10 @@ void alternating_swaps(const std::string& name, int domain, bool beside_stress) 
   const nlohmann::json& events = report["arbitration"]["events"];
   const auto swaps = std::count_if(events.begin(), events.end(), [](const nlohmann::json& e) { return e["kind"] == "swap"; });
   EXPECT_EQ(swaps, 8) << report["arbitration"].dump(1);
+  const double joint4_bound = joint4_stick_slip_bound();
   for (const auto& e : events) {
     EXPECT_TRUE(e["kind"] == "swap" || e["kind"] == "failover") << e.dump(1);
-    expect_bumpless(e, e["kind"].get<std::string>() + " at period " + e["period"].dump(), joint4_stick_slip_bound());
+    expect_bumpless(e, e["kind"].get<std::string>() + " at period " + e["period"].dump(), joint4_bound);
   }
   std::printf("[ bumpless ] %s: misses %s, slew-limited periods %s, failovers (host stalls) %zu\n", name.c_str(),
               report["deadline_misses"].dump().c_str(), report["arbitration"]["slew_limited_periods"].dump().c_str(),

@@ -53,5 +53,17 @@ TEST(CommandWriters, TheRingKeepsTheNewestWriters) {
   EXPECT_TRUE(w.note(1, key(0))) << "so it is new again";
 }
 
+TEST(CommandWriters, AWriterThatLeftFreesItsEntrySoNoLiveWriterIsForgotten) {
+  // A long lockstep run with many deploy/swap --to KIND: each swap brings a writer and stops one.
+  // The standby's writer (key 100) stays the whole run and must still be known when it leaves.
+  CommandWriters w({1, 2});
+  w.note(2, key(100));
+  for (std::uint8_t n = 0; n < 3 * CommandWriters::kCapacity; ++n) {
+    EXPECT_TRUE(w.note(1, key(n)));
+    if (n > 0) EXPECT_EQ(w.left(key(static_cast<std::uint8_t>(n - 1))), 0U) << "the new writer answers for id 1";
+  }
+  EXPECT_EQ(w.left(key(100)), 1U << 1) << "id 2, noted before 48 other writers came and went";
+}
+
 }  // namespace
 }  // namespace scara::loop

@@ -312,6 +312,7 @@ void realtime_swaps(const std::string& name, int domain, bool beside_stress) {
   const nlohmann::json report = read_json(dir + "/run/report.json");
   EXPECT_EQ(report["periods"], 8000);
   const nlohmann::json& events = report["arbitration"]["events"];
+  const double joint4_bound = joint4_stick_slip_bound();
   std::vector<std::int64_t> swaps;
   for (const auto& e : events) {
     // A failover back (a host stall of F periods on the new active's CPU) is an event like a swap.
@@ -319,7 +320,7 @@ void realtime_swaps(const std::string& name, int domain, bool beside_stress) {
       swaps.push_back(e["period"].get<std::int64_t>());
       EXPECT_EQ(e["to_kind"], swaps.size() == 1 ? "pd_gravity" : "fadsc") << e.dump(1);
     }
-    expect_bumpless(e, name + " " + e["kind"].get<std::string>() + " at period " + e["period"].dump(), joint4_stick_slip_bound());
+    expect_bumpless(e, name + " " + e["kind"].get<std::string>() + " at period " + e["period"].dump(), joint4_bound);
   }
   EXPECT_EQ(swaps, (std::vector<std::int64_t>{2890, 6030})) << report["arbitration"].dump(1);
   std::printf("[ plugin ] %s: misses %s, events %zu\n", name.c_str(), report["deadline_misses"].dump().c_str(),

@@ -17,7 +17,8 @@ namespace scara::loop {
 class CommandWriters {
  public:
   using Key = std::array<std::uint8_t, 16>;
-  static constexpr std::size_t kCapacity = 16;  ///< the newest writers kept (a ring)
+  static constexpr std::size_t kCapacity = 16;  ///< writers kept: a writer that left frees its entry; with all
+                                                ///< 16 live, the oldest is replaced
 
   CommandWriters() = default;  ///< no accepted id yet
   /// `accepted_ids`: the arbiter's ids, in slot order (at most kMaxControllers).
@@ -37,11 +38,12 @@ class CommandWriters {
   /// known already or `id` is not accepted.
   bool note(std::int32_t id, const Key& writer) noexcept {
     if (slot_of(id) < 0) return false;
-    for (const Entry& e : entries_) {
+    Entry* slot = &entries_[0];  // a free entry (a writer that left), else the oldest live one
+    for (Entry& e : entries_) {
       if (e.id == id && e.writer == writer) return false;
+      if (slot->id >= 0 && (e.id < 0 || e.noted < slot->noted)) slot = &e;
     }
-    entries_[next_ % kCapacity] = {writer, id};
-    ++next_;
+    *slot = {writer, id, ++noted_};
     return true;
   }
 
@@ -63,12 +65,13 @@ class CommandWriters {
  private:
   struct Entry {
     Key writer{};
-    std::int32_t id = -1;
+    std::int32_t id = -1;     ///< -1: free
+    std::uint64_t noted = 0;  ///< when it was noted (the oldest live entry is replaced when all are live)
   };
   std::array<std::int32_t, kMaxControllers> ids_{};
   std::size_t count_ = 0;
   std::array<Entry, kCapacity> entries_{};
-  std::size_t next_ = 0;
+  std::uint64_t noted_ = 0;
 };
 
 }  // namespace scara::loop
