@@ -8,13 +8,19 @@ topics:
     name: scara/joint_reference
     writer_profile: reference_writer
     reader_profile: reference_reader
-  state:                           # scara_plant -> controller, trajgen, monitor
+  state:                           # scara_plant -> controllers only: the critical path (state k -> command k)
     name: scara/joint_state
     writer_profile: state_writer
     reader_profile: state_reader
     realtime_reader_profile: state_reader_best_effort  # realtime clock: BEST_EFFORT on the critical path
     lockstep_reader_profile: state_reader_best_effort  # lockstep: BEST_EFFORT too; the plant re-sends a state until answered
-  command:                         # controller -> scara_plant, monitor
+  observed_state:                  # scara_plant -> trajgen, monitor, dashboard feed: state k again, written once
+    name: scara/joint_state_observed  # period k closed, so that no observer wakes on the critical path (docs/dds.md)
+    writer_profile: state_writer
+    reader_profile: state_reader
+    realtime_reader_profile: state_reader_best_effort
+    lockstep_reader_profile: state_reader_best_effort  # the plant's re-send writes the newest copy again too
+  command:                         # controller -> scara_plant (the monitor reads what was applied: decision)
     name: scara/torque_command
     writer_profile: command_writer
     reader_profile: command_reader

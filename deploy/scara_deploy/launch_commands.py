@@ -188,11 +188,11 @@ class NodeCommands:
 
     def cyclone_controller(self, kind, controller_id):
         """scara_cyclone_controller, the active or a --swap-at controller (the same runner core as
-        scara_controller, so the same --fault and --join-at): it waits for the plant's and the
-        monitor's command readers (no clock option: it answers every state, docs/interop.md)."""
+        scara_controller, so the same --fault and --join-at): it waits for the plant's command
+        reader, the only one (no clock option: it answers every state, docs/interop.md)."""
         a = self.args
         return [cyclone_controller_binary(self.d.build_dir), *self.common, *self.discovery, "--kind", kind,
-                "--id", str(controller_id), "--role", "active", "--expect-command-readers", "2",
+                "--id", str(controller_id), "--role", "active", "--expect-command-readers", "1",
                 "--disturbance", a.disturbance, *self.overrides, *self.faults]
 
     def monitor(self):

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "scara/monitor/latency_histogram.hpp"
+#include "scara/common/latency_histogram.hpp"
 
 namespace scara {
 namespace {

@@ -109,17 +109,6 @@ TEST(TimingMonitor, ALateJoinerKnowsWhereItStartsAndWhatCameBefore) {
   EXPECT_EQ(m.timeline().total(), 0u);
 }
 
-TEST(TimingMonitor, ComputeTimesPerController) {
-  TimingMonitor m(realtime());
-  for (int i = 1; i <= 100; ++i) m.on_command(1, i * 1000 - 50);  // inside 0.1 µs bins ending at i µs
-  m.on_command(2, 5000);
-  m.on_command(2, -1);  // not measured
-  ASSERT_EQ(m.compute().size(), 2u);
-  EXPECT_EQ(m.compute().at(1).percentile_ns(0.5), 50'000);
-  EXPECT_EQ(m.compute().at(1).max_ns(), 99'950);
-  EXPECT_EQ(m.compute().at(2).count(), 1u);
-}
-
 TEST(MissTimeline, StoresUpToItsCapacityAndCountsTheRest) {
   MissTimeline t(3);
   for (int k = 0; k < 5; ++k) t.add(MissEvent{0.0, k, MissSource::kPlant, 0, 0});

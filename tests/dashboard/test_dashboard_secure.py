@@ -52,8 +52,8 @@ class DashboardSecureTest(unittest.TestCase):
         self.assertIsNotNone(grant, "no dashboard grant in permissions.xml")
         self.assertNotIn("<publish>", grant.group(1))
         subscribed = re.findall(r"<topic>([^<]+)</topic>", grant.group(1))
-        self.assertEqual(sorted(subscribed), ["scara/joint_reference", "scara/joint_state", "scara/loop_decision",
-                                              "scara/metrics"])
+        self.assertEqual(sorted(subscribed), ["scara/joint_reference", "scara/joint_state_observed",
+                                              "scara/loop_decision", "scara/metrics"])
 
     def test_the_dashboard_identity_cannot_create_a_command_writer(self):
         rogue = subprocess.run(

@@ -278,6 +278,8 @@ const std::set<std::string> kAcceptedTopics = {
     "topics.command.realtime_reader_profile removed",
     "topics.state.realtime_reader_profile removed",
     "topics.state.lockstep_reader_profile removed",
+    "topics.observed_state.realtime_reader_profile removed",
+    "topics.observed_state.lockstep_reader_profile removed",
 };
 
 TEST(FaultConfigFuzz, TopicsEveryKeyVariantIsRefusedNamingFileAndKey) {

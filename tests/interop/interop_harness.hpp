@@ -161,7 +161,7 @@ struct LoopRun {
     for (int i = 0; i < n; ++i) {
       const auto index = static_cast<std::size_t>(i);
       if (controllers[index].vendor != "fastdds") continue;
-      std::vector<std::string> args{"--expect-command-readers", "3", "--kind", kind, "--id",
+      std::vector<std::string> args{"--expect-command-readers", "2", "--kind", kind, "--id",
                                     std::to_string(controllers[index].id)};
       args.insert(args.end(), controllers[index].extra.begin(), controllers[index].extra.end());
       controller_processes[index] =
@@ -186,7 +186,7 @@ struct LoopRun {
     for (int i = 0; i < n; ++i) {
       const auto index = static_cast<std::size_t>(i);
       if (controllers[index].vendor != "cyclone") continue;
-      std::vector<std::string> args{"--expect-command-readers", "3", "--kind", kind, "--id",
+      std::vector<std::string> args{"--expect-command-readers", "2", "--kind", kind, "--id",
                                     std::to_string(controllers[index].id), "--role", controllers[index].role,
                                     "--summary", dir + "/controller" + std::to_string(i) + "-summary.json"};
       args.insert(args.end(), controllers[index].extra.begin(), controllers[index].extra.end());

@@ -8,5 +8,6 @@ scara_add_test(lockstep_wait_test SOURCES lockstep_wait_test.cpp LIBS scara::loo
 scara_add_test(command_writers_test SOURCES command_writers_test.cpp LIBS scara::loop_core LABELS core)
 scara_add_test(lockstep_resend_test SOURCES lockstep_resend_test.cpp LIBS scara::loop_core LABELS core)
 scara_add_test(swap_schedule_test SOURCES swap_schedule_test.cpp LIBS scara::loop_core LABELS core)
+scara_add_test(compute_times_test SOURCES compute_times_test.cpp LIBS scara::loop_core LABELS core)
 scara_add_test(period_core_test SOURCES period_core_test.cpp ../support/allocation_counter.cpp
                LIBS scara::period_core scara::scenario LABELS core)

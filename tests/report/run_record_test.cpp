@@ -40,6 +40,10 @@ RunFigures distinct_figures() {
   d.stopped_periods = 10;
   d.waiting_periods = 12;
   d.stop_period = 5900;
+  for (int i = 0; i < scara::loop::kMaxControllers; ++i) {  // the IDL's bound, every field distinct
+    const std::int64_t base = 1000 * (i + 1);
+    f.compute.push_back({8 - i, {static_cast<std::uint64_t>(6000 - i), base + 1, base + 2, base + 3, base + 4, base + 5}});
+  }
   for (int i = 0; i < scara::loop::kMaxEvents; ++i) {
     ArbitrationEvent e;
     e.kind = i % 2 == 0 ? EventKind::kSwap : EventKind::kFailover;
@@ -96,6 +100,7 @@ TEST(RunRecord, MetricsCarriesEveryFigureAndAllTheArbitersEventsThroughTheWire) 
   scara::msg::Metrics message;
   scara::dds::to_msg(sent, 42, message);
   ASSERT_EQ(message.events().size(), static_cast<std::size_t>(scara::loop::kMaxEvents));
+  ASSERT_EQ(message.compute().size(), static_cast<std::size_t>(scara::loop::kMaxControllers));
   // Through the real CDR serialization of the generated type, as a reader receives it.
   scara::msg::MetricsPubSubType type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
@@ -119,7 +124,7 @@ TEST(RunRecord, InProcessHasTheDistributedKeysButThoseOnlyAClockHas) {
   const nlohmann::json inproc = report_of(in_process);
   const nlohmann::json lockstep = report_of(distinct_figures());
   const std::set<std::string> clock_only = {"release_slips", "lockstep_watchdog_expiries", "lockstep_state_resends",
-                                             "loop_latency_us"};
+                                             "loop_latency_us", "controller_compute_us"};
   for (const auto& [key, value] : lockstep.items()) {
     EXPECT_EQ(inproc.contains(key), clock_only.count(key) == 0) << key;
   }

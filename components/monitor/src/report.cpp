@@ -143,6 +143,14 @@ void add_run_figures(nlohmann::json& report, const loop::RunFigures* figures, do
   report["loop_latency_us"] = figure(nlohmann::json{{"p50", us(f.latency.p50_ns)}, {"p90", us(f.latency.p90_ns)},
                                                     {"p99", us(f.latency.p99_ns)}, {"p999", us(f.latency.p999_ns)},
                                                     {"max", us(f.latency.max_ns)}, {"samples", f.latency.samples}});
+  // Each controller's update() times over the commands the plant accepted from it.
+  nlohmann::json compute = nlohmann::json::object();
+  for (const loop::ComputeSummary& c : f.compute) {
+    compute[std::to_string(c.controller_id)] = {{"p50", us(c.time.p50_ns)},   {"p90", us(c.time.p90_ns)},
+                                                {"p99", us(c.time.p99_ns)},   {"p999", us(c.time.p999_ns)},
+                                                {"max", us(c.time.max_ns)},   {"samples", c.time.samples}};
+  }
+  report["controller_compute_us"] = figure(compute);
 }
 
 ControllerKinds kinds_of(const nlohmann::json& launch) {
@@ -443,8 +451,6 @@ nlohmann::json timing_report(const TimingMonitor& timing, std::size_t list_cap) 
   sources["plant_longest_run"] = timing.timeline().longest_run(MissSource::kPlant);
   sources["state_late_periods"] = timing.late_state_periods();
   sources["dds_deadline_status"] = nullptr;  // not used: misfires at 1-2 ms periods in Fast DDS 2.9.1
-  nlohmann::json compute = nlohmann::json::object();
-  for (const auto& [id, histogram] : timing.compute()) compute[std::to_string(id)] = percentiles_us(histogram);
   const auto stream = [](const StreamWatch& w) {
     return nlohmann::json{{"first_seq", w.started() ? static_cast<std::int64_t>(w.first_seq()) : -1},
                           {"last_seq", w.started() ? static_cast<std::int64_t>(w.last_seq()) : -1},
@@ -461,7 +467,6 @@ nlohmann::json timing_report(const TimingMonitor& timing, std::size_t list_cap) 
                              {"dropped", timing.timeline().dropped()}}},
           {"monitor_latency_us", percentiles_us(timing.latency())},
           {"plant_wake_jitter_us", percentiles_us(timing.wake_late())},
-          {"controller_compute_us", compute},
           {"arrivals", {{"state", stream(timing.states())}, {"reference", stream(timing.references())}}}};
 }
 

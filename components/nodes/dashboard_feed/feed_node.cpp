@@ -40,7 +40,9 @@ FeedNode::FeedNode(const Scenario& scenario, const dds::DdsConfig& config, Optio
   // Best effort and VOLATILE (deploy/dds/topics.yaml dashboard_reader_profile): no acknowledgement
   // into the plant, nothing replayed; joining a running loop costs its writers nothing.
   const std::string& watch = config_.dashboard_reader_profile;
-  p.reader(p.topic(config_.state, TypeSupport(new msg::JointStatePubSubType())), watch, state_listener_.get());
+  // The observers' copy of the state (written once each period closed): never the critical state.
+  p.reader(p.topic(config_.observed_state, TypeSupport(new msg::JointStatePubSubType())), watch,
+           state_listener_.get());
   p.reader(p.topic(config_.reference, TypeSupport(new msg::JointReferencePubSubType())), watch,
            reference_listener_.get());
   p.reader(p.topic(config_.decision, TypeSupport(new msg::LoopDecisionPubSubType())), watch,

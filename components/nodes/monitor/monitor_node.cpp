@@ -43,7 +43,6 @@ nlohmann::json joints_json(const JointVector& v) {
 
 MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config, Options options)
     : NodeBase(scenario, config, std::move(options)),
-      screen_(make_arbiter_parameters(scenario, config.accepted_controller_ids, -1)),
       period_s_(scenario.control_period_s),
       timing_(timing_config(scenario_, config_, options_)) {
   rows_.resize(kRowWindow);
@@ -63,7 +62,6 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
   pending_periods_.reserve(kTraceRowsPerFlush + 1);
   state_listener_ = std::make_unique<dds::TakeListener<msg::JointState, MonitorNode>>(*this);
   reference_listener_ = std::make_unique<dds::TakeListener<msg::JointReference, MonitorNode>>(*this);
-  command_listener_ = std::make_unique<dds::TakeListener<msg::TorqueCommand, MonitorNode>>(*this);
   status_listener_ = std::make_unique<dds::TakeListener<msg::ControllerStatus, MonitorNode>>(*this);
   metrics_listener_ = std::make_unique<dds::TakeListener<msg::Metrics, MonitorNode>>(*this);
   arbitration_listener_ = std::make_unique<dds::TakeListener<msg::ArbitrationStatus, MonitorNode>>(*this);
@@ -74,14 +72,16 @@ MonitorNode::MonitorNode(const Scenario& scenario, const dds::DdsConfig& config,
   // nothing to it in the loop's threads; it says from which period its figures start.
   const std::string& deep = options_.watch ? config_.watch_reader_profile : config_.monitor_reader_profile;
   loop_readers_ = {
-      p.reader(p.topic(config_.state, TypeSupport(new msg::JointStatePubSubType())), deep, state_listener_.get()),
+      // The observers' copy of state k, written once k closed: the monitor never wakes while a
+      // controller computes k (docs/dds.md, "Observers off the critical path").
+      p.reader(p.topic(config_.observed_state, TypeSupport(new msg::JointStatePubSubType())), deep,
+               state_listener_.get()),
       p.reader(p.topic(config_.reference, TypeSupport(new msg::JointReferencePubSubType())), deep,
                reference_listener_.get()),
       p.reader(p.topic(config_.decision, TypeSupport(new msg::LoopDecisionPubSubType())), deep,
                decision_listener_.get())};
   reader_history_depth_ = loop_readers_[0]->get_qos().history().depth;
-  writer_history_depth_ = p.writer_history_depth(config_.state.writer_profile);  // the plant's, from the same XML
-  p.reader(p.topic(config_.command, TypeSupport(new msg::TorqueCommandPubSubType())), deep, command_listener_.get());
+  writer_history_depth_ = p.writer_history_depth(config_.observed_state.writer_profile);  // the plant's, same XML
   p.reader(p.topic(config_.controller_status, TypeSupport(new msg::ControllerStatusPubSubType())),
            config_.controller_status.reader_profile, status_listener_.get());
   if (!options_.watch) {  // a watcher must not take part in the lockstep flow control
@@ -178,24 +178,12 @@ void MonitorNode::on_sample(const msg::JointReference& sample) {
   row.desired = position_of(sample);
 }
 
-void MonitorNode::on_sample(const msg::TorqueCommand& sample) {
-  // Commands only feed the compute-time figures and the live view: what was applied is the
-  // plant's LoopDecision. The plant's own screen (unknown id, non-finite, out of range), minus timing.
-  loop::Answer answer;
-  answer.controller_id = sample.controller_id();
-  answer.torque = torque_of(sample);
-  if (loop::screen(screen_, answer) != loop::Verdict::kAccepted) return;
-  std::lock_guard<std::mutex> lock(mutex_);
-  timing_.on_command(sample.controller_id(), compute_time_of(sample));
-  if (static_cast<std::int64_t>(sample.state_seq()) > newest_command_seq_) {
-    newest_command_seq_ = static_cast<std::int64_t>(sample.state_seq());
-    active_controller_id_ = sample.controller_id();
-  }
-}
-
 void MonitorNode::on_sample(const msg::LoopDecision& sample) {
   std::lock_guard<std::mutex> lock(mutex_);
-  newest_decision_seq_ = std::max(newest_decision_seq_, static_cast<std::int64_t>(sample.seq()));
+  if (static_cast<std::int64_t>(sample.seq()) > newest_decision_seq_) {
+    newest_decision_seq_ = static_cast<std::int64_t>(sample.seq());
+    active_controller_id_ = sample.active_controller_id();  // the live view's, before any row
+  }
   if (sample.seq() < next_row_) return;
   Row& row = row_locked(sample.seq());
   row.has_decision = true;

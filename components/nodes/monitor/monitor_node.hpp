@@ -1,12 +1,15 @@
 #pragma once
-// scara_monitor's node: subscribes to every topic of the loop, rebuilds the in-process run's
-// per-period rows (state k, reference k, command answering k) in period order, feeds the
+// scara_monitor's node: subscribes to the loop's observer topics, rebuilds the in-process run's
+// per-period rows (state k, reference k, the plant's decision k) in period order, feeds the
 // TrackingMetrics core and the TraceWriter, and writes report.json with the in-process schema
 // plus the distributed figures. The plant's final Metrics sample (authoritative for periods,
 // deadline misses, rejected commands and loop latency) ends the run.
-// Not on the real-time path: listeners store samples under a mutex; the main thread does the rest.
-// Timing (TimingMonitor core): deadline misses by source with their times, latency and wake-up
-// jitter histograms, compute time per controller -> report.json, latency_histogram.csv,
+// Not on the real-time path: it reads the plant's copy of each state, written once the period
+// closed, and never the commands (what was applied is the decision; the compute times are the
+// plant's final figures), so no monitor wake-up competes with the loop's critical path (docs/dds.md,
+// "Observers off the critical path"). Listeners store samples under a mutex; the main thread does
+// the rest. Timing (TimingMonitor core): deadline misses by source with their times, latency and
+// wake-up jitter histograms -> report.json, latency_histogram.csv,
 // deadline_misses.csv. Live view: status.json rewritten atomically every second and one status
 // line in the log. It may join late (--watch, or a restarted monitor with --resume): it starts at
 // the oldest period the writers' histories still hold and says so (docs/report-schema.md).
@@ -98,7 +101,6 @@ class MonitorNode : public dds::NodeBase<Options> {
 
   void on_sample(const msg::JointState& sample);
   void on_sample(const msg::JointReference& sample);
-  void on_sample(const msg::TorqueCommand& sample);
   void on_sample(const msg::ControllerStatus& sample);
   void on_sample(const msg::Metrics& sample);
   void on_sample(const msg::ArbitrationStatus& sample);
@@ -111,7 +113,6 @@ class MonitorNode : public dds::NodeBase<Options> {
   nlohmann::json status_locked(const char* state) const;
   void write_status_locked(const char* state, bool log);
 
-  loop::ArbiterParameters screen_;  // the plant's acceptance rules, for loop::screen
   double period_s_;
 
   std::mutex mutex_;
@@ -143,8 +144,7 @@ class MonitorNode : public dds::NodeBase<Options> {
   bool started_ = false;
   std::int64_t first_state_seq_ = -1, first_reference_seq_ = -1, resume_next_ = 0, recording_from_ = -1;
   std::uint64_t resumed_rows_ = 0, rows_written_ = 0;
-  std::int64_t newest_command_seq_ = -1;
-  std::int32_t active_controller_id_ = -1;   // the sender of the newest accepted command (before any row)
+  std::int32_t active_controller_id_ = -1;   // the newest decision's active (before any row)
   JointVector current_error_ = JointVector::Zero();
   std::int64_t last_status_ns_ = 0;
   std::int64_t last_state_arrival_ns_ = 0;
@@ -166,7 +166,6 @@ class MonitorNode : public dds::NodeBase<Options> {
 
   std::unique_ptr<dds::TakeListener<msg::JointState, MonitorNode>> state_listener_;
   std::unique_ptr<dds::TakeListener<msg::JointReference, MonitorNode>> reference_listener_;
-  std::unique_ptr<dds::TakeListener<msg::TorqueCommand, MonitorNode>> command_listener_;
   std::unique_ptr<dds::TakeListener<msg::ControllerStatus, MonitorNode>> status_listener_;
   std::unique_ptr<dds::TakeListener<msg::Metrics, MonitorNode>> metrics_listener_;
   std::unique_ptr<dds::TakeListener<msg::ArbitrationStatus, MonitorNode>> arbitration_listener_;

@@ -71,6 +71,7 @@ PlantNode::PlantNode(const Scenario& scenario, const dds::DdsConfig& config, Opt
       periods_(loop::period_count(options_.duration_s, scenario_.control_period_s)),
       realtime_(options_.clock == ClockMode::kRealtime) {
   latency_ns_.assign(static_cast<std::size_t>(periods_), -1);
+  compute_times_ = loop::ComputeTimes(core_.arbiter().parameters().controller_ids);
   for (auto& period : non_finite_period_) period.store(-1, std::memory_order_relaxed);
   command_writers_ = loop::CommandWriters(core_.arbiter().parameters().controller_ids);  // before any listener
   for (const loop::ScheduledSwap& swap : options_.scheduled_swaps) lockstep_wait_.join(swap.controller_id, swap.join_period);
@@ -86,6 +87,8 @@ PlantNode::PlantNode(const Scenario& scenario, const dds::DdsConfig& config, Opt
                              config_.monitor_status.reader_profile, monitor_listener_.get());
   state_writer_ = p.writer(p.topic(config_.state, TypeSupport(new msg::JointStatePubSubType())),
                            config_.state.writer_profile);
+  observed_state_writer_ = p.writer(p.topic(config_.observed_state, TypeSupport(new msg::JointStatePubSubType())),
+                                    config_.observed_state.writer_profile);
   decision_writer_ = p.writer(p.topic(config_.decision, TypeSupport(new msg::LoopDecisionPubSubType())),
                               config_.decision.writer_profile);
   metrics_writer_ = p.writer(p.topic(config_.metrics, TypeSupport(new msg::MetricsPubSubType())),
@@ -125,7 +128,8 @@ void PlantNode::on_sample(const msg::TorqueCommand& command,
                           const eprosima::fastrtps::rtps::InstanceHandle_t& writer) noexcept {
   if (!realtime_) note_writer(static_cast<std::int32_t>(command.controller_id()), writer);
   const loop::Answer answer{static_cast<std::int32_t>(command.controller_id()), command.state_seq(),
-                            torque_of(command), dds::monotonic_ns(), command.adaptive_weight_norm()};
+                            torque_of(command), dds::monotonic_ns(), command.adaptive_weight_norm(),
+                            command.compute_time_ns()};
   const loop::Verdict verdict = loop::screen(core_.arbiter().parameters(), answer);
   if (verdict == loop::Verdict::kUnknownController) {
     rejected_unknown_.fetch_add(1, std::memory_order_relaxed);
@@ -210,6 +214,7 @@ void PlantNode::drain_answers() noexcept {
     const loop::Answer& answer = ring_[tail % kRing];
     core_.offer(answer);
     lockstep_wait_.heard_from(answer.controller_id);
+    compute_times_.add(answer.controller_id, answer.compute_time_ns);  // fixed bins: no allocation
   }
   ring_tail_.store(tail, std::memory_order_release);
 }
@@ -274,7 +279,9 @@ LiveFigures PlantNode::live() const {
 bool PlantNode::wait_for_peers() {
   return dds::wait_until(
       [&] {
-        return dds::matched_readers(state_writer_) >= options_.expect_state_readers &&
+        // State readers of either topic: the controllers read state, the observers its copy.
+        return dds::matched_readers(state_writer_) + dds::matched_readers(observed_state_writer_) >=
+                   options_.expect_state_readers &&
                dds::matched_readers(metrics_writer_) >= options_.expect_metrics_readers &&
                dds::matched_readers(decision_writer_) >= (options_.expect_metrics_readers > 0 ? 1 : 0) &&
                dds::matched_writers(command_reader_) >= options_.expect_command_writers &&
@@ -320,8 +327,13 @@ void PlantNode::wait_for_answers(std::int64_t deadline_ns, RunFigures& figures) 
       done = arbiter.answered(arbiter.active()) || now >= deadline_ns;
     } else {
       done = lockstep_wait_.complete(arbiter, options_.faults);
-      // A best-effort reader that matched after the write never got state k: write it again.
-      if (!done && lockstep_resend_.due(now)) state_writer_->write(&state_msg_);
+      // A best-effort reader that matched after the write never got state k: write it again,
+      // and the newest observer copy (k - 1) with it: trajgen may have missed that one, and
+      // reference k can depend on it. Both writers' histories then grow alike (the window).
+      if (!done && lockstep_resend_.due(now)) {
+        state_writer_->write(&state_msg_);
+        if (observed_msg_.seq() + 1 == state_msg_.seq()) observed_state_writer_->write(&observed_msg_);
+      }
       if (!done && now >= deadline_ns) {
         lockstep_wait_.expire(arbiter, options_.faults);
         ++figures.watchdog_expiries;
@@ -349,6 +361,14 @@ void PlantNode::publish_state(std::int64_t period, std::int64_t send_ns, std::in
 void PlantNode::publish_decision(const loop::PeriodOutcome& o) noexcept {
   to_msg(o.period, o.time_s, dds::monotonic_ns(), o.decision, o.applied, o.active_after, decision_msg_);
   decision_writer_->write(&decision_msg_);
+}
+
+// Period k closed: the observers' copy of state k. Written now, no observer (trajgen, the monitor,
+// the dashboard feed) wakes while the controller computes k (docs/dds.md, "Observers off the
+// critical path"); the copy is state k as the controllers got it, stamps included.
+void PlantNode::publish_observed_state() noexcept {
+  observed_msg_ = state_msg_;
+  observed_state_writer_->write(&observed_msg_);
 }
 
 // For the status thread (live()): the arbiter's figures after the period closed.
@@ -420,6 +440,7 @@ RunFigures PlantNode::run() {
     if (o.decision.controller_id >= 0) latency_ns_[static_cast<std::size_t>(k)] = o.decision.received_ns - send_ns;
     if (o.failed_over()) publish_arbitration(o.active_after, o.opened_with, static_cast<std::uint64_t>(k + 1), 2);
     publish_decision(o);
+    publish_observed_state();
     publish_live();
     figures.periods = static_cast<std::uint64_t>(k + 1);
     figures.sim_time_s = static_cast<double>(k + 1) * period_s;
@@ -459,6 +480,7 @@ void PlantNode::finish(RunFigures& figures) {
     if (latency_ns_[k] >= 0) latencies.push_back(latency_ns_[k]);
   }
   figures.latency = summarize_latency(latencies);
+  figures.compute = compute_times_.summaries();
   if (figures.decisions.longest_gap_end >= 0) {
     for (auto k = static_cast<std::uint64_t>(figures.decisions.longest_gap_end) + 1; k < figures.periods; ++k) {
       if (latency_ns_[k] >= 0) ++figures.answered_after_longest_gap;
@@ -467,7 +489,7 @@ void PlantNode::finish(RunFigures& figures) {
   dds::to_msg(figures, dds::monotonic_ns(), metrics_msg_);
   metrics_writer_->write(&metrics_msg_);
   // Let the monitor have every state, decision and the final figures before the participant goes away.
-  state_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
+  observed_state_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
   decision_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
   metrics_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
 }

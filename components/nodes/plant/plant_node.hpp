@@ -19,7 +19,9 @@
 //              best-effort in lockstep), and the monitor window counts the re-sends;
 //   loss       loop::CommandLossPolicy: hold, ramp to zero, latch a stop (brakes close);
 //   decision   LoopDecision k (whose answer, applied/held/ramped/stopped, the torque) for the
-//              monitor; the final Metrics carries the arbitration events and command-loss figures.
+//              monitor, then the observers' copy of state k (trajgen, monitor, dashboard feed read
+//              it, not the state: none of them wakes while a controller computes k); the final
+//              Metrics carries the arbitration events and command-loss figures.
 // The loop allocates nothing, logs nothing and takes no lock. A diverged state stops the loop
 // safely (no further torque applied) and is reported.
 
@@ -32,6 +34,7 @@
 #include <vector>
 
 #include "scara/loop/command_writers.hpp"
+#include "scara/loop/compute_times.hpp"
 
 #include "scara/dds/config.hpp"
 #include "scara/dds/node_base.hpp"
@@ -138,6 +141,7 @@ class PlantNode : public dds::NodeBase<Options> {
   void wait_for_answers(std::int64_t deadline_ns, RunFigures& figures) noexcept;
   void publish_state(std::int64_t period, std::int64_t send_ns, std::int64_t wake_late_ns) noexcept;
   void publish_decision(const loop::PeriodOutcome& outcome) noexcept;
+  void publish_observed_state() noexcept;  // state k again, once k closed
   void publish_live() noexcept;
   void publish_arbitration(std::int32_t active, std::int32_t previous, std::uint64_t since, int reason) noexcept;
   void copy_new_events() noexcept;
@@ -187,8 +191,10 @@ class PlantNode : public dds::NodeBase<Options> {
   std::array<std::atomic<std::uint32_t>, loop::kMaxControllers> live_flags_{};
   std::atomic<std::int32_t> live_active_{-1};
   std::vector<std::int64_t> latency_ns_;      // per period, -1 = no accepted command
+  loop::ComputeTimes compute_times_;          // the accepted commands' update() times, per controller
 
   msg::JointState state_msg_;
+  msg::JointState observed_msg_;  // the newest observer copy (its seq: the newest closed period)
   msg::LoopDecision decision_msg_;
   msg::Metrics metrics_msg_;
   msg::ArbitrationStatus arbitration_msg_;
@@ -197,7 +203,8 @@ class PlantNode : public dds::NodeBase<Options> {
   std::unique_ptr<dds::TakeListener<msg::MonitorStatus, PlantNode>> monitor_listener_;
   std::unique_ptr<dds::TakeListener<msg::PromotionRequest, PlantNode>> promotion_listener_;
   std::unique_ptr<dds::Participant> participant_;
-  eprosima::fastdds::dds::DataWriter* state_writer_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* state_writer_ = nullptr;           // the controllers
+  eprosima::fastdds::dds::DataWriter* observed_state_writer_ = nullptr;  // trajgen, monitor, feed
   eprosima::fastdds::dds::DataWriter* decision_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* metrics_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* command_reader_ = nullptr;

@@ -15,7 +15,9 @@ TrajgenNode::TrajgenNode(const Scenario& scenario, const dds::DdsConfig& config,
       lookahead_(static_cast<std::uint64_t>(config_.reference_lookahead)) {
   listener_ = std::make_unique<dds::TakeListener<msg::JointState, TrajgenNode>>(*this);
   participant_ = std::make_unique<dds::Participant>(config_, options_.domain, "scara_trajgen");
-  state_topic_ = participant_->topic(config_.state, TypeSupport(new msg::JointStatePubSubType()));
+  // The observers' copy of state k (written once k closed): trajgen's wake-up stays off the
+  // critical path, and its lookahead L keeps reference k + 1 ahead of state k + 1 regardless.
+  state_topic_ = participant_->topic(config_.observed_state, TypeSupport(new msg::JointStatePubSubType()));
   Topic* reference = participant_->topic(config_.reference, TypeSupport(new msg::JointReferencePubSubType()));
   reference_writer_ = participant_->writer(reference, config_.reference.writer_profile);
 }
@@ -33,7 +35,8 @@ bool TrajgenNode::start() {
       options_.discovery_timeout_s);
   if (!matched) return false;
   publish_through(lookahead_ - 1);
-  state_reader_ = participant_->reader(state_topic_, config_.state.reader_profile_for(options_.realtime), listener_.get());
+  state_reader_ = participant_->reader(state_topic_, config_.observed_state.reader_profile_for(options_.realtime),
+                                      listener_.get());
   return true;
 }
 

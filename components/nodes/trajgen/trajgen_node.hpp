@@ -2,11 +2,12 @@
 // scara_trajgen's node: publishes JointReference k = x_1d(t_k), t_k = k T — exactly the sample
 // the in-process loop uses for period k.
 //
-// Clocking (docs/dds.md): trajgen has no clock of its own; it is driven by the plant's state
-// stream and keeps a lookahead of L periods (deploy/dds/topics.yaml loop.reference_lookahead).
-// Before the loop starts it publishes references 0 … L−1; whenever it receives state k it makes
+// Clocking (docs/dds.md): trajgen has no clock of its own; it is driven by the plant's observer
+// copy of the state (written once period k closed, so trajgen never wakes on the critical path)
+// and keeps a lookahead of L periods (deploy/dds/topics.yaml loop.reference_lookahead). Before the
+// loop starts it publishes references 0 … L−1; whenever it receives the copy of state k it makes
 // sure every reference up to k + L has been published. So reference k is normally on the wire
-// L periods before state k, in lockstep and realtime alike, and the controller pairs them by k.
+// L − 1 periods before state k, in lockstep and realtime alike, and the controller pairs them by k.
 
 #include <cstdint>
 #include <memory>
@@ -35,7 +36,7 @@ class TrajgenNode : public dds::NodeBase<Options> {
   ~TrajgenNode();
 
   // Waits for the controller and monitor, publishes the first L references, then subscribes to
-  // the state (the plant waits for that subscription before period 0).
+  // the state's observer copy (the plant waits for that subscription before period 0).
   bool start();
   std::uint64_t published() const noexcept { return next_; }
   // At a stop: waits up to `timeout_s` until every reader (the monitor above all) has acknowledged

@@ -6,6 +6,8 @@ namespace scara::dds {
 
 static_assert(msg::MAX_ARBITRATION_EVENTS == loop::kMaxEvents,
               "the IDL's Metrics.events bound must be the arbiter's cap (idl/scara_msgs.idl)");
+static_assert(msg::MAX_CONTROLLERS == loop::kMaxControllers,
+              "the IDL's Metrics.compute bound must be the arbiter's (idl/scara_msgs.idl)");
 
 namespace {
 
@@ -60,6 +62,9 @@ namespace {
   X(before_samples, before_samples) X(switch_period, switch_period)                           \
   X(level_before_samples, level_before_samples) X(after_switch_samples, after_switch_samples) \
   X(level_settled_samples, level_settled_samples)
+#define SCARA_COMPUTE_FIELDS(X) \
+  X(samples, time.samples) X(p50_ns, time.p50_ns) X(p90_ns, time.p90_ns) X(p99_ns, time.p99_ns) \
+  X(p999_ns, time.p999_ns) X(max_ns, time.max_ns)
 #define SCARA_EVENT_JOINTS(X)                                                             \
   X(step) X(max_change_after) X(p99_change_before) X(level_p99_before) X(level_max_before) \
   X(max_change_after_switch) X(level_p99_settled) X(level_max_settled)
@@ -97,6 +102,14 @@ void to_msg(const loop::RunFigures& f, std::int64_t send_time_ns, msg::Metrics& 
   SCARA_METRICS_SCALARS(SCARA_METRICS_TO_WIRE)
   out.events().clear();
   for (const loop::ArbitrationEvent& e : f.decisions.events) out.events().push_back(to_msg(e));
+  out.compute().clear();
+  for (const loop::ComputeSummary& c : f.compute) {
+    msg::ComputeTime t;
+    t.controller_id(c.controller_id);
+#define SCARA_COMPUTE_TO_WIRE(wire, member) t.wire(c.member);
+    SCARA_COMPUTE_FIELDS(SCARA_COMPUTE_TO_WIRE)
+    out.compute().push_back(t);
+  }
 }
 
 loop::RunFigures from_msg(const msg::Metrics& m) {
@@ -105,6 +118,13 @@ loop::RunFigures from_msg(const msg::Metrics& m) {
 #define SCARA_METRICS_FROM_WIRE(wire, member) f.member = m.wire();
   SCARA_METRICS_SCALARS(SCARA_METRICS_FROM_WIRE)
   for (const msg::ArbitrationRecord& r : m.events()) f.decisions.events.push_back(from_msg(r));
+  for (const msg::ComputeTime& t : m.compute()) {
+    loop::ComputeSummary c;
+    c.controller_id = t.controller_id();
+#define SCARA_FROM_WIRE_COMPUTE(wire, member) c.member = t.wire();
+    SCARA_COMPUTE_FIELDS(SCARA_FROM_WIRE_COMPUTE)
+    f.compute.push_back(c);
+  }
   return f;
 }
 
@@ -113,6 +133,9 @@ loop::RunFigures from_msg(const msg::Metrics& m) {
 #undef SCARA_METRICS_FROM_WIRE
 #undef SCARA_EVENT_SCALARS
 #undef SCARA_EVENT_JOINTS
+#undef SCARA_COMPUTE_FIELDS
+#undef SCARA_COMPUTE_TO_WIRE
+#undef SCARA_FROM_WIRE_COMPUTE
 #undef SCARA_TO_WIRE
 #undef SCARA_FROM_WIRE
 #undef SCARA_JOINTS_TO_WIRE

@@ -91,6 +91,23 @@ TopicConfig topic(const YAML::Node& topics, const std::string& key, const std::s
   return result;
 }
 
+// The 'topics:' block: every key present, none unknown.
+void read_topics(const YAML::Node& topics, const std::string& path, DdsConfig& config) {
+  expect_keys(topics, "topics",
+              {"reference", "state", "observed_state", "command", "controller_status", "metrics", "monitor_status",
+               "promotion", "arbitration", "decision"},
+              path);
+  config.reference = topic(topics, "reference", path);
+  config.state = topic(topics, "state", path);
+  config.observed_state = topic(topics, "observed_state", path);
+  config.command = topic(topics, "command", path);
+  config.controller_status = topic(topics, "controller_status", path);
+  config.metrics = topic(topics, "metrics", path);
+  config.monitor_status = topic(topics, "monitor_status", path);
+  config.promotion = topic(topics, "promotion", path);
+  config.arbitration = topic(topics, "arbitration", path);
+  config.decision = topic(topics, "decision", path);
+}
 }  // namespace
 
 DdsConfig load_dds_config(const std::string& path) {
@@ -107,20 +124,7 @@ DdsConfig load_dds_config(const std::string& path) {
   expect_keys(root, "", {"domain_id", "participant_profile", "topics", "monitor_reader_profile", "watch_reader_profile", "dashboard_reader_profile", "loop"}, path);
   config.domain_id = integer(root, "domain_id", path, "domain_id", 0, 232);
   config.participant_profile = text(root, "participant_profile", path, "participant_profile");
-  const YAML::Node topics = child(root, "topics", path, "topics");
-  expect_keys(topics, "topics",
-              {"reference", "state", "command", "controller_status", "metrics", "monitor_status", "promotion",
-               "arbitration", "decision"},
-              path);
-  config.reference = topic(topics, "reference", path);
-  config.state = topic(topics, "state", path);
-  config.command = topic(topics, "command", path);
-  config.controller_status = topic(topics, "controller_status", path);
-  config.metrics = topic(topics, "metrics", path);
-  config.monitor_status = topic(topics, "monitor_status", path);
-  config.promotion = topic(topics, "promotion", path);
-  config.arbitration = topic(topics, "arbitration", path);
-  config.decision = topic(topics, "decision", path);
+  read_topics(child(root, "topics", path, "topics"), path, config);
   config.monitor_reader_profile = text(root, "monitor_reader_profile", path, "monitor_reader_profile");
   config.watch_reader_profile = text(root, "watch_reader_profile", path, "watch_reader_profile");
   config.dashboard_reader_profile = text(root, "dashboard_reader_profile", path, "dashboard_reader_profile");

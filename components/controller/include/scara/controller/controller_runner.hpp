@@ -72,7 +72,7 @@ struct ControllerProcessOptions {
   std::string kind = "fadsc";         ///< the law (the registry's name)
   std::int32_t controller_id = 1;
   int domain = 0;
-  int expect_command_readers = 2;     ///< plant, monitor
+  int expect_command_readers = 1;     ///< the plant (the monitor reads decisions, not commands)
   double discovery_timeout_s = 20.0;
   int status_every = 500;             ///< answers between ControllerStatus samples
   loop::FaultSchedule faults;         ///< injected faults (the ones that concern this controller are applied)

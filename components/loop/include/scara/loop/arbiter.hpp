@@ -101,6 +101,7 @@ struct Answer {
   JointVector torque = JointVector::Zero();
   std::int64_t received_ns = 0;            ///< when it arrived (the caller's clock; 0 in-process)
   double adaptive_weight_norm = 0.0;       ///< the controller's diagnostics, carried along; no rule reads it
+  std::int64_t compute_time_ns = -1;       ///< its update() time (< 0: not measured); no rule reads it
 };
 
 /// The rules that need no loop state (unknown id, non-finite, out of range); safe to call from

@@ -6,6 +6,7 @@
 /// them with one function (scara/monitor/report.hpp add_run_figures).
 
 #include <cstdint>
+#include <vector>
 
 #include "scara/loop/decision_record.hpp"
 #include "scara/loop/miss_cause.hpp"
@@ -19,6 +20,14 @@ enum class RunClock : std::int32_t { kInProcess = 0, kLockstep = 1, kRealtime = 
 struct LatencySummary {
   std::uint64_t samples = 0;
   std::int64_t p50_ns = 0, p90_ns = 0, p99_ns = 0, p999_ns = 0, max_ns = 0;
+};
+
+/// One controller's update() times over the commands the plant accepted from it (the time each
+/// command carried; nearest rank on 0.1 µs bins, max exact). The plant gathers them: it receives
+/// every command anyway, so no observer has to read the command topic (docs/dds.md).
+struct ComputeSummary {
+  std::int32_t controller_id = -1;
+  LatencySummary time;
 };
 
 struct RunFigures {
@@ -40,6 +49,7 @@ struct RunFigures {
   std::uint64_t watchdog_expiries = 0; ///< lockstep: periods a launched controller left unanswered for the watchdog
   std::uint64_t lockstep_state_resends = 0; ///< lockstep: states written again while an answer was missing (loop/lockstep_resend.hpp)
   LatencySummary latency;
+  std::vector<ComputeSummary> compute;  ///< per controller that answered, in arbiter slot order
   // The plant process's own ending (not on the wire).
   bool interrupted = false;       ///< stopped by a signal before the last period
   bool controller_silent = false; ///< the lockstep watchdog fired

@@ -18,7 +18,7 @@
 #include "scara/loop/decision_record.hpp"
 #include "scara/loop/run_figures.hpp"
 #include "scara/monitor/loss_ledger.hpp"
-#include "scara/monitor/latency_histogram.hpp"
+#include "scara/common/latency_histogram.hpp"
 #include "scara/monitor/provenance.hpp"
 #include "scara/monitor/timing_monitor.hpp"
 #include "scara/monitor/tracking_metrics.hpp"
@@ -67,9 +67,10 @@ nlohmann::json command_loss_json(const loop::DecisionRecord& record, double peri
 /// "deadline_miss_detail", "deadline_miss_causes", "rejected_commands", "arbitration",
 /// "command_loss", "diverged" (+ "diverged_at_s"), "safe_stop", "plant_solver_fallbacks",
 /// "torque_rate_limited_periods"; and, when a clock drove the run (figures->clock is not
-/// kInProcess), "release_slips", "lockstep_watchdog_expiries", "lockstep_state_resends", "loop_latency_us"
-/// (docs/report-schema.md "Keys only a clock has"). `figures` null (the plant's final Metrics never
-/// came): every one of these keys is null, never a 0 that reads as "no miss, no rejection".
+/// kInProcess), "release_slips", "lockstep_watchdog_expiries", "lockstep_state_resends", "loop_latency_us",
+/// "controller_compute_us" (docs/report-schema.md "Keys only a clock has"). `figures` null (the
+/// plant's final Metrics never came): every one of these keys is null, never a 0 that reads as "no
+/// miss, no rejection".
 void add_run_figures(nlohmann::json& report, const loop::RunFigures* figures, double period_s,
                      const ControllerKinds& kinds, const std::string& source);
 
@@ -103,8 +104,8 @@ void add_losses(nlohmann::json& report, const LossLedger& ledger, std::int64_t r
                 std::int64_t writer_history_depth);
 
 // The timing part of report.json (docs/report-schema.md): "deadline_miss_sources", "miss_timeline"
-// (at most `list_cap` events per source), "monitor_latency_us", "plant_wake_jitter_us",
-// "controller_compute_us", "arrivals".
+// (at most `list_cap` events per source), "monitor_latency_us", "plant_wake_jitter_us", "arrivals".
+// ("controller_compute_us" is the plant's figure: add_run_figures.)
 nlohmann::json timing_report(const TimingMonitor& timing, std::size_t list_cap = 1000);
 /// report.json "provenance": {"scenario": {"file", "sha256"}, "overrides", "commit": {"id", "dirty"},
 /// "command_line", "versions": {"fastdds", "cyclonedds", "eigen", "compiler"}, "host", "started_utc"}

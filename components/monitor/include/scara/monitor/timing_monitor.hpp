@@ -19,7 +19,7 @@
 #include <map>
 #include <vector>
 
-#include "scara/monitor/latency_histogram.hpp"
+#include "scara/common/latency_histogram.hpp"
 
 namespace scara {
 
@@ -210,14 +210,6 @@ class TimingMonitor {
     if (a.late) add(MissSource::kReferenceLate, k, arrival_ns, a.interarrival_ns);
   }
 
-  // An accepted command from `controller_id` with its measured update() time (< 0: not measured).
-  void on_command(std::int32_t controller_id, std::int64_t compute_ns) {
-    if (compute_ns < 0) return;
-    auto it = compute_.find(controller_id);
-    if (it == compute_.end()) it = compute_.emplace(controller_id, LatencyHistogram(100, 100000)).first;  // 0.1 µs bins
-    it->second.add(compute_ns);
-  }
-
   // The plant's final figures: total periods and misses. Locates a miss of the last period (no
   // state follows it) and counts what the monitor cannot place.
   void finish(std::uint64_t periods, std::uint64_t plant_misses_total) noexcept {
@@ -245,7 +237,6 @@ class TimingMonitor {
   const MissTimeline& timeline() const noexcept { return timeline_; }
   const LatencyHistogram& latency() const noexcept { return latency_; }
   const LatencyHistogram& wake_late() const noexcept { return wake_late_; }
-  const std::map<std::int32_t, LatencyHistogram>& compute() const noexcept { return compute_; }
   std::uint64_t plant_misses_seen() const noexcept { return last_plant_misses_; }  // cumulative, newest state
   std::uint64_t plant_misses_before_join() const noexcept { return plant_misses_before_join_; }
   std::uint64_t unlocated_plant_misses() const noexcept { return unlocated_plant_misses_; }
@@ -263,7 +254,6 @@ class TimingMonitor {
   MissTimeline timeline_;
   LatencyHistogram latency_;
   LatencyHistogram wake_late_;
-  std::map<std::int32_t, LatencyHistogram> compute_;
   std::uint64_t last_plant_misses_ = 0, plant_misses_before_join_ = 0, unlocated_plant_misses_ = 0;
   std::uint64_t late_state_periods_ = 0;
   std::int64_t last_state_send_ns_ = -1;

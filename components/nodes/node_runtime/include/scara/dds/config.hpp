@@ -40,7 +40,11 @@ struct DdsConfig {
   int domain_id = 0;
   std::string participant_profile;
   TopicConfig reference;
-  TopicConfig state;
+  TopicConfig state;           ///< the plant -> the controllers: the critical path only
+  /// State k again, written by the plant once period k closed (after its LoopDecision): what
+  /// trajgen, the monitor and the dashboard feed read, so that none of them wakes while the
+  /// controller computes k (docs/dds.md, "Observers off the critical path").
+  TopicConfig observed_state;
   TopicConfig command;
   TopicConfig controller_status;
   TopicConfig metrics;
