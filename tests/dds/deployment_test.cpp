@@ -138,6 +138,28 @@ TEST(Deployment, SigstopOfTheActiveFailsOverAndTheResumedOneStaysStandby) {
   failover_test("deploy_sigstop", 112, false);
 }
 
+// docs/dds.md "Observers off the critical path": the state write wakes only the controllers, a
+// command write only the plant. The plant says how many readers each of its two state writers
+// matched before period 0, each controller how many readers of its commands it ever matched, and
+// the controllers' update() times come from the plant: one per period per controller in lockstep.
+TEST(Deployment, OnlyTheControllersReadTheStateAndOnlyThePlantTheCommands) {
+  const std::string dir = fresh_dir("deploy_critical_readers");
+  Child dds(launch(dir, 115, "lockstep", "2", {"--controller", "fadsc", "--standby", "dsc"}), dir + "/launch.log");
+  ASSERT_EQ(dds.wait(120), 0) << read_file(dir + "/launch.log");
+  const std::string plant = read_file(dir + "/plant.log");
+  EXPECT_NE(plant.find("(2 readers of the state, 2 of its observer copy)"), std::string::npos) << plant;
+  const auto r = read_json(dir + "/report.json");
+  const auto pids = read_json(dir + "/pids.json");
+  ASSERT_EQ(pids["controllers"].size(), 2U) << pids.dump();
+  for (const auto& c : pids["controllers"]) {
+    const std::string log = read_file(c["log"].get<std::string>());
+    EXPECT_NE(log.find("(1 command readers ever matched)"), std::string::npos) << log;
+    const auto& compute = r["controller_compute_us"][std::to_string(c["id"].get<int>())];
+    EXPECT_EQ(compute["samples"], 2000) << r["controller_compute_us"].dump();
+    EXPECT_GT(compute["p50"].get<double>(), 0.0);
+  }
+}
+
 void interrupt_test(const std::string& name, int domain, int sig) {
   const std::string dir = fresh_dir(name);
   Child dds(launch(dir, domain, "realtime", "30", {"--controller", "fadsc", "--standby", "dsc"}), dir + "/launch.log");

@@ -42,11 +42,14 @@ class ControllerNode : public dds::NodeBase<Options> {
   ControllerNode(const Scenario& scenario, const dds::DdsConfig& config, Options options);  // throws
   ~ControllerNode();
 
-  // Waits until the plant and the monitor read our commands, then subscribes to the state (so
-  // the plant, which waits for its state readers, starts only once we are ready).
+  // Waits until the plant reads our commands (the only reader: the monitor reads decisions), then
+  // subscribes to the state (so the plant, which waits for its state readers, starts only once we
+  // are ready).
   bool start();
   void publish_status();
   std::uint64_t commands_sent() const;
+  // Readers of our commands ever matched (1 in a deployment: the plant; docs/dds.md).
+  int command_readers_ever_matched() const { return dds::readers_ever_matched(command_writer_); }
   // Publishes a PromotionRequest naming this controller (off the hot path).
   void request_promotion();
   // Lockstep: the states that never arrived (count 0: none). When some are lost the node has asked

@@ -46,10 +46,10 @@ int run_controller(ControllerCli& o) {
   options.faults = c.faults;
   scara::controller_node::ControllerNode node(c.scenario, c.config, options);
   scara::dds::ShutdownGuard shutdown;  // bounds the teardown below (docs/deployment.md)
-  spdlog::info("scara_controller: {} id {} on domain {}, waiting for the plant and monitor", options.kind,
+  spdlog::info("scara_controller: {} id {} on domain {}, waiting for the plant", options.kind,
                options.controller_id, options.domain);
   if (!node.start()) {
-    return shutdown.done(scara::dds::peers_missing("scara_controller", "the plant and monitor did not read our commands",
+    return shutdown.done(scara::dds::peers_missing("scara_controller", "the plant did not read our commands",
                                                    options.discovery_timeout_s, options.domain));
   }
   spdlog::info("scara_controller: ready");
@@ -80,7 +80,8 @@ int run_controller(ControllerCli& o) {
                   options.controller_id, periods, node.state_topic_name(), node.commands_sent());
     return shutdown.done(scara::dds::kExitLostSample);
   }
-  spdlog::info("scara_controller: stopping after {} commands", node.commands_sent());
+  spdlog::info("scara_controller: stopping after {} commands ({} command readers ever matched)", node.commands_sent(),
+               node.command_readers_ever_matched());
   return shutdown.done(scara::dds::kExitOk);
 }
 

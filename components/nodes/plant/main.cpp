@@ -223,7 +223,8 @@ int run_plant(PlantCli& o) {
     awake = std::make_unique<scara::dds::KeepCpuAwake>();
     spdlog::info("scara_plant: {}", awake->outcome());
   }
-  spdlog::info("scara_plant: peers matched, starting the loop");
+  spdlog::info("scara_plant: peers matched ({} readers of the state, {} of its observer copy), starting the loop",
+               node.state_readers(), node.observed_state_readers());
   scara::plant_node::RunFigures f;
   {
     StatusThread status(node, o.status_file, c.scenario.control_period_s, c.realtime);

@@ -120,6 +120,10 @@ class PlantNode : public dds::NodeBase<Options> {
   // Safe from any thread while run() runs (allocates; never called by the loop).
   LiveFigures live() const;
 
+  /// Readers matched now: of the state (the controllers) and of its observer copy (the rest).
+  int state_readers() const { return dds::matched_readers(state_writer_); }
+  int observed_state_readers() const { return dds::matched_readers(observed_state_writer_); }
+
  private:
   template <typename, typename>
   friend class dds::TakeListener;  // calls on_sample

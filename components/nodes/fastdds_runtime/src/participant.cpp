@@ -159,6 +159,12 @@ int matched_readers(DataWriter* writer) {
   return status.current_count;
 }
 
+int readers_ever_matched(DataWriter* writer) {
+  PublicationMatchedStatus status;
+  writer->get_publication_matched_status(status);
+  return status.total_count;
+}
+
 int matched_writers(DataReader* reader) {
   SubscriptionMatchedStatus status;
   reader->get_subscription_matched_status(status);

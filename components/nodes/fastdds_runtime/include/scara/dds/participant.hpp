@@ -68,5 +68,7 @@ class Participant {
 // Matched counts (what the discovery handshake has established so far).
 int matched_readers(eprosima::fastdds::dds::DataWriter* writer);
 int matched_writers(eprosima::fastdds::dds::DataReader* reader);
+// Readers this writer ever matched, those gone since included (the status's total_count).
+int readers_ever_matched(eprosima::fastdds::dds::DataWriter* writer);
 
 }  // namespace scara::dds
