@@ -139,17 +139,15 @@ void add_run_figures(nlohmann::json& report, const loop::RunFigures* figures, do
   report["release_slips"] = figure(nlohmann::json{{"count", f.release_slips}, {"slipped_periods", f.slipped_periods}});
   report["lockstep_watchdog_expiries"] = figure(f.watchdog_expiries);
   report["lockstep_state_resends"] = figure(f.lockstep_state_resends);
-  const auto us = [](std::int64_t ns) { return static_cast<double>(ns) / 1e3; };
-  report["loop_latency_us"] = figure(nlohmann::json{{"p50", us(f.latency.p50_ns)}, {"p90", us(f.latency.p90_ns)},
-                                                    {"p99", us(f.latency.p99_ns)}, {"p999", us(f.latency.p999_ns)},
-                                                    {"max", us(f.latency.max_ns)}, {"samples", f.latency.samples}});
-  // Each controller's update() times over the commands the plant accepted from it.
-  nlohmann::json compute = nlohmann::json::object();
-  for (const loop::ComputeSummary& c : f.compute) {
-    compute[std::to_string(c.controller_id)] = {{"p50", us(c.time.p50_ns)},   {"p90", us(c.time.p90_ns)},
-                                                {"p99", us(c.time.p99_ns)},   {"p999", us(c.time.p999_ns)},
-                                                {"max", us(c.time.max_ns)},   {"samples", c.time.samples}};
-  }
+  // The same percentile object for the loop latency and each controller's update() times.
+  const auto percentiles = [](const loop::LatencySummary& l) {
+    const auto us = [](std::int64_t ns) { return static_cast<double>(ns) / 1e3; };
+    return nlohmann::json{{"p50", us(l.p50_ns)},   {"p90", us(l.p90_ns)}, {"p99", us(l.p99_ns)},
+                          {"p999", us(l.p999_ns)}, {"max", us(l.max_ns)}, {"samples", l.samples}};
+  };
+  report["loop_latency_us"] = figure(percentiles(f.latency));
+  nlohmann::json compute = nlohmann::json::object();  // over the commands the plant accepted
+  for (const loop::ComputeSummary& c : f.compute) compute[std::to_string(c.controller_id)] = percentiles(c.time);
   report["controller_compute_us"] = figure(compute);
 }
 
